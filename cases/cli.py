@@ -1,0 +1,150 @@
+"""The ``sandwich-vv`` command line.
+
+Subcommands (their names, options and JSON keys are a contract: nightly
+scripts rely on them):
+
+``modes``
+    Free vibration of one beam of a case file by one model.
+
+Exit status: 0 on success, 2 for bad input (a case file, a key or an option),
+with a one-line message naming the file, the key and the problem.
+"""
+
+from __future__ import annotations
+
+import os
+
+# Dense eigensolves of a few hundred unknowns run faster on one BLAS thread
+# than on several competing for this machine's cores; a user's own setting wins.
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
+import argparse  # noqa: E402
+import json  # noqa: E402
+import sys  # noqa: E402
+from pathlib import Path  # noqa: E402
+
+from .errors import CaseError  # noqa: E402
+from .model import EDGE_CONDITIONS, parse_edges  # noqa: E402
+
+__all__ = ["main", "build_parser"]
+
+MODELS = ("hsapt",)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="sandwich-vv",
+        description="Verification and validation of sandwich beam vibration and "
+                    "floating-raft power flow.")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    sub.required = True
+
+    m = sub.add_parser("modes", help="natural frequencies, loss factors and mode kinds of a beam",
+                       description="Free vibration of one beam of a case file.")
+    m.add_argument("case", type=Path, help="case file (TOML)")
+    m.add_argument("--beam", help="beam name in the case (default: the only beam)")
+    m.add_argument("--bc", default="free",
+                   help="edge conditions: one for both ends or LEFT,RIGHT, from "
+                        f"{', '.join(EDGE_CONDITIONS)} (default: free)")
+    m.add_argument("--model", default="hsapt", choices=MODELS, help="model (default: hsapt)")
+    m.add_argument("--modes", type=int, default=10, metavar="N",
+                   help="number of elastic modes (rigid-body modes are listed in addition)")
+    m.add_argument("--json", action="store_true", help="print one JSON object")
+    m.add_argument("--shapes", type=int, default=0, metavar="N",
+                   help="with --json, add the skin mode shapes sampled at N points")
+    h = m.add_argument_group("hsapt discretization")
+    h.add_argument("--elements", type=int, help="number of p-elements (default: from --modes)")
+    h.add_argument("--degree", type=int, help="degree of the deflections, >= 3 (default 16)")
+    m.set_defaults(func=cmd_modes)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return args.func(args)
+    except CaseError as exc:
+        print(f"sandwich-vv: error: {exc}", file=sys.stderr)
+        return 2
+    except BrokenPipeError:  # pragma: no cover - e.g. piped into head
+        return 0
+
+
+# ---------------------------------------------------------------- modes
+def _option_error(option: str, problem: str) -> CaseError:
+    return CaseError("command line", option, problem)
+
+
+def cmd_modes(args) -> int:
+    from .loader import load_case
+
+    try:
+        edges = parse_edges(args.bc)
+    except ValueError as exc:
+        raise _option_error("--bc", str(exc)) from None
+    if args.modes < 1:
+        raise _option_error("--modes", f"must be at least 1, got {args.modes}")
+    if args.shapes < 0 or args.shapes == 1:
+        raise _option_error("--shapes", f"must be 0 or at least 2, got {args.shapes}")
+    case = load_case(args.case)
+    beam = case.beam(args.beam)
+    solution = solve_modes(args, beam, edges)
+    if args.json:
+        out = {"case": str(args.case), **solution.to_dict()}
+        if args.shapes:
+            out["shapes"] = _shapes_dict(solution, args.shapes)
+        json.dump(out, sys.stdout, indent=1)
+        sys.stdout.write("\n")
+    else:
+        print(format_modes_table(solution, case_name=str(args.case)))
+    return 0
+
+
+def solve_modes(args, beam, edges):
+    """Dispatch to the model named by ``--model``."""
+    if args.model == "hsapt":
+        from hsapt import solve
+
+        if args.degree is not None and args.degree < 3:
+            raise _option_error("--degree", f"must be at least 3, got {args.degree}")
+        if args.elements is not None and args.elements < 1:
+            raise _option_error("--elements", f"must be at least 1, got {args.elements}")
+        try:
+            return solve(beam, edges, args.modes, elements=args.elements, degree=args.degree)
+        except ValueError as exc:
+            raise _option_error("--modes", str(exc)) from None
+    raise _option_error("--model", f"unknown model {args.model!r}")  # pragma: no cover
+
+
+def _shapes_dict(solution, n_points: int) -> dict:
+    import numpy as np
+
+    x = np.linspace(0.0, solution.beam.length, n_points)
+    s = solution.skin_shapes(x)
+    return {
+        "x_m": x.tolist(),
+        "normalisation": "x^T M x = 1 (unconjugated), M the consistent mass; real parts",
+        **{name: np.real(getattr(s, name)).tolist() for name in ("w_t", "w_b", "u_t", "u_b")},
+    }
+
+
+def format_modes_table(solution, case_name: str = "") -> str:
+    """A readable table of the modes."""
+    d = solution.discretization
+    disc = ", ".join(f"{k} {v}" for k, v in d.items())
+    lines = [
+        f"{case_name}: beam {solution.beam.name}, edges {solution.edges[0]},{solution.edges[1]}, "
+        f"model {solution.model}",
+        f"  discretization: {disc}",
+        "",
+        f"  {'#':>3}  {'frequency [Hz]':>15}  {'loss factor':>12}  {'kind':<10}  label",
+    ]
+    f, eta = solution.frequency_hz, solution.loss_factor
+    for i, label in enumerate(solution.labels):
+        lines.append(f"  {i + 1:>3}  {f[i]:>15.3f}  {eta[i]:>12.5f}  {solution.kinds[i]:<10}  {label}")
+    return "\n".join(lines)
+
+
+if __name__ == "__main__":  # pragma: no cover
+    raise SystemExit(main())

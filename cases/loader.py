@@ -1,0 +1,195 @@
+"""Case files (TOML, SI units) to validated model objects.
+
+A case file declares materials and beams (and, for the power flow and the
+runner, systems, studies and checks: see those modules). The loader is strict:
+an unknown or missing key, a value out of range or a reference to an undefined
+material stops with a :class:`~cases.errors.CaseError` that names the file and
+the key path.
+
+Examples
+--------
+>>> import pathlib, tempfile
+>>> text = '''
+... [materials.gc]
+... E = 36e9
+... nu = 0.3
+... rho = 4400.0
+... [materials.pvc]
+... E = 50e6
+... G = 20e6
+... nu = 0.25
+... rho = 52.06
+... [beams.b]
+... length = 0.3
+... width = 0.02
+... top = { material = "gc", thickness = 0.0005 }
+... core = { material = "pvc", thickness = 0.01905 }
+... bottom = { material = "gc", thickness = 0.0005 }
+... '''
+>>> p = pathlib.Path(tempfile.mkdtemp()) / "c.toml"
+>>> _ = p.write_text(text)
+>>> case = load_case(p)
+>>> case.beams["b"].core.material.G
+20000000.0
+"""
+
+from __future__ import annotations
+
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Callable
+
+from .errors import CaseError
+from .model import Beam, Layer, Material
+from .schema import Table
+
+__all__ = ["Case", "load_case", "read_toml", "register_section", "shipped_cases",
+           "CASES_DIR"]
+
+#: Folder of the shipped case files.
+CASES_DIR = Path(__file__).resolve().parent
+
+
+@dataclass
+class Case:
+    """A loaded case file.
+
+    ``materials`` and ``beams`` are always present; other sections (``systems``,
+    ``studies``, ``checks`` ...) are parsed by the readers that registered for
+    them with :func:`register_section` and stored in ``sections``.
+    """
+
+    path: Path
+    title: str
+    description: str
+    materials: dict[str, Material]
+    beams: dict[str, Beam]
+    sections: dict[str, Any] = field(default_factory=dict)
+    raw: dict = field(default_factory=dict, repr=False)
+
+    @property
+    def name(self) -> str:
+        return self.path.stem
+
+    def beam(self, name: str | None) -> Beam:
+        """The beam called ``name``; with ``None``, the only beam of the case."""
+        if name is None:
+            if len(self.beams) == 1:
+                return next(iter(self.beams.values()))
+            raise CaseError(str(self.path), "beams",
+                            f"the case has {len(self.beams)} beams "
+                            f"({', '.join(self.beams) or 'none'}); name one with --beam")
+        try:
+            return self.beams[name]
+        except KeyError:
+            raise CaseError(str(self.path), f"beams.{name}",
+                            f"no such beam; the case has {', '.join(self.beams) or 'none'}") from None
+
+
+# A reader for a further top-level section: (table, case so far) -> parsed value.
+SectionReader = Callable[[Table, Case], Any]
+_SECTION_READERS: dict[str, SectionReader] = {}
+
+
+def register_section(name: str, reader: SectionReader) -> None:
+    """Declare a top-level table name and the function that reads it."""
+    _SECTION_READERS[name] = reader
+
+
+def read_toml(path: str | Path) -> dict:
+    """Read a TOML file; a missing file or bad syntax is a CaseError."""
+    path = Path(path)
+    try:
+        text = path.read_bytes().decode("utf-8")
+    except FileNotFoundError:
+        raise CaseError(str(path), "", "no such file") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise CaseError(str(path), "", f"cannot read: {exc}") from None
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise CaseError(str(path), "", f"malformed TOML: {exc}") from None
+
+
+def load_case(path: str | Path) -> Case:
+    """Load and validate a case file."""
+    _load_section_readers()
+    path = Path(path)
+    data = read_toml(path)
+    top = Table(data, str(path), "")
+    case_info = top.table("case", default={})
+    title = case_info.string("title", default=path.stem)
+    description = case_info.string("description", default="")
+    case_info.mark_used(*[k for k in case_info.keys() if k in ("reference", "notes")])
+    case_info.finish()
+
+    materials = {name: _material(name, t) for name, t in top.table("materials").subtables().items()}
+    if not materials:
+        raise top.error("materials", "must define at least one material")
+    beams = {}
+    if top.has("beams"):
+        for name, t in top.table("beams").subtables().items():
+            beams[name] = _beam(name, t, materials)
+    case = Case(path=path, title=title, description=description, materials=materials,
+                beams=beams, raw=data)
+    for key in top.keys():
+        if key in ("case", "materials", "beams"):
+            continue
+        reader = _SECTION_READERS.get(key)
+        if reader is None:
+            known = ", ".join(["case", "materials", "beams", *sorted(_SECTION_READERS)])
+            raise top.error(key, f"unknown section; known sections are {known}")
+        top.mark_used(key)
+        case.sections[key] = reader(top.table(key), case)
+    top.finish()
+    return case
+
+
+def _material(name: str, t: Table) -> Material:
+    E = t.number("E", positive=True)
+    nu = t.number("nu", open_range=(-1.0, 0.5))
+    rho = t.number("rho", positive=True)
+    G = t.number("G", default=None, positive=True) if t.has("G") else None
+    eta = t.number("eta", default=0.0, nonnegative=True)
+    t.finish()
+    return Material(name=name, E=E, nu=nu, rho=rho, G=G, eta=eta)
+
+
+def _layer(t: Table, materials: dict[str, Material]) -> Layer:
+    mat_name = t.string("material")
+    if mat_name not in materials:
+        raise t.error("material", f"undefined material {mat_name!r}; defined are "
+                                  f"{', '.join(materials)}")
+    thickness = t.number("thickness", positive=True)
+    t.finish()
+    return Layer(materials[mat_name], thickness)
+
+
+def _beam(name: str, t: Table, materials: dict[str, Material]) -> Beam:
+    length = t.number("length", positive=True)
+    width = t.number("width", positive=True)
+    layers = {k: _layer(t.table(k), materials) for k in ("top", "core", "bottom")}
+    t.finish()
+    return Beam(name=name, length=length, width=width, **layers)
+
+
+def shipped_cases() -> list[Path]:
+    """The case files shipped under ``cases/``, sorted by name."""
+    return sorted(p for p in CASES_DIR.glob("*.toml"))
+
+
+def _load_section_readers() -> None:
+    """Import the modules that register further sections (systems, checks, ...).
+
+    Kept lazy so that ``cases.loader`` has no import-time dependency on the
+    solvers; a module that is not there yet simply registers nothing.
+    """
+    import importlib
+
+    for module in ("cases.sections",):
+        try:
+            importlib.import_module(module)
+        except ModuleNotFoundError as exc:
+            if exc.name != module:
+                raise

@@ -1,0 +1,1 @@
+"""fem: see the README (work in progress)."""

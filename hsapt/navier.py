@@ -1,0 +1,91 @@
+"""Closed-form (Navier) modes of a simply supported sandwich beam, from the same functional.
+
+For simply supported ends (w = 0, and no moment, no axial force, d tau_c/dx = 0
+at both), the functions
+
+    w_t, w_b = W sin(kappa x),   u_t, u_b = U cos(kappa x),   tau_c = T cos(kappa x),
+
+with kappa = n pi / L, satisfy every edge condition, and the HSAPT functional
+decouples per n into a 5 x 5 problem ``(K_n - lambda M_n) [W_t, W_b, U_t, U_b, T] = 0``.
+Eliminating T leaves a 4 x 4 symmetric pencil; each n gives four modes (for
+n = 0 only u and tau survive: the rigid axial motion and the uniform sliding
+mode). The matrices are written out below term by term from the energies, so
+they also check the discretized solver's assembly.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.linalg as sla
+
+from cases.model import Beam
+
+from .section import Section
+
+__all__ = ["navier_matrices", "navier_modes"]
+
+
+def navier_matrices(s: Section, n: int) -> tuple[np.ndarray, np.ndarray]:
+    """K_n, M_n (5 x 5) for the dofs [W_t, W_b, U_t, U_b, T], per unit length / 2.
+
+    Every term below is an energy density integrated against sin^2 or cos^2 over
+    the span (both L/2 for n >= 1; the common factor L/2 is dropped).
+    """
+    k = n * np.pi / s.L
+    b, c = s.b, s.c
+    K = np.zeros((5, 5), dtype=complex)
+    # skins: 1/2 EI (w'')^2 and 1/2 EA (u')^2
+    K[0, 0] += s.EI_t * k ** 4
+    K[1, 1] += s.EI_b * k ** 4
+    K[2, 2] += s.EA_t * k ** 2
+    K[3, 3] += s.EA_b * k ** 2
+    # core transverse normal: b E_c/(2c) (w_b - w_t)^2
+    kc = b * s.Ec / c
+    K[0, 0] += kc
+    K[1, 1] += kc
+    K[0, 1] -= kc
+    K[1, 0] -= kc
+    # coupling b tau g, g = u_b - u_t + a_t w_t' + a_b w_b'  (w' = kappa W cos)
+    gvec = np.array([s.a_t * k, s.a_b * k, -1.0, 1.0])
+    K[4, :4] += b * gvec
+    K[:4, 4] += b * gvec
+    # -b c tau^2/(2G) - b c^3 tau'^2 / (24 E_c)   (tau' = -kappa T sin)
+    K[4, 4] -= b * (c / s.Gc + c ** 3 * k ** 2 / (12.0 * s.Ec))
+
+    M = np.zeros((5, 5))
+    M[0, 0] += s.m_t
+    M[1, 1] += s.m_b
+    M[2, 2] += s.m_t
+    M[3, 3] += s.m_b
+    # core: m_c/3 (a^2 + a b + b^2) for (w_t, w_b) and for (u_tf, u_bf)
+    mc3 = s.m_c / 3.0
+    S = np.array([[1.0, 0.5], [0.5, 1.0]])
+    M[np.ix_([0, 1], [0, 1])] += mc3 * S
+    # u_tf = U_t - (d_t/2) kappa W_t, u_bf = U_b + (d_b/2) kappa W_b  (all times cos)
+    T = np.zeros((2, 5))
+    T[0, 2], T[0, 0] = 1.0, -0.5 * s.d_t * k
+    T[1, 3], T[1, 1] = 1.0, 0.5 * s.d_b * k
+    M += mc3 * T.T @ S @ T
+    return K, M
+
+
+def navier_modes(beam: Beam, n_max: int) -> list[tuple[float, complex, int]]:
+    """All Navier eigenvalues for n = 0 .. n_max, as (Re lambda, lambda, n), sorted.
+
+    The rigid axial motion (n = 0, lambda = 0) is included.
+    """
+    s = Section.of(beam)
+    out = []
+    for n in range(0, n_max + 1):
+        K, M = navier_matrices(s, n)
+        keep = [0, 1, 2, 3, 4] if n else [2, 3, 4]
+        K, M = K[np.ix_(keep, keep)], M[np.ix_(keep, keep)]
+        # condense the massless shear stress
+        Kd, kdt, ktt = K[:-1, :-1], K[:-1, -1], K[-1, -1]
+        Kc = Kd - np.outer(kdt, kdt) / ktt
+        Md = M[:-1, :-1]
+        lam = sla.eigvals(Kc, Md)
+        for v in lam:
+            out.append((float(v.real), complex(v), n))
+    out.sort(key=lambda t: t[0])
+    return out

@@ -1,0 +1,236 @@
+"""Free vibration of a sandwich beam by HSAPT: complex eigenvalues and mass-normalised modes.
+
+The discrete problem is ``K x = lambda M x`` with K complex symmetric (complex
+moduli) and M real, symmetric and singular (the core shear stress carries no
+mass). :mod:`hsapt.eigen` condenses the massless unknowns exactly and solves
+the rest densely (or, for very fine meshes, by sparse shift-invert).
+
+Rigid-body modes (zero frequency) are built exactly from the rigid motions the
+edge conditions admit, made mass-orthonormal, and labelled; the elastic modes
+come from the eigensolver, which skips (dense path) or deflates (sparse path)
+the rigid ones.
+
+Normalisation: every mode satisfies ``x^T M x = 1`` with the *unconjugated*
+transpose, M the consistent mass of the kinetic energy (skins plus the core's
+linear-through-depth motion). With that normalisation the modal expansion of
+the receptance ``(K - omega^2 M)^{-1} = sum_n x_n x_n^T / (lambda_n - omega^2)``
+holds exactly for complex symmetric K, which is what the power flow uses. The
+remaining sign is fixed so that the largest skin displacement sample of each
+mode has a positive real part.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg as sla
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+
+from cases.modal import ModalSolution, SkinShapes, classify, skin_lever
+from cases.model import EDGE_CONDITIONS, Beam
+
+from .assembly import Mesh
+from .eigen import lowest_modes
+from .section import Section
+
+__all__ = ["HsaptSolution", "solve", "default_mesh", "RIGID_ORDER"]
+
+#: Rigid motions in the order they are made mass-orthonormal and listed.
+RIGID_ORDER = ("axial", "translation", "rotation")
+
+
+@dataclass
+class HsaptSolution(ModalSolution):
+    """Modes of one beam by HSAPT.
+
+    Attributes (besides those of :class:`cases.modal.ModalSolution`)
+    ----------------------------------------------------------------
+    mesh : Mesh
+    section : Section
+    vectors : ndarray (n_dofs, n_modes)
+        Mass-normalised eigenvectors over all dofs (held dofs are zero).
+    """
+
+    beam: Beam
+    edges: tuple[str, str]
+    eigenvalues: np.ndarray
+    labels: list[str]
+    discretization: dict
+    mesh: Mesh
+    section: Section
+    vectors: np.ndarray
+    model: str = "hsapt"
+
+    def field(self, name: str, x: np.ndarray, derivative: int = 0) -> np.ndarray:
+        """A field of every mode at x: (n_modes, len(x)).
+
+        ``name`` is one of ``wt, wb, ut, ub, tau`` (tau_c in Pa per modal unit).
+        """
+        A = self.mesh.interpolation(name, np.atleast_1d(x), derivative)
+        return np.asarray((A @ self.vectors).T)
+
+    def skin_shapes(self, x: np.ndarray) -> SkinShapes:
+        x = np.atleast_1d(np.asarray(x, dtype=float))
+        return SkinShapes(x, self.field("wt", x), self.field("wb", x),
+                          self.field("ut", x), self.field("ub", x))
+
+
+def default_mesh(n_modes: int) -> tuple[int, int]:
+    """(n_elements, degree) for the lowest ``n_modes`` elastic modes.
+
+    Degree 16 deflections (degree 15 axial displacements and shear stress),
+    one element per five modes and at least four. On the Appendix B beam
+    (free, clamped, clamped-skins and simply supported ends, lossy core) this
+    gives the lowest 20 frequencies to better than 5e-7 relative and the lowest
+    40 to better than 1e-9 (``tests/test_hsapt_convergence.py``); the clamped
+    ends, where the core shear stress has a boundary layer, are the slowest.
+    """
+    return max(4, math.ceil(n_modes / 5)), 16
+
+
+def solve(beam: Beam, edges: tuple[str, str] = ("free", "free"), n_modes: int = 10, *,
+          elements: int | None = None, degree: int | None = None) -> HsaptSolution:
+    """The lowest ``n_modes`` elastic modes (and every rigid-body mode) of a beam.
+
+    Parameters
+    ----------
+    beam : Beam
+    edges : (str, str)
+        Left and right edge conditions, from :data:`cases.model.EDGE_CONDITIONS`.
+    n_modes : int
+        Number of elastic modes.
+    elements, degree : int, optional
+        Number of (equal) elements and the degree p >= 3 of the deflections
+        (u and tau_c get p - 1); defaults from :func:`default_mesh`.
+
+    Returns
+    -------
+    HsaptSolution
+
+    Examples
+    --------
+    >>> from cases.model import Beam, Layer, Material
+    >>> gc = Material("gc", 36e9, 0.3, 4400.0); pvc = Material("pvc", 50e6, 0.25, 52.06, G=20e6)
+    >>> b = Beam("b", 0.3, 0.02, Layer(gc, 5e-4), Layer(pvc, 0.01905), Layer(gc, 5e-4))
+    >>> s = solve(b, ("free", "free"), 3)
+    >>> s.labels[:3]
+    ['rigid-axial', 'rigid-translation', 'rigid-rotation']
+    >>> round(float(s.frequency_hz[3]))
+    670
+    """
+    for e in edges:
+        if e not in EDGE_CONDITIONS:
+            raise ValueError(f"unknown edge condition {e!r}")
+    if n_modes < 1:
+        raise ValueError("n_modes must be at least 1")
+    ne_default, p_default = default_mesh(n_modes)
+    ne = elements or ne_default
+    p = degree or p_default
+    section = Section.of(beam)
+    mesh = Mesh.uniform(beam.length, ne, p, p - 1)
+    K, M = mesh.assemble(section)
+
+    fixed = mesh.fixed_dofs(*edges)
+    free = np.setdiff1d(np.arange(mesh.n_dofs), fixed)
+    rigid_vectors, rigid_labels = _rigid_modes(mesh, section, M, fixed)
+    n_rigid = len(rigid_labels)
+
+    Kf = K[free][:, free].tocsc()
+    Mf = M[free][:, free].tocsc()
+    sigma = -0.01 * _first_bending_estimate(section)
+    massless = np.flatnonzero(np.isin(free, mesh.field_dofs("tau")))
+    lam, vec = lowest_modes(Kf, Mf, n_modes, massless, sigma=sigma, n_zero=n_rigid,
+                            deflate=rigid_vectors[free])
+    if lam.size < n_modes:
+        raise ValueError(f"the mesh ({ne} elements of degree {p}) has only {lam.size} "
+                         f"elastic modes; ask for fewer or refine it")
+    if abs(lam[0]) < 1e-8 * abs(lam[-1]):
+        raise RuntimeError("a zero-frequency mode that the edge conditions do not admit: "
+                           "is the beam held at all?")
+
+    full = np.zeros((mesh.n_dofs, vec.shape[1]), dtype=vec.dtype)
+    full[free] = vec
+    norms = np.einsum("ij,ij->j", full, M @ full)
+    full = full / np.sqrt(norms.astype(complex) if np.iscomplexobj(full) else norms)
+
+    eigenvalues = np.concatenate([np.zeros(n_rigid), lam]).astype(complex)
+    vectors = np.hstack([rigid_vectors.astype(full.dtype), full])
+    sol = HsaptSolution(
+        beam=beam, edges=tuple(edges), eigenvalues=eigenvalues, labels=[],
+        discretization={"method": "hierarchical p-elements", "elements": ne,
+                        "degree_w": p, "degree_u_tau": p - 1, "dofs": int(free.size)},
+        mesh=mesh, section=section, vectors=vectors)
+    shapes = sol.skin_shapes(sol.sample_points())
+    sign = _signs(shapes)
+    sol.vectors = sol.vectors * sign
+    lever = skin_lever(beam)
+    sol.labels = rigid_labels + [classify(shapes.select(i), lever)
+                                 for i in range(n_rigid, sol.n_modes)]
+    return sol
+
+
+# ---------------------------------------------------------------- helpers
+def _first_bending_estimate(s: Section) -> float:
+    """omega^2 of the first bending mode of a simply supported sandwich with a
+    rigid-in-shear core (an order of magnitude for the shift)."""
+    h = 0.5 * s.d_t + s.c + 0.5 * s.d_b
+    EAt, EAb = abs(s.EA_t), abs(s.EA_b)
+    D = abs(s.EI_t) + abs(s.EI_b) + EAt * EAb / (EAt + EAb) * h ** 2
+    k = math.pi / s.L
+    return D * k ** 4 / s.mass_per_length
+
+
+def _rigid_modes(mesh: Mesh, section: Section, M: sp.csr_matrix, fixed: np.ndarray):
+    """Mass-orthonormal rigid-body modes admitted by the edge conditions."""
+    vec = mesh.rigid_body_vectors(section)
+    R = np.column_stack([vec[k] for k in RIGID_ORDER])
+    C = R[fixed] if fixed.size else np.zeros((0, 3))
+    null = sla.null_space(C) if C.shape[0] else np.eye(3)
+    if null.shape[1] == 0:
+        return np.zeros((mesh.n_dofs, 0)), []
+    # Express the admissible space in the canonical order: reduced row echelon
+    # form of the null-space basis, so that 'axial' stays pure when admissible.
+    Q = _canonical_basis(null)
+    modes, labels = [], []
+    for j in range(Q.shape[1]):
+        v = R @ Q[:, j]
+        for u in modes:
+            v = v - (u @ (M @ v)) * u
+        v = v / math.sqrt(v @ (M @ v))
+        modes.append(v)
+        lead = int(np.argmax(np.abs(Q[:, j]) > 1e-9))
+        labels.append("rigid-" + RIGID_ORDER[lead])
+    return np.column_stack(modes), labels
+
+
+def _canonical_basis(null: np.ndarray) -> np.ndarray:
+    """Columns spanning the same space, in reduced column-echelon form."""
+    A = null.T.copy()  # rows span the space
+    r, c = A.shape
+    row = 0
+    for col in range(c):
+        if row >= r:
+            break
+        piv = row + int(np.argmax(np.abs(A[row:, col])))
+        if abs(A[piv, col]) < 1e-10:
+            continue
+        A[[row, piv]] = A[[piv, row]]
+        A[row] /= A[row, col]
+        for i in range(r):
+            if i != row:
+                A[i] -= A[i, col] * A[row]
+        row += 1
+    return A[:row].T
+
+
+def _signs(shapes: SkinShapes) -> np.ndarray:
+    """+-1 per mode, making each mode's largest skin displacement sample have a
+    positive real part (the classification does not depend on the sign)."""
+    s = shapes.stacked()
+    idx = np.argmax(np.abs(s), axis=1)
+    sign = np.sign(s[np.arange(s.shape[0]), idx].real)
+    sign[sign == 0] = 1.0
+    return sign

@@ -1,0 +1,1 @@
+"""pfa: see the README (work in progress)."""

@@ -1,0 +1,1 @@
+"""reports: see the README (work in progress)."""

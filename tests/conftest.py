@@ -1,0 +1,38 @@
+"""Shared fixtures: the shipped Appendix B beams and an asymmetric beam of our own."""
+
+import os
+
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
+import pytest  # noqa: E402
+
+from cases.loader import CASES_DIR, load_case  # noqa: E402
+from cases.model import Beam, Layer, Material  # noqa: E402
+
+
+@pytest.fixture(scope="session")
+def appendix_b_case():
+    return load_case(CASES_DIR / "appendix_b.toml")
+
+
+@pytest.fixture(scope="session")
+def beam_b(appendix_b_case):
+    """The Appendix B beam, elastic."""
+    return appendix_b_case.beams["appendix_b"]
+
+
+@pytest.fixture(scope="session")
+def beam_b_lossy(appendix_b_case):
+    """The Appendix B beam with a core loss factor of 0.05."""
+    return appendix_b_case.beams["appendix_b_lossy"]
+
+
+@pytest.fixture(scope="session")
+def asymmetric_beam():
+    """Unequal skins (aluminium 1.2 mm over glass-epoxy 0.6 mm) on a lossy
+    orthotropic-in-shear foam core: no symmetry for any model to lean on."""
+    al = Material("aluminium", E=70e9, nu=0.33, rho=2700.0)
+    gfrp = Material("glass_epoxy", E=25e9, nu=0.28, rho=1900.0, eta=0.004)
+    foam = Material("foam", E=80e6, nu=0.3, rho=80.0, G=25e6, eta=0.08)
+    return Beam("asymmetric", length=0.5, width=0.04, top=Layer(al, 1.2e-3),
+                core=Layer(foam, 0.015), bottom=Layer(gfrp, 0.6e-3))

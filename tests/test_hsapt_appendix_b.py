@@ -1,0 +1,84 @@
+"""The Appendix B beam against the paper's HSAPT column of Table 2, paired by kind.
+
+The paper lists its modes by index; its 4306 Hz (free-free mode 9, clamped
+mode 10) is the first axial mode, the rest are flexural (see shared NOTES).
+We pair the i-th flexural mode with the i-th flexural mode and axial with
+axial, and print the deviation of each pair.
+"""
+
+import numpy as np
+import pytest
+
+from hsapt import solve
+
+# Table 2, HSAPT column [Hz], with the kind of each mode.
+PAPER_HSAPT = {
+    "free": ([670, 1169, 1685, 2148, 2637, 3086, 3572, 3994, 4306, 4503],
+             ["flexural"] * 8 + ["axial", "flexural"]),
+    "clamped": ([419, 842, 1316, 1786, 2256, 2724, 3191, 3659, 4126, 4306],
+                ["flexural"] * 9 + ["axial"]),
+}
+
+
+def pair_by_kind(sol, paper_f, paper_kinds):
+    ours = {}
+    for i in sol.elastic:
+        ours.setdefault(sol.kinds[i], []).append(sol.frequency_hz[i])
+    seen = {}
+    rows = []
+    for f, kind in zip(paper_f, paper_kinds):
+        j = seen.get(kind, 0)
+        seen[kind] = j + 1
+        rows.append((kind, f, ours[kind][j]))
+    return rows
+
+
+def table(beam, bc):
+    paper_f, kinds = PAPER_HSAPT[bc]
+    sol = solve(beam, (bc, bc), 14)
+    rows = pair_by_kind(sol, paper_f, kinds)
+    print(f"\n{beam.name}, {bc}: paper HSAPT vs ours (paired by kind)")
+    print(f"  {'#':>2} {'kind':<9} {'paper':>7} {'ours':>9} {'dev %':>7}")
+    devs = []
+    for i, (kind, p, o) in enumerate(rows, 1):
+        devs.append((o - p) / p)
+        print(f"  {i:>2} {kind:<9} {p:>7.0f} {o:>9.1f} {100 * devs[-1]:>7.2f}")
+    return rows, np.array(devs)
+
+
+@pytest.mark.parametrize("bc", ["free", "clamped"])
+def test_table2_hsapt_column_with_stated_inputs(beam_b, bc):
+    """With the stated core (E = 50 MPa) we lie below the paper, increasingly
+    with mode number, by up to about 5 %: a disagreement that the rigid-core
+    run below explains."""
+    rows, devs = table(beam_b, bc)
+    flex = np.array([d for (k, _, _), d in zip(rows, devs) if k == "flexural"])
+    assert abs(flex[0]) < 0.01
+    assert np.all(np.abs(devs) < 0.06)
+    assert flex[-1] < -0.04  # the disagreement is real and grows with the mode
+
+
+@pytest.mark.parametrize("bc", ["free", "clamped"])
+def test_table2_hsapt_column_is_reproduced_by_a_transversely_rigid_core(beam_b, bc):
+    """Diagnosis: the paper's HSAPT column behaves as if the core were
+    transversely (almost) rigid. E_core x 1000 lands within 0.5 % of every value."""
+    rigid = beam_b.with_layer("core", material=beam_b.core.material.scaled(E=1000.0))
+    _, devs = table(rigid, bc)
+    assert np.all(np.abs(devs) < 0.005)
+
+
+def axial_closed_form(beam):
+    """f = c / (2 L), c = sqrt(sum E A of the skins / mass per length)."""
+    EA = beam.width * (beam.top.material.E * beam.top.thickness +
+                       beam.bottom.material.E * beam.bottom.thickness)
+    return np.sqrt(EA / beam.mass_per_length) / (2 * beam.length)
+
+
+@pytest.mark.parametrize("bc", ["free", "clamped"])
+def test_first_axial_mode_closed_form(beam_b, bc):
+    f_exact = axial_closed_form(beam_b)
+    assert abs(f_exact - 4306.6) < 0.1
+    sol = solve(beam_b, (bc, bc), 12)
+    axial = [sol.frequency_hz[i] for i in sol.elastic if sol.kinds[i] == "axial"]
+    print(f"\n{bc}: first axial {axial[0]:.2f} Hz, closed form {f_exact:.2f} Hz")
+    assert abs(axial[0] / f_exact - 1) < 0.005

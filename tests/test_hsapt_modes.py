@@ -1,0 +1,91 @@
+"""Mode kinds, rigid-body modes, normalisation and loss factors of the HSAPT solver."""
+
+import numpy as np
+import pytest
+
+from hsapt import solve
+
+
+def test_free_free_has_three_labelled_rigid_modes(beam_b):
+    sol = solve(beam_b, ("free", "free"), 5)
+    assert sol.labels[:3] == ["rigid-axial", "rigid-translation", "rigid-rotation"]
+    assert np.all(sol.frequency_hz[:3] == 0)
+    # rigid translation is w = 1/sqrt(total mass) everywhere on both skins
+    x = np.linspace(0, beam_b.length, 7)
+    s = sol.skin_shapes(x)
+    expected = 1 / np.sqrt(beam_b.mass)
+    assert np.allclose(s.w_t[1], expected, rtol=1e-12)
+    assert np.allclose(s.w_b[1], expected, rtol=1e-12)
+
+
+@pytest.mark.parametrize("edges, n_rigid", [
+    (("clamped", "free"), 0), (("clamped", "clamped"), 0),
+    (("simply-supported", "free"), 2), (("free", "free"), 3),
+    (("clamped-skins", "simply-supported"), 0)])
+def test_number_of_rigid_modes(beam_b, edges, n_rigid):
+    sol = solve(beam_b, edges, 3)
+    assert sol.kinds.count("rigid") == n_rigid
+    assert len(sol.elastic) == 3
+
+
+@pytest.mark.parametrize("name", ["beam_b_lossy", "asymmetric_beam"])
+def test_modes_are_mass_orthonormal_unconjugated(name, request):
+    beam = request.getfixturevalue(name)
+    sol = solve(beam, ("free", "free"), 8)
+    K, M = sol.mesh.assemble(sol.section)
+    X = sol.vectors
+    G = X.T @ (M @ X)
+    assert np.allclose(G, np.eye(sol.n_modes), atol=1e-10)
+    # and the elastic ones satisfy K x = lambda M x
+    el = sol.elastic
+    KX, MX = K @ X[:, el], (M @ X[:, el]) * sol.eigenvalues[el]
+    rel = np.linalg.norm(KX - MX, axis=0) / np.linalg.norm(KX, axis=0)
+    print(f"\n{beam.name}: relative residuals {rel.max():.1e}")
+    assert np.all(rel < 1e-6)
+
+
+def test_cantilever_is_clamped_free(beam_b):
+    sol = solve(beam_b, ("clamped", "free"), 3)
+    x = np.array([0.0, beam_b.length])
+    s = sol.skin_shapes(x)
+    assert np.allclose(s.w_t[:, 0], 0) and np.allclose(s.u_t[:, 0], 0)
+    assert np.all(np.abs(s.w_t[:, 1]) > 0)
+    tau = sol.field("tau", x)
+    assert np.allclose(tau[:, 1], 0, atol=1e-9 * np.abs(tau).max())  # free end: tau_c = 0
+
+
+def test_loss_factors_of_the_lossy_core(beam_b_lossy):
+    eta_core = beam_b_lossy.core.material.eta
+    sol = solve(beam_b_lossy, ("free", "free"), 14)
+    kinds = np.array(sol.kinds)
+    eta = sol.loss_factor
+    axial = eta[kinds == "axial"]
+    flex = eta[kinds == "flexural"]
+    print("\naxial eta:", axial, "\nflexural eta:", flex)
+    assert axial.size >= 1 and np.all(np.abs(axial) < 1e-3 * eta_core)
+    assert flex.size >= 10 and np.all((flex > 0) & (flex < eta_core))
+
+
+def test_kinds_cover_thickness_and_sliding(beam_b):
+    """Above about 7 kHz the Appendix B beam has its thickness (breathing) modes;
+    clamped, a sliding mode at about 6.6 kHz."""
+    free = solve(beam_b, ("free", "free"), 30)
+    assert "thickness" in free.kinds
+    for i in free.elastic:
+        if free.kinds[i] == "thickness":
+            s = free.skin_shapes(free.sample_points())
+            j = i
+            wt, wb = s.w_t[j], s.w_b[j]
+            assert np.linalg.norm(wt + wb) < 0.5 * np.linalg.norm(wt - wb)
+    clamped = solve(beam_b, ("clamped", "clamped"), 20)
+    assert "sliding" in clamped.kinds
+    assert clamped.kinds[:9] == ["flexural"] * 9 and clamped.kinds[9] == "axial"
+
+
+def test_modes_are_independent_of_the_discretization_order(beam_b_lossy):
+    a = solve(beam_b_lossy, ("clamped", "free"), 10, elements=12, degree=12)
+    b = solve(beam_b_lossy, ("clamped", "free"), 10, elements=4, degree=20)
+    assert np.allclose(a.eigenvalues, b.eigenvalues, rtol=1e-7)
+    x = np.linspace(0, beam_b_lossy.length, 41)
+    sa, sb = a.skin_shapes(x), b.skin_shapes(x)
+    assert np.allclose(sa.w_t, sb.w_t, atol=1e-6 * np.abs(sa.w_t).max())
