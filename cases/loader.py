@@ -179,15 +179,20 @@ def shipped_cases() -> list[Path]:
     return sorted(p for p in CASES_DIR.glob("*.toml"))
 
 
-def _load_section_readers() -> None:
-    """Import the modules that register further sections (systems, checks, ...).
+#: Modules that register readers for further top-level sections when imported
+#: (``systems`` for the power flow, ``studies``/``checks`` for the runner).
+SECTION_MODULES = ("cases.systems", "cases.studies")
 
-    Kept lazy so that ``cases.loader`` has no import-time dependency on the
-    solvers; a module that is not there yet simply registers nothing.
+
+def _load_section_readers() -> None:
+    """Import the modules that register further sections.
+
+    Kept lazy so that ``cases.loader`` has no import-time dependency on them; a
+    module that is not there yet simply registers nothing.
     """
     import importlib
 
-    for module in ("cases.sections",):
+    for module in SECTION_MODULES:
         try:
             importlib.import_module(module)
         except ModuleNotFoundError as exc:
