@@ -5,6 +5,10 @@ scripts rely on them):
 
 ``modes``
     Free vibration of one beam of a case file by one model.
+``run``
+    Every study of the given (default: every shipped) case file, checked,
+    into one report directory. Exit 0 when every check passes, 1 when any
+    fails.
 
 Exit status: 0 on success, 2 for bad input (a case file, a key or an option),
 with a one-line message naming the file, the key and the problem.
@@ -56,6 +60,23 @@ def build_parser() -> argparse.ArgumentParser:
     h.add_argument("--elements", type=int, help="number of p-elements (default: from --modes)")
     h.add_argument("--degree", type=int, help="degree of the deflections, >= 3 (default 16)")
     m.set_defaults(func=cmd_modes)
+
+    r = sub.add_parser("run", help="run the validation suite and write a report",
+                       description="Run every study of the case files (default: all shipped "
+                                   "cases), check each result against its declared reference "
+                                   "and tolerance, and write a report directory.")
+    r.add_argument("cases", nargs="*", type=Path, metavar="CASE.toml",
+                   help="case files (default: every case shipped under cases/)")
+    r.add_argument("--out", type=Path, default=Path("report"),
+                   help="report directory, replaced whole (default: ./report)")
+    r.add_argument("--quick", action="store_true",
+                   help="CI-sized meshes and frequency grids (checks marked quick = false skip)")
+    r.add_argument("--jobs", type=int, default=1, metavar="N",
+                   help="run independent studies in N parallel processes")
+    r.add_argument("--regen-gold", action="store_true",
+                   help="rewrite the non-regression gold values from this run, on purpose")
+    r.add_argument("--no-progress", action="store_true", help="no progress lines on stderr")
+    r.set_defaults(func=cmd_run)
     return parser
 
 
@@ -69,6 +90,27 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     except BrokenPipeError:  # pragma: no cover - e.g. piped into head
         return 0
+
+
+# ---------------------------------------------------------------- run
+def cmd_run(args) -> int:
+    from .runner import run
+
+    if args.jobs < 1:
+        raise _option_error("--jobs", f"must be at least 1, got {args.jobs}")
+    argv = sys.argv[1:] if sys.argv and "sandwich-vv" in Path(sys.argv[0]).name else None
+    from reports.provenance import collect
+
+    outcome = run(args.cases, args.out, quick=args.quick, jobs=args.jobs,
+                  regen_gold=args.regen_gold, provenance=collect(argv),
+                  progress=not args.no_progress)
+    s = outcome.summary
+    print(f"{s['checks']} checks: {s['pass']} pass, {s['fail']} fail, {s['known']} known "
+          f"disagreements, {s['skip']} skipped; report in {outcome.out}/")
+    for r in outcome.rows:
+        if r.status == "FAIL":
+            print(f"  FAIL {r.id}: {r.message}")
+    return 1 if outcome.failed else 0
 
 
 # ---------------------------------------------------------------- modes

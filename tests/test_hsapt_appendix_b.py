@@ -82,3 +82,9 @@ def test_first_axial_mode_closed_form(beam_b, bc):
     axial = [sol.frequency_hz[i] for i in sol.elastic if sol.kinds[i] == "axial"]
     print(f"\n{bc}: first axial {axial[0]:.2f} Hz, closed form {f_exact:.2f} Hz")
     assert abs(axial[0] / f_exact - 1) < 0.005
+    # the closed form is exact but for the core's inertia, which couples the skins'
+    # in-phase axial motion with the squeeze of the core (u_p -/+ d_p/2 w_p'):
+    light = beam_b.with_layer("core", material=beam_b.core.material.scaled(rho=1e-8))
+    sol = solve(light, (bc, bc), 12)
+    axial = [sol.frequency_hz[i] for i in sol.elastic if sol.kinds[i] == "axial"]
+    assert abs(axial[0] / axial_closed_form(light) - 1) < 1e-10

@@ -1,0 +1,231 @@
+"""Evaluating declared checks on study results: reference kinds, tolerances, statuses.
+
+Statuses:
+
+``PASS``
+    within tolerance.
+``FAIL``
+    outside tolerance; or a quantity or gold value missing; or a declared
+    disagreement that is no longer explained (its ``because`` check fails) or no
+    longer there (every value now agrees: the case file must be updated).
+``KNOWN``
+    a row outside tolerance of a check that the case file declares a known
+    disagreement (``expect = "disagree"``), explained by another check
+    (``because``) that passes. It is shown with its size in every report and
+    does not fail the run. Rows of such a check that agree are ``PASS``; if
+    every row agrees, the declaration is stale and the check fails.
+``SKIP``
+    a check declared ``quick = false`` in a ``--quick`` run.
+
+The run fails (exit 1) when any row is ``FAIL``.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+from .results import Quantity, StudyResult
+from .studies import CheckSpec, StudySpec
+
+__all__ = ["CheckRow", "evaluate", "summarize", "GoldFile", "STATUSES"]
+
+STATUSES = ("PASS", "FAIL", "KNOWN", "SKIP")
+
+
+@dataclass
+class CheckRow:
+    id: str
+    case: str
+    study: str
+    check: str
+    quantity: str
+    label: str
+    reference_kind: str
+    reference: float | None
+    computed: float | None
+    error: float | None
+    tolerance: dict
+    status: str
+    expect: str = "agree"
+    because: str | None = None
+    note: str = ""
+    message: str = ""
+
+    def to_dict(self) -> dict:
+        d = asdict(self)
+        for k in ("reference", "computed", "error"):
+            v = d[k]
+            if v is not None and not math.isfinite(v):
+                d[k] = None
+        return d
+
+
+class GoldFile:
+    """Non-regression values of one case: ``cases/gold/<case>.json``.
+
+    ``{"full": {check_id: value}, "quick": {check_id: value}}`` — quick runs use
+    other meshes, so they have their own gold values.
+    """
+
+    def __init__(self, path: Path):
+        self.path = Path(path)
+        self.data = {"full": {}, "quick": {}}
+        if self.path.exists():
+            self.data.update(json.loads(self.path.read_text()))
+
+    def get(self, mode: str, key: str) -> float | None:
+        return self.data.get(mode, {}).get(key)
+
+    def set(self, mode: str, key: str, value: float) -> None:
+        self.data.setdefault(mode, {})[key] = value
+
+    def write(self) -> None:
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        for mode in self.data:
+            self.data[mode] = dict(sorted(self.data[mode].items()))
+        self.path.write_text(json.dumps(self.data, indent=1) + "\n")
+
+
+def _row_key(study: StudySpec, check: CheckSpec, label: str, n: int) -> str:
+    base = f"{study.id}.{check.id}"
+    return f"{base}[{label}]" if n > 1 or label else base
+
+
+def evaluate(study: StudySpec, result: StudyResult, *, quick: bool, gold: GoldFile,
+             regen_gold: bool = False) -> list[CheckRow]:
+    """Check rows of one study (gold values updated in place with ``regen_gold``)."""
+    mode = "quick" if quick else "full"
+    rows: list[CheckRow] = []
+    for check in study.checks:
+        rows.extend(_evaluate_one(study, check, result, quick, mode, gold, regen_gold))
+    # a declared disagreement is KNOWN only while its explanation passes, and it
+    # must still be there: a check declared to disagree whose rows all agree fails
+    by_check: dict[str, list[CheckRow]] = {}
+    for r in rows:
+        by_check.setdefault(r.check, []).append(r)
+    for check in study.checks:
+        mine = by_check.get(check.id, [])
+        if check.expect != "disagree" or not mine:
+            continue
+        if not any(r.status == "KNOWN" for r in mine) and all(r.status == "PASS" for r in mine):
+            for r in mine:
+                r.status = "FAIL"
+                r.message = ("declared a disagreement, but every value agrees: "
+                             "update the case file")
+        expl = by_check.get(check.because, [])
+        explained = bool(expl) and all(e.status in ("PASS", "SKIP") for e in expl)
+        for r in mine:
+            if r.status == "KNOWN" and not explained:
+                r.status = "FAIL"
+                r.message = (f"declared disagreement no longer explained: check "
+                             f"{check.because!r} does not pass; " + r.message)
+    return rows
+
+
+def _evaluate_one(study, check, result, quick, mode, gold, regen_gold):
+    base = dict(case=study.case, study=study.name, check=check.id, quantity=check.quantity,
+                reference_kind=check.reference_kind, tolerance=check.tolerance.to_dict(),
+                expect=check.expect, because=check.because, note=check.note)
+    q = result.quantities.get(check.quantity)
+    if q is None:
+        msg = (f"study failed: {result.error}" if result.error else
+               f"the study produced no quantity {check.quantity!r}; it has "
+               f"{', '.join(sorted(result.quantities)) or 'none'}")
+        return [CheckRow(id=f"{study.id}.{check.id}", label="", reference=None, computed=None,
+                         error=None, status="FAIL", message=msg, **base)]
+    n = q.values.size
+    refs, ref_msg = _references(check, q, result, study, mode, gold, regen_gold)
+    out = []
+    for i in range(n):
+        label = q.labels[i]
+        rid = _row_key(study, check, label, n)
+        c = float(q.values[i])
+        r = refs[i] if refs is not None else None
+        if quick and not check.quick:
+            out.append(CheckRow(id=rid, label=label, reference=r, computed=c, error=None,
+                                status="SKIP", message="not checked in --quick runs", **base))
+            continue
+        if check.reference_kind == "non-regression" and regen_gold:
+            gold.set(mode, rid, c)
+            r = c
+        if r is None and not check.tolerance.is_bounds:
+            out.append(CheckRow(id=rid, label=label, reference=None, computed=c, error=None,
+                                status="FAIL", message=ref_msg or "no reference value", **base))
+            continue
+        err, within = _compare(c, r, check.tolerance)
+        if check.expect == "agree":
+            status = "PASS" if within else "FAIL"
+            message = "" if within else _offence(c, r, err, check)
+        else:  # a declared disagreement: the rows that agree pass
+            status = "PASS" if within else "KNOWN"
+            message = "" if within else (f"known disagreement, explained by "
+                                         f"{check.because!r}: " + _offence(c, r, err, check))
+        out.append(CheckRow(id=rid, label=label, reference=r, computed=c, error=err,
+                            status=status, message=message, **base))
+    return out
+
+
+def _references(check: CheckSpec, q: Quantity, result: StudyResult, study: StudySpec, mode,
+                gold, regen_gold):
+    n = q.values.size
+    ref = check.reference
+    if check.reference_kind == "non-regression":
+        vals = [gold.get(mode, _row_key(study, check, q.labels[i], n)) for i in range(n)]
+        missing = sum(v is None for v in vals)
+        msg = (f"no gold value for this {mode} run; regenerate on purpose with "
+               f"`sandwich-vv run --regen-gold{' --quick' if mode == 'quick' else ''}`"
+               if missing else "")
+        return vals, msg
+    if isinstance(ref, str):
+        other = result.quantities.get(ref)
+        if other is None:
+            return None, f"the study produced no reference quantity {ref!r}"
+        if other.values.size == 1:
+            return [float(other.values[0])] * n, ""
+        if other.values.size != n:
+            return None, f"reference {ref!r} has {other.values.size} values, the quantity {n}"
+        return [float(v) for v in other.values], ""
+    if isinstance(ref, list):
+        if len(ref) != n:
+            return None, f"the reference list has {len(ref)} values, the quantity {n}"
+        return [float(v) for v in ref], ""
+    if ref is None:
+        return [None] * n, ""
+    return [float(ref)] * n, ""
+
+
+def _compare(c: float, r: float | None, tol) -> tuple[float, bool]:
+    """(signed error, within tolerance)."""
+    if not math.isfinite(c):
+        return math.nan, False
+    if tol.is_bounds:
+        lo = -math.inf if tol.min is None else tol.min
+        hi = math.inf if tol.max is None else tol.max
+        err = (c - lo) if c < lo else (c - hi) if c > hi else 0.0
+        return err, lo <= c <= hi
+    if tol.rel is not None:
+        if r == 0:
+            return math.inf, c == 0
+        err = (c - r) / abs(r)
+        return err, abs(err) <= tol.rel
+    err = c - r
+    return err, abs(err) <= tol.abs
+
+
+def _offence(c, r, err, check) -> str:
+    tol = check.tolerance
+    if tol.is_bounds:
+        return f"computed {c:.6g} outside [{tol.min}, {tol.max}] by {err:+.3g}"
+    if tol.rel is not None:
+        return f"computed {c:.6g} ~ reference {r:.6g} = rel {err:+.3e} (tolerance {tol.rel:g})"
+    return f"computed {c:.6g} ~ reference {r:.6g} = abs {err:+.3e} (tolerance {tol.abs:g})"
+
+
+def summarize(rows: list[CheckRow]) -> dict:
+    counts = {s.lower(): sum(r.status == s for r in rows) for s in STATUSES}
+    counts["checks"] = len(rows)
+    return counts
+

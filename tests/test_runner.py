@@ -1,0 +1,194 @@
+"""The case runner: check statuses, exit codes, the report directory and its files."""
+
+import json
+import xml.etree.ElementTree as ET
+
+import pytest
+
+from cases.cli import main
+from cases.loader import CASES_DIR
+
+BASE = (CASES_DIR / "appendix_b.toml").read_text()
+
+
+def one_study_case(tmp_path, checks: str, name="mini") -> "Path":
+    """A case with the Appendix B beam and one table2 study (HSAPT only)."""
+    head = BASE.split("# ---------------------------------------------------------------- Table 2")[0]
+    study = BASE.split("[studies.table2_clamped]")[1]
+    study = "[studies.table2_clamped]" + study.split("[[studies.table2_clamped.checks]]")[0]
+    p = tmp_path / f"{name}.toml"
+    p.write_text(head + study + checks)
+    return p
+
+
+STIFF = """
+[[studies.table2_clamped.checks]]
+id = "stiff_core_vs_paper"
+quantity = "hsapt_rigid_core.f"
+reference = "published.hsapt"
+reference_kind = "published"
+tolerance = { rel = 0.005 }
+"""
+
+
+def run(capsys, *argv):
+    code = main([str(a) for a in argv])
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_wrong_reference_fails_and_says_which_and_by_how_much(tmp_path, capsys):
+    case = one_study_case(tmp_path, STIFF + """
+[[studies.table2_clamped.checks]]
+id = "deliberately_wrong"
+quantity = "hsapt.axial_f"
+reference = 4400.0
+reference_kind = "closed-form"
+tolerance = { rel = 0.001 }
+""")
+    out = tmp_path / "rep"
+    code, stdout, _ = run(capsys, "run", case, "--out", out, "--no-progress")
+    assert code == 1
+    assert "deliberately_wrong" in stdout
+    md = (out / "report.md").read_text()
+    assert "mini.table2_clamped.deliberately_wrong" in md
+    assert "rel -2.12" in md  # (4306.6 - 4400) / 4400 = -2.123e-02
+    summary = json.loads((out / "summary.json").read_text())
+    bad = [c for c in summary["checks"] if c["status"] == "FAIL"]
+    assert [c["check"] for c in bad] == ["deliberately_wrong"]
+    assert bad[0]["error"] == pytest.approx(4306.6 / 4400 - 1, abs=1e-4)
+
+
+def test_summary_and_junit_agree(tmp_path, capsys):
+    case = one_study_case(tmp_path, STIFF + """
+[[studies.table2_clamped.checks]]
+id = "vs_paper"
+quantity = "hsapt.f"
+reference = "published.hsapt"
+reference_kind = "published"
+tolerance = { rel = 0.01 }
+expect = "disagree"
+because = "stiff_core_vs_paper"
+
+[[studies.table2_clamped.checks]]
+id = "also_wrong"
+quantity = "hsapt.f"
+reference = "published.abaqus"
+reference_kind = "published"
+tolerance = { rel = 0.001 }
+""")
+    out = tmp_path / "rep"
+    code, _, _ = run(capsys, "run", case, "--out", out, "--no-progress")
+    assert code == 1
+    summary = json.loads((out / "summary.json").read_text())
+    root = ET.parse(out / "junit.xml").getroot()
+    cases = root.findall(".//testcase")
+    failures = root.findall(".//testcase/failure")
+    assert len(cases) == summary["summary"]["checks"] == len(summary["checks"]) == 30
+    assert len(failures) == summary["summary"]["fail"] == int(root.get("failures"))
+    assert summary["summary"]["known"] >= 5  # modes 4-9 disagree with the paper
+    for c in summary["checks"]:
+        assert {"id", "case", "quantity", "reference_kind", "reference", "computed", "error",
+                "tolerance", "status"} <= set(c)
+    for f in ("index.html", "report.md", "provenance.json", "checks.csv"):
+        assert (out / f).exists()
+    assert list((out / "figures").glob("*.png")) and list((out / "tables").glob("*.csv"))
+    html = (out / "index.html").read_text()
+    assert "data:image/png;base64," in html and "<img" in html  # self-contained
+    prov = json.loads((out / "provenance.json").read_text())
+    assert prov["packages"]["numpy"] and prov["date_utc"] and "machine" in prov
+
+
+def test_known_disagreement_needs_its_explanation(tmp_path, capsys):
+    broken = STIFF.replace("rel = 0.005", "rel = 0.0001")  # the explanation now fails
+    case = one_study_case(tmp_path, broken + """
+[[studies.table2_clamped.checks]]
+id = "vs_paper"
+quantity = "hsapt.f"
+reference = "published.hsapt"
+reference_kind = "published"
+tolerance = { rel = 0.01 }
+expect = "disagree"
+because = "stiff_core_vs_paper"
+""")
+    out = tmp_path / "rep"
+    code, _, _ = run(capsys, "run", case, "--out", out, "--no-progress")
+    summary = json.loads((out / "summary.json").read_text())
+    vs = [c for c in summary["checks"] if c["check"] == "vs_paper"]
+    assert code == 1 and summary["summary"]["known"] == 0
+    assert all(c["status"] in ("PASS", "FAIL") for c in vs)
+    assert any("no longer explained" in c["message"] for c in vs)
+
+
+def test_stale_disagreement_declaration_fails(tmp_path, capsys):
+    case = one_study_case(tmp_path, STIFF + """
+[[studies.table2_clamped.checks]]
+id = "vs_paper"
+quantity = "hsapt_rigid_core.f"
+reference = "published.hsapt"
+reference_kind = "published"
+tolerance = { rel = 0.01 }
+expect = "disagree"
+because = "stiff_core_vs_paper"
+""")
+    code, _, _ = run(capsys, "run", case, "--out", tmp_path / "rep", "--no-progress")
+    summary = json.loads((tmp_path / "rep" / "summary.json").read_text())
+    assert code == 1
+    assert all("every value agrees" in c["message"] for c in summary["checks"] if c["check"] == "vs_paper")
+
+
+def test_non_regression_gold_is_written_only_on_purpose(tmp_path, capsys):
+    case = one_study_case(tmp_path, """
+[[studies.table2_clamped.checks]]
+id = "gold"
+quantity = "hsapt.axial_f"
+reference_kind = "non-regression"
+tolerance = { rel = 1e-9 }
+""")
+    gold = tmp_path / "gold" / "mini.json"
+    code, out, _ = run(capsys, "run", case, "--out", tmp_path / "r1", "--no-progress")
+    assert code == 1 and "regen-gold" in out and not gold.exists()
+    code, _, _ = run(capsys, "run", case, "--out", tmp_path / "r2", "--no-progress", "--regen-gold")
+    assert code == 0 and gold.exists()
+    data = json.loads(gold.read_text())
+    assert data["full"]["mini.table2_clamped.gold[axial1]"] == pytest.approx(4306.6, abs=0.1)
+    code, _, _ = run(capsys, "run", case, "--out", tmp_path / "r3", "--no-progress")
+    assert code == 0
+    data["full"]["mini.table2_clamped.gold[axial1]"] *= 1.001
+    gold.write_text(json.dumps(data))
+    code, out, _ = run(capsys, "run", case, "--out", tmp_path / "r4", "--no-progress")
+    assert code == 1 and "gold[axial1]" in out
+
+
+def test_bad_case_exits_2_and_leaves_no_report(tmp_path, capsys):
+    case = one_study_case(tmp_path, STIFF.replace('reference_kind = "published"',
+                                                  'reference_kind = "folklore"'))
+    out = tmp_path / "rep"
+    code, _, err = run(capsys, "run", case, "--out", out)
+    assert code == 2
+    assert "studies.table2_clamped.checks[0].reference_kind" in err and "folklore" in err
+    assert not out.exists() and list(tmp_path.glob(".rep*")) == []
+
+
+def test_report_directory_is_replaced_whole(tmp_path, capsys):
+    case = one_study_case(tmp_path, STIFF)
+    out = tmp_path / "rep"
+    out.mkdir()
+    (out / "stale.txt").write_text("from an older run")
+    code, _, _ = run(capsys, "run", case, "--out", out, "--no-progress", "--jobs", "2")
+    assert code == 0
+    assert not (out / "stale.txt").exists() and (out / "summary.json").exists()
+    assert [p.name for p in tmp_path.iterdir() if p.name.startswith(".")] == []
+
+
+@pytest.mark.parametrize("snippet, key", [
+    ('tolerance = { rel = 0.005 }', "tolerance"),
+    ('because = "nowhere"', "because"),
+])
+def test_bad_check_declarations(tmp_path, capsys, snippet, key):
+    text = STIFF.replace('tolerance = { rel = 0.005 }', {
+        "tolerance": 'tolerance = { rel = 0.005, abs = 1.0 }',
+        "because": 'tolerance = { rel = 0.005 }\nexpect = "disagree"\nbecause = "nowhere"'}[key])
+    case = one_study_case(tmp_path, text)
+    code, _, err = run(capsys, "run", case, "--out", tmp_path / "rep")
+    assert code == 2 and key in err and not (tmp_path / "rep").exists()
