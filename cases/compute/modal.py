@@ -140,23 +140,180 @@ def _deviation_figure(ctx, name, p, ours, rigid):
     return ResultFigure(f"Deviation from the paper's HSAPT column, {edges_text(p.edges)}", rel)
 
 
-# ====================================================================== placeholders
+# ====================================================================== shared: HSAPT vs FE
+def _paired(hs, fe, n_points: int = 201):
+    """HSAPT elastic modes with their MAC-paired FE modes.
+
+    Returns a list of dicts (one per HSAPT elastic mode that found a partner)
+    with indices, kinds, frequencies, loss factors and the MAC on the skin
+    deflections (w_t, w_b), on the axial displacements (u_t, u_b) and on all four.
+    """
+    from cases.modal import mac_matrix, pair_modes
+
+    pairs = {p.i: p for p in pair_modes(hs, fe, n_points=n_points)}
+    x = np.linspace(0.0, hs.beam.length, n_points)
+    sh, sf = hs.skin_shapes(x), fe.skin_shapes(x)
+    out = []
+    for i in hs.elastic:
+        p = pairs.get(int(i))
+        if p is None:
+            continue
+        j = p.j
+        mw = float(mac_matrix(sh.stacked(("w_t", "w_b"))[i], sf.stacked(("w_t", "w_b"))[j])[0, 0])
+        mu = float(mac_matrix(sh.stacked(("u_t", "u_b"))[i], sf.stacked(("u_t", "u_b"))[j])[0, 0])
+        out.append({"i": int(i), "j": int(j), "kind": hs.kinds[i], "kind_fe": fe.kinds[j],
+                    "f_hsapt": float(hs.frequency_hz[i]), "f_fem": float(fe.frequency_hz[j]),
+                    "eta_hsapt": float(hs.loss_factor[i]), "eta_fem": float(fe.loss_factor[j]),
+                    "mac": p.mac, "mac_w": mw, "mac_u": mu})
+    return out
+
+
+def _fem_text(cfg, mesh) -> str:
+    return f"{cfg.element}, plane {cfg.plane}, mesh {mesh.text()}"
+
+
+# ====================================================================== Figs 11-12
+@dataclass(frozen=True)
+class ShapesParams:
+    beam: str
+    edges: tuple[str, str]
+    modes: int
+    fem: object
+
+
 class ModeShapes(StudyType):
-    """Figs 11-12: skin mode shapes (filled in with the fem model)."""
+    """Figs 11-12: skin mode shapes, w (bending) and u (axial), HSAPT and FE
+    overlaid, with the MAC of each pair."""
 
     name = "mode_shapes"
 
-    def read_params(self, t, case):
-        raise t.error("type", "mode_shapes needs the fem model, not available yet")
+    def read_params(self, t: Table, case: Case) -> ShapesParams:
+        from .femcfg import read_fem
+
+        beam = read_beam(t, case)
+        edges = read_edges(t) if t.has("bc") else ("free", "free")
+        modes = t.integer("modes", default=10, minimum=1)
+        return ShapesParams(beam, edges, modes, read_fem(t.table("fem")))
+
+    def run(self, case: Case, spec, ctx: RunContext) -> StudyResult:
+        import hsapt
+        from reports.figures import shapes_plot
+
+        from .femcfg import fem_solve
+
+        p: ShapesParams = spec.params
+        res = StudyResult(spec.id, spec.title, spec.description)
+        beam = case.beams[p.beam]
+        mesh = p.fem.mesh_for(ctx.quick)
+        hs = hsapt.solve(beam, p.edges, p.modes)
+        fe = fem_solve(beam, p.edges, p.modes + 6, p.fem.element, p.fem.plane, mesh)
+        rows = _paired(hs, fe)
+        n = min(p.modes, len(rows))
+        rows = rows[:n]
+        labels = label_modes([r["kind"] for r in rows])
+        res.add("mac.w", [r["mac_w"] for r in rows], labels)
+        res.add("mac.u", [r["mac_u"] for r in rows], labels)
+        res.add("mac.all", [r["mac"] for r in rows], labels)
+        flex = [k for k, r in enumerate(rows) if r["kind"] == "flexural"]
+        res.add("mac.w_flexural", [rows[k]["mac_w"] for k in flex], [labels[k] for k in flex])
+        res.add("f_ratio", [r["f_fem"] / r["f_hsapt"] for r in rows], labels)
+        res.tables.append(ResultTable(
+            f"Mode pairs, HSAPT against FE ({_fem_text(p.fem, mesh)}), {edges_text(p.edges)}",
+            pd.DataFrame([{"HSAPT mode": r["i"] + 1 - len(hs.kinds) + len(hs.elastic),
+                           "kind": r["kind"], "HSAPT [Hz]": r["f_hsapt"], "FE kind": r["kind_fe"],
+                           "FE [Hz]": r["f_fem"], "FE/HSAPT - 1 [%]": 100 * (r["f_fem"] / r["f_hsapt"] - 1),
+                           "MAC w": r["mac_w"], "MAC u": r["mac_u"], "MAC all": r["mac"]}
+                          for r in rows]), f"{spec.name}_pairs",
+            note="Pairs by the MAC of the four skin displacement fields sampled at 201 points; "
+                 "MAC w uses the deflections of both skins, MAC u their axial displacements."))
+        x = np.linspace(0.0, beam.length, 201)
+        sh, sf = hs.skin_shapes(x), fe.skin_shapes(x)
+        for comp, fig_name, what in (("w", "bending (w)", "Fig. 11"), ("u", "axial (u)", "Fig. 12")):
+            panels = []
+            for r, lab in zip(rows, labels):
+                top_h, bot_h = np.real(getattr(sh, f"{comp}_t")[r["i"]]), np.real(getattr(sh, f"{comp}_b")[r["i"]])
+                top_f, bot_f = np.real(getattr(sf, f"{comp}_t")[r["j"]]), np.real(getattr(sf, f"{comp}_b")[r["j"]])
+                scale_h = max(np.abs(top_h).max(), np.abs(bot_h).max()) or 1.0
+                sign = np.sign(np.dot(np.r_[top_h, bot_h], np.r_[top_f, bot_f])) or 1.0
+                scale_f = (max(np.abs(top_f).max(), np.abs(bot_f).max()) or 1.0) * sign
+                mac = r["mac_w"] if comp == "w" else r["mac_u"]
+                panels.append({"title": f"{lab}: {r['f_hsapt']:.0f} / {r['f_fem']:.0f} Hz, MAC {mac:.3f}",
+                               "lines": [("HSAPT top", top_h / scale_h, "b-"),
+                                         ("HSAPT bottom", bot_h / scale_h, "b:"),
+                                         ("FE top", top_f / scale_f, "r-"),
+                                         ("FE bottom", bot_f / scale_f, "r:")]})
+            path, rel = ctx.figure_path(f"{spec.name}_{comp}.png")
+            shapes_plot(path, 1e3 * x, panels, title=f"{what}: {fig_name} shapes of the skins, "
+                        f"{edges_text(p.edges)} (HSAPT blue, FE red; top solid, bottom dotted)",
+                        ylabel=f"{comp} / max|{comp}| of the mode")
+            res.figures.append(ResultFigure(f"{what}: {fig_name} mode shapes", rel,
+                                            "Each mode scaled to a largest skin displacement of 1; "
+                                            "FE sign aligned with HSAPT."))
+        return res
+
+
+# ====================================================================== Fig 13
+@dataclass(frozen=True)
+class LossParams:
+    beam: str
+    edges: tuple[str, str]
+    modes: int
+    fem: object
 
 
 class LossFactors(StudyType):
-    """Fig 13: modal loss factors (filled in with the fem model)."""
+    """Fig 13: modal loss factors of a beam with a lossy layer, HSAPT and FE,
+    paired by MAC."""
 
     name = "loss_factors"
 
-    def read_params(self, t, case):
-        raise t.error("type", "loss_factors needs the fem model, not available yet")
+    def read_params(self, t: Table, case: Case) -> LossParams:
+        from .femcfg import read_fem
+
+        beam = read_beam(t, case)
+        if not case.beams[beam].is_lossy:
+            raise t.error("beam", f"beam {beam!r} has no lossy layer: every loss factor is 0")
+        edges = read_edges(t) if t.has("bc") else ("free", "free")
+        modes = t.integer("modes", default=10, minimum=1)
+        return LossParams(beam, edges, modes, read_fem(t.table("fem")))
+
+    def run(self, case: Case, spec, ctx: RunContext) -> StudyResult:
+        import hsapt
+        from reports.figures import bars_plot
+
+        from .femcfg import fem_solve
+
+        p: LossParams = spec.params
+        res = StudyResult(spec.id, spec.title, spec.description)
+        beam = case.beams[p.beam]
+        mesh = p.fem.mesh_for(ctx.quick)
+        hs = hsapt.solve(beam, p.edges, p.modes)
+        fe = fem_solve(beam, p.edges, p.modes + 6, p.fem.element, p.fem.plane, mesh)
+        rows = _paired(hs, fe)[:p.modes]
+        labels = label_modes([r["kind"] for r in rows])
+        res.add("hsapt.eta", [r["eta_hsapt"] for r in rows], labels)
+        res.add("fem.eta", [r["eta_fem"] for r in rows], labels)
+        for kind in ("flexural", "axial"):
+            ks = [k for k, r in enumerate(rows) if r["kind"] == kind]
+            res.add(f"hsapt.eta_{kind}", [rows[k]["eta_hsapt"] for k in ks], [labels[k] for k in ks])
+            res.add(f"fem.eta_{kind}", [rows[k]["eta_fem"] for k in ks], [labels[k] for k in ks])
+        etas = [l.material.eta for l in beam.layers]
+        res.add("max_layer_eta", [max(etas)], ["max"])
+        res.tables.append(ResultTable(
+            f"Modal loss factors, {edges_text(p.edges)}: HSAPT and FE ({_fem_text(p.fem, mesh)})",
+            pd.DataFrame([{"mode": k + 1, "kind": r["kind"], "HSAPT [Hz]": r["f_hsapt"],
+                           "HSAPT eta": r["eta_hsapt"], "FE [Hz]": r["f_fem"], "FE eta": r["eta_fem"],
+                           "FE/HSAPT - 1 [%]": 100 * (r["eta_fem"] / r["eta_hsapt"] - 1)
+                           if r["eta_hsapt"] else np.nan, "MAC": r["mac"]}
+                          for k, r in enumerate(rows)]), f"{spec.name}_eta",
+            note="eta_n = Im(lambda_n) / Re(lambda_n) (Eq. 36), modes paired by MAC."))
+        path, rel = ctx.figure_path(f"{spec.name}.png")
+        bars_plot(path, np.arange(1, len(rows) + 1),
+                  {"HSAPT": [r["eta_hsapt"] for r in rows], "FE": [r["eta_fem"] for r in rows]},
+                  title=f"Fig. 13: modal loss factors, {edges_text(p.edges)}", xlabel="mode",
+                  ylabel="loss factor", xticklabels=labels)
+        res.figures.append(ResultFigure("Fig. 13: modal loss factors", rel))
+        return res
 
 
 class BeamReport(StudyType):

@@ -1,0 +1,71 @@
+"""How a study asks for the plane FE model: element, plane, meshes (full and quick)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from ..schema import Table
+
+__all__ = ["FemMesh", "FemConfig", "read_mesh", "read_meshes", "read_fem", "fem_solve"]
+
+ELEMENTS = ("q4", "q4-bbar", "q4i", "q9")
+PLANES = ("strain", "stress")
+
+
+@dataclass(frozen=True)
+class FemMesh:
+    nx: int
+    ny_skin: int
+    ny_core: int
+
+    def text(self) -> str:
+        return f"{self.nx} x ({self.ny_skin}+{self.ny_core}+{self.ny_skin})"
+
+
+@dataclass(frozen=True)
+class FemConfig:
+    element: str
+    plane: str
+    mesh: FemMesh
+    quick_mesh: FemMesh
+
+    def mesh_for(self, quick: bool) -> FemMesh:
+        return self.quick_mesh if quick else self.mesh
+
+
+def read_mesh(t: Table, key: str) -> FemMesh:
+    vals = t.raw(key)
+    ok = (isinstance(vals, list) and len(vals) == 3
+          and all(isinstance(v, int) and not isinstance(v, bool) and v >= 1 for v in vals))
+    if not ok:
+        raise t.error(key, "must be [nx, ny_skin, ny_core], three whole numbers >= 1")
+    return FemMesh(*vals)
+
+
+def read_meshes(t: Table, key: str, n: int | None = None) -> tuple[FemMesh, ...]:
+    vals = t.raw(key)
+    if not isinstance(vals, list) or not vals:
+        raise t.error(key, "must be a list of [nx, ny_skin, ny_core] meshes")
+    out = []
+    for i, v in enumerate(vals):
+        sub = Table({"m": v}, t.source, f"{t.key_path(key)}[{i}]")
+        out.append(read_mesh(sub, "m"))
+    if n is not None and len(out) != n:
+        raise t.error(key, f"needs {n} meshes, got {len(out)}")
+    return tuple(out)
+
+
+def read_fem(t: Table, *, default_element: str = "q9", default_plane: str = "strain") -> FemConfig:
+    element = t.string("element", default=default_element, choices=ELEMENTS)
+    plane = t.string("plane", default=default_plane, choices=PLANES)
+    mesh = read_mesh(t, "mesh")
+    quick = read_mesh(t, "quick_mesh") if t.has("quick_mesh") else mesh
+    return FemConfig(element, plane, mesh, quick)
+
+
+def fem_solve(beam, edges, n_modes: int, element: str, plane: str, mesh: FemMesh):
+    """The plane FE modes of a beam (imports fem lazily)."""
+    import fem
+
+    return fem.solve(beam, edges, n_modes, element=element, plane=plane, nx=mesh.nx,
+                     ny_skin=mesh.ny_skin, ny_core=mesh.ny_core)
