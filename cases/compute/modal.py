@@ -172,44 +172,60 @@ def _fem_text(cfg, mesh) -> str:
     return f"{cfg.element}, plane {cfg.plane}, mesh {mesh.text()}"
 
 
-# ====================================================================== Figs 11-12
 @dataclass(frozen=True)
-class ShapesParams:
+class PairParams:
+    """A beam, its edges, a number of modes and the FE model to pair HSAPT with."""
+
     beam: str
     edges: tuple[str, str]
     modes: int
     fem: object
 
 
-class ModeShapes(StudyType):
+class _HsaptVsFem(StudyType):
+    """Shared by the studies that pair HSAPT modes with FE modes of one beam."""
+
+    lossy_only = False
+
+    def read_params(self, t: Table, case: Case) -> PairParams:
+        from .femcfg import read_fem
+
+        beam = read_beam(t, case)
+        if self.lossy_only and not case.beams[beam].is_lossy:
+            raise t.error("beam", f"beam {beam!r} has no lossy layer: every loss factor is 0")
+        edges = read_edges(t) if t.has("bc") else ("free", "free")
+        modes = t.integer("modes", default=10, minimum=1)
+        return PairParams(beam, edges, modes, read_fem(t.table("fem")))
+
+    @staticmethod
+    def solve_pairs(case: Case, p: PairParams, ctx: RunContext):
+        """(HSAPT solution, FE solution, FE mesh, the first ``modes`` MAC pairs)."""
+        import hsapt
+
+        from .femcfg import fem_solve
+
+        beam = case.beams[p.beam]
+        mesh = p.fem.mesh_for(ctx.quick)
+        hs = hsapt.solve(beam, p.edges, p.modes)
+        fe = fem_solve(beam, p.edges, p.modes + 6, p.fem.element, p.fem.plane, mesh)
+        return hs, fe, mesh, _paired(hs, fe)[:p.modes]
+
+
+# ====================================================================== Figs 11-12
+class ModeShapes(_HsaptVsFem):
     """Figs 11-12: skin mode shapes, w (bending) and u (axial), HSAPT and FE
     overlaid, with the MAC of each pair."""
 
     name = "mode_shapes"
 
-    def read_params(self, t: Table, case: Case) -> ShapesParams:
-        from .femcfg import read_fem
-
-        beam = read_beam(t, case)
-        edges = read_edges(t) if t.has("bc") else ("free", "free")
-        modes = t.integer("modes", default=10, minimum=1)
-        return ShapesParams(beam, edges, modes, read_fem(t.table("fem")))
-
     def run(self, case: Case, spec, ctx: RunContext) -> StudyResult:
-        import hsapt
         from reports.figures import shapes_plot
 
-        from .femcfg import fem_solve
-
-        p: ShapesParams = spec.params
+        p: PairParams = spec.params
         res = StudyResult(spec.id, spec.title, spec.description)
         beam = case.beams[p.beam]
-        mesh = p.fem.mesh_for(ctx.quick)
-        hs = hsapt.solve(beam, p.edges, p.modes)
-        fe = fem_solve(beam, p.edges, p.modes + 6, p.fem.element, p.fem.plane, mesh)
-        rows = _paired(hs, fe)
-        n = min(p.modes, len(rows))
-        rows = rows[:n]
+        hs, fe, mesh, rows = self.solve_pairs(case, p, ctx)
+        n_rigid = hs.n_modes - len(hs.elastic)
         labels = label_modes([r["kind"] for r in rows])
         res.add("mac.w", [r["mac_w"] for r in rows], labels)
         res.add("mac.u", [r["mac_u"] for r in rows], labels)
@@ -219,7 +235,7 @@ class ModeShapes(StudyType):
         res.add("f_ratio", [r["f_fem"] / r["f_hsapt"] for r in rows], labels)
         res.tables.append(ResultTable(
             f"Mode pairs, HSAPT against FE ({_fem_text(p.fem, mesh)}), {edges_text(p.edges)}",
-            pd.DataFrame([{"HSAPT mode": r["i"] + 1 - len(hs.kinds) + len(hs.elastic),
+            pd.DataFrame([{"HSAPT mode": r["i"] + 1 - n_rigid,
                            "kind": r["kind"], "HSAPT [Hz]": r["f_hsapt"], "FE kind": r["kind_fe"],
                            "FE [Hz]": r["f_fem"], "FE/HSAPT - 1 [%]": 100 * (r["f_fem"] / r["f_hsapt"] - 1),
                            "MAC w": r["mac_w"], "MAC u": r["mac_u"], "MAC all": r["mac"]}
@@ -253,43 +269,20 @@ class ModeShapes(StudyType):
 
 
 # ====================================================================== Fig 13
-@dataclass(frozen=True)
-class LossParams:
-    beam: str
-    edges: tuple[str, str]
-    modes: int
-    fem: object
-
-
-class LossFactors(StudyType):
+class LossFactors(_HsaptVsFem):
     """Fig 13: modal loss factors of a beam with a lossy layer, HSAPT and FE,
     paired by MAC."""
 
     name = "loss_factors"
-
-    def read_params(self, t: Table, case: Case) -> LossParams:
-        from .femcfg import read_fem
-
-        beam = read_beam(t, case)
-        if not case.beams[beam].is_lossy:
-            raise t.error("beam", f"beam {beam!r} has no lossy layer: every loss factor is 0")
-        edges = read_edges(t) if t.has("bc") else ("free", "free")
-        modes = t.integer("modes", default=10, minimum=1)
-        return LossParams(beam, edges, modes, read_fem(t.table("fem")))
+    lossy_only = True
 
     def run(self, case: Case, spec, ctx: RunContext) -> StudyResult:
-        import hsapt
         from reports.figures import bars_plot
 
-        from .femcfg import fem_solve
-
-        p: LossParams = spec.params
+        p: PairParams = spec.params
         res = StudyResult(spec.id, spec.title, spec.description)
         beam = case.beams[p.beam]
-        mesh = p.fem.mesh_for(ctx.quick)
-        hs = hsapt.solve(beam, p.edges, p.modes)
-        fe = fem_solve(beam, p.edges, p.modes + 6, p.fem.element, p.fem.plane, mesh)
-        rows = _paired(hs, fe)[:p.modes]
+        hs, fe, mesh, rows = self.solve_pairs(case, p, ctx)
         labels = label_modes([r["kind"] for r in rows])
         res.add("hsapt.eta", [r["eta_hsapt"] for r in rows], labels)
         res.add("fem.eta", [r["eta_fem"] for r in rows], labels)
