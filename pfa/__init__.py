@@ -1,1 +1,35 @@
-"""pfa: see the README (work in progress)."""
+"""Power flow of a floating sandwich raft isolation system (Sections 2 and 4 of the paper).
+
+Substructures as two-port mobilities over frequency (:mod:`pfa.machines`,
+:mod:`pfa.isolators`, :mod:`pfa.beams`), joined by the progressive
+equivalent-mobility method of Eq. (2) (:mod:`pfa.progressive`), checked by a
+direct coupled solve of the same mobilities (:mod:`pfa.direct`) and by a full
+model without modal truncation (:mod:`pfa.full`). The derivation, with the
+sign convention, is in ``DERIVATION.md`` beside this file.
+
+Examples
+--------
+>>> from cases.loader import load_case, CASES_DIR
+>>> system = load_case(CASES_DIR / "section4_raft.toml").sections["systems"]["section4"]
+>>> r = power_flow(system, [5.0, 50.0], n_modes=10)
+>>> sorted(r.power_w)
+['P1', 'P2', 'P3', 'P4', 'P5']
+"""
+
+from .beams import beam_mobility, beam_modes, modal_mobility, port_modes
+from .direct import direct
+from .full import build_full_model, full_response
+from .isolators import isolator_dissipation, isolator_mobility
+from .machines import machine_mobility, rigid_point_mobility
+from .power import METHODS, PowerResult, chain_mobilities, power_flow, stage_mobility
+from .progressive import equivalent_mobilities, progressive
+from .response import ChainResponse
+from .twoport import TwoPort
+
+__all__ = [
+    "power_flow", "PowerResult", "METHODS", "chain_mobilities", "stage_mobility",
+    "TwoPort", "ChainResponse", "progressive", "equivalent_mobilities", "direct",
+    "machine_mobility", "rigid_point_mobility", "isolator_mobility", "isolator_dissipation",
+    "beam_mobility", "beam_modes", "modal_mobility", "port_modes",
+    "build_full_model", "full_response",
+]

@@ -1,0 +1,101 @@
+"""Sandwich beams (substructures S3, S5): mobility by modal superposition, Eqs. (13)-(19).
+
+The modes come from :func:`hsapt.solve`: complex eigenvalues
+``lambda_n = Omega_n^2 (1 + i eta_n)`` (rigid-body modes first, lambda = 0) and
+shapes mass-normalised with the *unconjugated* transpose, ``x_n^T M x_n = 1``
+with M the consistent mass matrix. For the complex symmetric pencil of a beam
+with lossy layers this makes the receptance exactly
+
+    (K - omega^2 M)^{-1} = sum_n x_n x_n^T / (lambda_n - omega^2),
+
+and the mobility between the deflection of skin a at x_a and skin b at x_b
+
+    chi_ab(omega) = i omega sum_n psi_n^a(x_a) psi_n^b(x_b) / (lambda_n - omega^2),
+
+``psi_n^a`` the mode's deflection of skin a (``w_t`` or ``w_b``). There is no
+separate modal mass: the paper's ``1/m`` in Eqs. (17) and (19) is absorbed in
+the normalisation. A rigid-body mode contributes ``psi psi / (i omega)``, the
+mobility of a free mass. The sum is truncated at the ``n_modes`` lowest
+elastic modes (plus every rigid-body mode the edges admit): that truncation
+is the only approximation against the full model of the same beam
+(:mod:`pfa.full`).
+
+The same sum serves every pair of ports, so ``A12 = A21^T`` and ``A11``,
+``A22`` are symmetric: the beam is reciprocal.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+
+import numpy as np
+
+from cases.model import Beam
+from cases.systems import BeamStage
+from hsapt import HsaptSolution, solve
+
+from .twoport import TwoPort
+
+__all__ = ["beam_modes", "PortModes", "port_modes", "modal_mobility", "beam_mobility"]
+
+
+@lru_cache(maxsize=128)
+def beam_modes(beam: Beam, edges: tuple[str, str], n_modes: int,
+               elements: int | None = None, degree: int | None = None) -> HsaptSolution:
+    """The HSAPT modes of a beam (cached: beams are immutable)."""
+    return solve(beam, tuple(edges), n_modes, elements=elements, degree=degree)
+
+
+@dataclass(frozen=True)
+class PortModes:
+    """Eigenvalues and mode shapes at a beam's ports.
+
+    Attributes
+    ----------
+    eigenvalues : ndarray (n,) complex [rad^2/s^2]
+    inputs : ndarray (n, p)
+        Deflection of every mode at the input ports (their skin).
+    outputs : ndarray (n, q)
+    """
+
+    eigenvalues: np.ndarray
+    inputs: np.ndarray
+    outputs: np.ndarray
+
+
+def port_modes(stage: BeamStage, n_modes: int, *, elements: int | None = None,
+               degree: int | None = None) -> PortModes:
+    """The modes of a beam stage sampled at its ports."""
+    sol = beam_modes(stage.beam, tuple(stage.edges), n_modes, elements, degree)
+    phi_in = sol.field(stage.inputs.field, np.asarray(stage.inputs.x))
+    if stage.outputs is None:
+        phi_out = np.zeros((sol.n_modes, 0), dtype=phi_in.dtype)
+    else:
+        phi_out = sol.field(stage.outputs.field, np.asarray(stage.outputs.x))
+    return PortModes(sol.eigenvalues, phi_in, phi_out)
+
+
+def modal_mobility(eigenvalues: np.ndarray, phi: np.ndarray, omega: np.ndarray) -> np.ndarray:
+    """``i omega sum_n phi_n phi_n^T / (lambda_n - omega^2)`` over ports, (F, P, P).
+
+    ``phi`` is (n_modes, P), the modes at P ports. One matrix product over
+    the modes for all frequencies: the products ``phi_n(a) phi_n(b)`` are
+    formed once.
+    """
+    omega = np.asarray(omega, float)
+    n, P = phi.shape
+    pairs = (phi[:, :, None] * phi[:, None, :]).reshape(n, P * P)
+    r = 1.0 / (eigenvalues[None, :] - (omega ** 2)[:, None])
+    A = (r @ pairs).reshape(omega.size, P, P)
+    A *= (1j * omega)[:, None, None]
+    return A
+
+
+def beam_mobility(stage: BeamStage, n_modes: int, omega: np.ndarray, *,
+                  elements: int | None = None, degree: int | None = None) -> TwoPort:
+    """The two-port mobility of a beam stage (Eqs. 13-16, 18) from its first
+    ``n_modes`` elastic modes and its rigid-body modes."""
+    pm = port_modes(stage, n_modes, elements=elements, degree=degree)
+    phi = np.concatenate([pm.inputs, pm.outputs], axis=1)
+    return TwoPort.from_full(modal_mobility(pm.eigenvalues, phi, omega), pm.inputs.shape[1])

@@ -1,0 +1,176 @@
+"""Power flow of a system by one of three methods, and the result every caller reads.
+
+``P_i = 1/2 Re(F_i^H v_i)`` (Eq. 1) is the time-averaged power into S_i through
+its inputs: P1 the power the excitation puts in, P3 the power into the raft,
+P5 into the base for the Section 4 chain. Each stage also reports the power
+it dissipates:
+
+* machines: zero (rigid bodies store energy, dissipate none);
+* isolators: from their springs' stretch, ``(omega/2) Im(2K*) |F/2K*|^2`` per spring;
+* beams: the balance of their port powers (progressive, direct), or
+  ``(omega/2) Im(x^H K x)`` over the beam's dofs (full).
+
+So ``P_i = P_{i+1} + D_i`` is a check for machines and isolators in every
+method, and for beams in the full model.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from cases.systems import BeamStage, IsolatorSet, MachineSet, System
+
+from .beams import beam_mobility
+from .direct import direct
+from .full import DEFAULT_DEGREE, DEFAULT_ELEMENTS, full_response
+from .isolators import isolator_dissipation, isolator_mobility
+from .machines import machine_mobility
+from .progressive import progressive
+from .response import ChainResponse
+from .twoport import TwoPort
+
+__all__ = ["METHODS", "PowerResult", "power_flow", "chain_mobilities", "stage_mobility"]
+
+#: The solution methods of :func:`power_flow`.
+METHODS = ("progressive", "direct", "full")
+
+
+@dataclass(frozen=True)
+class PowerResult:
+    """Power flow spectra of a system.
+
+    Attributes
+    ----------
+    system : str
+    method : str
+        ``progressive``, ``direct`` or ``full``.
+    frequency_hz : ndarray (F,)
+    stage_names, stage_kinds : tuple of str
+        In chain order; stage i (1-based) is ``S<i>``.
+    power_w : dict
+        ``"P1" ... "Pn"``: time-averaged power into each stage through its
+        inputs [W], arrays (F,).
+    dissipated_w : dict
+        ``"S1" ... "Sn"``: power dissipated in each stage [W], arrays (F,).
+    n_modes : dict
+        Elastic modes per beam stage (None for the full model).
+    discretization : dict
+        The full model's beam meshes (empty for the modal methods).
+    response : ChainResponse
+        Complex port forces and velocities.
+    """
+
+    system: str
+    method: str
+    frequency_hz: np.ndarray
+    stage_names: tuple
+    stage_kinds: tuple
+    power_w: dict
+    dissipated_w: dict
+    n_modes: dict
+    discretization: dict = field(default_factory=dict)
+    response: ChainResponse | None = field(default=None, repr=False)
+
+    def P(self, i: int) -> np.ndarray:
+        """Power into S_i (1-based) [W]."""
+        return self.power_w[f"P{i}"]
+
+    def dissipated(self, name: str) -> np.ndarray:
+        """Power dissipated in a stage, by label (``S2``) or name (``upper_isolators``)."""
+        if name in self.dissipated_w:
+            return self.dissipated_w[name]
+        return self.dissipated_w[f"S{self.stage_names.index(name) + 1}"]
+
+    def to_dict(self) -> dict:
+        """JSON-ready: the ``power`` CLI contract (SI units, frequencies in Hz)."""
+        return {
+            "system": self.system,
+            "method": self.method,
+            "frequency_hz": self.frequency_hz.tolist(),
+            "power_w": {k: v.tolist() for k, v in self.power_w.items()},
+            "dissipated_w": {k: v.tolist() for k, v in self.dissipated_w.items()},
+            "stages": [{"label": f"S{i + 1}", "name": n, "kind": k}
+                       for i, (n, k) in enumerate(zip(self.stage_names, self.stage_kinds))],
+            "n_modes": self.n_modes,
+            "discretization": self.discretization,
+        }
+
+
+def stage_mobility(stage, omega: np.ndarray, n_modes: int) -> TwoPort:
+    """The two-port mobility of any stage over the angular frequencies ``omega``."""
+    if isinstance(stage, MachineSet):
+        return machine_mobility(stage, omega)
+    if isinstance(stage, IsolatorSet):
+        return isolator_mobility(stage, omega)
+    if isinstance(stage, BeamStage):
+        return beam_mobility(stage, n_modes, omega)
+    raise TypeError(f"unknown stage {stage!r}")  # pragma: no cover
+
+
+def chain_mobilities(system: System, omega: np.ndarray, n_modes: int | None = None) -> list[TwoPort]:
+    """Mobilities of S_1 ... S_n; ``n_modes`` overrides the system's modes per beam."""
+    out = []
+    for s in system.stages:
+        modes = (n_modes or system.beam_modes(s)) if isinstance(s, BeamStage) else 0
+        out.append(stage_mobility(s, omega, modes))
+    return out
+
+
+def power_flow(system: System, frequencies_hz: np.ndarray | None = None,
+               method: str = "progressive", n_modes: int | None = None, *,
+               elements: int = DEFAULT_ELEMENTS, degree: int = DEFAULT_DEGREE) -> PowerResult:
+    """Power flow spectra of a system.
+
+    Parameters
+    ----------
+    system : System
+    frequencies_hz : array_like, optional
+        Default: the system's frequency grid.
+    method : {"progressive", "direct", "full"}
+        The progressive recursion of Eq. (2); the same mobilities coupled in
+        one solve; or the full model without modal truncation.
+    n_modes : int, optional
+        Elastic modes per beam for the modal methods (default: the system's).
+    elements, degree : int
+        The full model's beam discretization (:func:`pfa.full.beam_mesh`).
+
+    Returns
+    -------
+    PowerResult
+    """
+    if method not in METHODS:
+        raise ValueError(f"unknown method {method!r}; choose from {', '.join(METHODS)}")
+    f = system.frequency.values() if frequencies_hz is None else np.asarray(frequencies_hz, float)
+    if f.ndim != 1 or f.size == 0 or np.any(f <= 0):
+        raise ValueError("frequencies must be a non-empty list of positive values [Hz]")
+    omega = 2.0 * np.pi * f
+    names = tuple(s.name for s in system.stages)
+    kinds = tuple(s.kind for s in system.stages)
+    disc = {}
+    if method == "full":
+        resp, diss, disc = full_response(system, omega, elements=elements, degree=degree)
+        modes = {s.name: None for s in system.stages if isinstance(s, BeamStage)}
+    else:
+        blocks = chain_mobilities(system, omega, n_modes)
+        solver = progressive if method == "progressive" else direct
+        resp = solver(blocks, system.excitation.vector())
+        diss = _dissipation(system, omega, resp)
+        modes = {s.name: (n_modes or system.beam_modes(s))
+                 for s in system.stages if isinstance(s, BeamStage)}
+    power = {f"P{i + 1}": resp.input_power(i) for i in range(system.n_stages)}
+    dissipated = {f"S{i + 1}": d for i, d in enumerate(diss)}
+    return PowerResult(system.name, method, f, names, kinds, power, dissipated, modes, disc, resp)
+
+
+def _dissipation(system: System, omega: np.ndarray, resp: ChainResponse) -> list[np.ndarray]:
+    out = []
+    for i, s in enumerate(system.stages):
+        if isinstance(s, MachineSet):
+            out.append(np.zeros(omega.size))
+        elif isinstance(s, IsolatorSet):
+            out.append(isolator_dissipation(s, omega, resp.f_in[i], resp.f_out[i]))
+        else:
+            out.append(resp.input_power(i) - resp.output_power(i))
+    return out
