@@ -5,6 +5,8 @@ scripts rely on them):
 
 ``modes``
     Free vibration of one beam of a case file by one model.
+``power``
+    Power flow spectra of a system of a case file (:mod:`pfa.cli`).
 
 Exit status: 0 on success, 2 for bad input (a case file, a key or an option),
 with a one-line message naming the file, the key and the problem.
@@ -56,6 +58,8 @@ def build_parser() -> argparse.ArgumentParser:
     h.add_argument("--elements", type=int, help="number of p-elements (default: from --modes)")
     h.add_argument("--degree", type=int, help="degree of the deflections, >= 3 (default 16)")
     m.set_defaults(func=cmd_modes)
+    from pfa.cli import add_power_parser  # the power subcommand's options live in pfa/cli.py
+    add_power_parser(sub)
     return parser
 
 

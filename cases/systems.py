@@ -340,7 +340,24 @@ def read_systems(table: Table, case: Case) -> dict[str, System]:
     return {name: _system(name, t, case) for name, t in table.subtables().items()}
 
 
+_SYSTEM_KEYS = ("title", "description", "n_modes", "frequency_hz", "excitation", "assumptions",
+                "stages")
+_STAGE_KEYS = {
+    "machines": ("kind", "name", "masses", "inertias", "mount_offsets", "force_offsets", "centres"),
+    "isolators": ("kind", "name", "count", "stiffness", "mass", "loss_factor"),
+    "beam": ("kind", "name", "beam", "edges", "inputs", "outputs", "n_modes"),
+}
+
+
+def _reject_unknown(t: Table, allowed) -> None:
+    """A typo is reported as the unknown key it is, before any key it hides."""
+    for key in t.keys():
+        if key not in allowed:
+            raise t.error(key, f"unknown key; expected one of {', '.join(allowed)}")
+
+
 def _system(name: str, t: Table, case: Case) -> System:
+    _reject_unknown(t, _SYSTEM_KEYS)
     title = t.string("title", default=name)
     t.mark_used("description")
     n_modes = t.integer("n_modes", minimum=1)
@@ -393,6 +410,7 @@ def _excitation(t: Table, first: Stage) -> Excitation:
 
 def _stage(t: Table, case: Case) -> Stage:
     kind = t.string("kind", choices=STAGE_KINDS)
+    _reject_unknown(t, _STAGE_KEYS[kind])
     name = t.string("name")
     reader = {"machines": _machines, "isolators": _isolators, "beam": _beam_stage}[kind]
     stage = reader(name, t, case)

@@ -25,6 +25,8 @@ from .power import METHODS, PowerResult, chain_mobilities, power_flow, stage_mob
 from .progressive import equivalent_mobilities, progressive
 from .response import ChainResponse
 from .twoport import TwoPort
+from .studies import STUDIES, Studies, Study, study
+from .claims import CLAIMS, ClaimResult, evaluate_claims
 
 __all__ = [
     "power_flow", "PowerResult", "METHODS", "chain_mobilities", "stage_mobility",
@@ -32,4 +34,5 @@ __all__ = [
     "machine_mobility", "rigid_point_mobility", "isolator_mobility", "isolator_dissipation",
     "beam_mobility", "beam_modes", "modal_mobility", "port_modes",
     "build_full_model", "full_response",
+    "Study", "Studies", "STUDIES", "study", "ClaimResult", "CLAIMS", "evaluate_claims",
 ]

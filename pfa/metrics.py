@@ -1,0 +1,112 @@
+"""Numbers read off power spectra: band powers, level differences, peaks.
+
+Every function takes frequencies [Hz] and powers [W] on the same grid
+(log-spaced in practice). Levels are ``10 log10(P / 1 W)`` [dB].
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.signal import find_peaks
+
+__all__ = ["level_db", "band_mask", "band_power", "band_change_db", "spread_db",
+           "max_spread_db", "mean_spread_db", "peak_frequencies", "peak_levels_db",
+           "settle_frequency"]
+
+
+def level_db(p: np.ndarray) -> np.ndarray:
+    """10 log10(p) [dB re 1 W]."""
+    return 10.0 * np.log10(np.asarray(p, float))
+
+
+def band_mask(f: np.ndarray, band: tuple[float, float]) -> np.ndarray:
+    lo, hi = band
+    m = (f >= lo) & (f <= hi)
+    if m.sum() < 2:
+        raise ValueError(f"the band {lo:g}-{hi:g} Hz holds fewer than two frequencies of the grid")
+    return m
+
+
+def band_power(f: np.ndarray, p: np.ndarray, band: tuple[float, float]) -> float:
+    """Integral of p over the band (trapezoidal on the grid) [W Hz].
+
+    Examples
+    --------
+    >>> f = np.linspace(1.0, 3.0, 201)
+    >>> round(band_power(f, 2 * f, (1.0, 3.0)), 10)
+    8.0
+    """
+    m = band_mask(f, band)
+    return float(np.trapezoid(p[m], f[m]))
+
+
+def band_change_db(f: np.ndarray, p_from: np.ndarray, p_to: np.ndarray,
+                   band: tuple[float, float]) -> float:
+    """Change of the band power from one spectrum to another [dB]."""
+    return 10.0 * np.log10(band_power(f, p_to, band) / band_power(f, p_from, band))
+
+
+def spread_db(spectra: list[np.ndarray]) -> np.ndarray:
+    """At each frequency, the highest minus the lowest level of the spectra [dB]."""
+    L = level_db(np.vstack(spectra))
+    return L.max(axis=0) - L.min(axis=0)
+
+
+def max_spread_db(f, spectra, band) -> float:
+    """Largest level difference between the spectra anywhere in the band [dB]."""
+    return float(spread_db(spectra)[band_mask(f, band)].max())
+
+
+def mean_spread_db(f, spectra, band) -> float:
+    """Level difference between the spectra averaged over log-frequency in the band [dB]."""
+    m = band_mask(f, band)
+    s = spread_db(spectra)[m]
+    x = np.log(f[m])
+    return float(np.trapezoid(s, x) / (x[-1] - x[0]))
+
+
+def peak_frequencies(f: np.ndarray, p: np.ndarray, band: tuple[float, float] | None = None,
+                     prominence_db: float = 6.0) -> np.ndarray:
+    """Frequencies of the peaks of a spectrum that stand out by at least
+    ``prominence_db`` from the spectrum around them (scipy's prominence, on
+    the level in dB), within the band.
+
+    Examples
+    --------
+    >>> f = np.geomspace(1, 100, 2000)
+    >>> p = 1 / np.abs(1 - (f / 10) ** 2 + 0.05j) ** 2
+    >>> np.round(peak_frequencies(f, p), 1)
+    array([10.])
+    """
+    L = level_db(p)
+    idx, _ = find_peaks(L, prominence=prominence_db)
+    out = f[idx]
+    if band is not None:
+        out = out[(out >= band[0]) & (out <= band[1])]
+    return out
+
+
+def peak_levels_db(f: np.ndarray, p: np.ndarray, centres: np.ndarray,
+                   window: float = 0.05) -> np.ndarray:
+    """Highest level of p within +-window (relative) of each frequency in centres [dB]."""
+    L = level_db(p)
+    out = []
+    for fc in np.atleast_1d(centres):
+        m = (f >= fc * (1 - window)) & (f <= fc * (1 + window))
+        out.append(L[m].max())
+    return np.array(out)
+
+
+def settle_frequency(f: np.ndarray, spectra, tolerance_db: float,
+                     band: tuple[float, float]) -> float:
+    """The lowest frequency of the band above which the spectra stay within
+    ``tolerance_db`` of each other up to the band's top; the band's top if
+    they differ at its top."""
+    m = band_mask(f, band)
+    fb, s = f[m], spread_db(spectra)[m]
+    over = np.flatnonzero(s > tolerance_db)
+    if over.size == 0:
+        return float(fb[0])
+    if over[-1] == fb.size - 1:
+        return float(fb[-1])
+    return float(fb[over[-1] + 1])

@@ -1,0 +1,158 @@
+"""The `sandwich-vv power` contract, the [systems.NAME] reader and their handling of bad input."""
+
+import json
+
+import numpy as np
+import pytest
+
+from cases.cli import main
+from cases.errors import CaseError
+from cases.loader import load_case
+
+from _pfa_common import SECTION4, section4
+
+GOOD = SECTION4.read_text()
+
+
+def run(capsys, *argv):
+    code = main([str(a) for a in argv])
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_power_json_contract(capsys):
+    code, out, err = run(capsys, "power", SECTION4, "--system", "section4", "--method",
+                         "progressive", "--fmin", "2", "--fmax", "500", "--points", "40",
+                         "--modes", "20", "--json")
+    assert code == 0, err
+    data = json.loads(out)
+    f = np.array(data["frequency_hz"])
+    assert f.size == 40 and np.isclose(f[0], 2) and np.isclose(f[-1], 500)
+    assert np.allclose(np.diff(np.log(f)), np.log(250) / 39)          # log-spaced
+    assert set(data["power_w"]) == {"P1", "P2", "P3", "P4", "P5"}
+    assert all(len(v) == 40 for v in data["power_w"].values())
+    assert [s["label"] for s in data["stages"]] == ["S1", "S2", "S3", "S4", "S5"]
+    assert data["n_modes"] == {"raft": 20, "base": 20}
+    P1, P5 = np.array(data["power_w"]["P1"]), np.array(data["power_w"]["P5"])
+    assert np.all(P5 < P1) and np.all(P5 > 0)
+
+
+def test_power_methods_agree_through_the_cli(capsys):
+    out = {}
+    for method in ("progressive", "direct"):
+        code, text, _ = run(capsys, "power", SECTION4, "--method", method, "--points", "15",
+                            "--modes", "10", "--json")
+        assert code == 0
+        out[method] = json.loads(text)["power_w"]["P5"]
+    assert np.allclose(out["progressive"], out["direct"], rtol=1e-9, atol=0)
+
+
+def test_power_table_csv_and_plot(tmp_path, capsys):
+    csv, png = tmp_path / "p.csv", tmp_path / "p.png"
+    code, out, err = run(capsys, "power", SECTION4, "--method", "full", "--points", "6",
+                         "--csv", csv, "--plot", png)
+    assert code == 0, err
+    assert "full model" in out and "P5" in out
+    data = np.genfromtxt(csv, delimiter=",", names=True)
+    assert data.shape == (6,) and "P5_w" in data.dtype.names and "D_S2_w" in data.dtype.names
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def edit(tmp_path, old, new):
+    assert old in GOOD, old
+    p = tmp_path / "bad.toml"
+    p.write_text(GOOD.replace(old, new, 1))
+    return p
+
+
+BAD = [
+    ("masses = [50.0, 30.0]", "masses = [50.0, -30.0]", "systems.section4.stages[0].masses[1]",
+     "positive"),
+    ("inertias = [0.020833333333333332, 0.0125]", "inertias = [0.02]",
+     "systems.section4.stages[0].inertias", "2 entries"),
+    ("count = 4", "count = 3", "systems.section4.stages[1]", "has 4 outputs"),
+    ("stiffness = 20e3", "stiffness = 0", "systems.section4.stages[1].stiffness", "positive"),
+    ("mass = 0.5\nloss_factor = 0.05\n\n[[systems.section4.stages]]      # S3",
+     "mass = 0.0\nloss_factor = 0.05\n\n[[systems.section4.stages]]      # S3",
+     "systems.section4.stages[1].mass", "positive"),
+    ('edges = "free"', 'edges = "hinged"', "systems.section4.stages[2].edges", "unknown edge"),
+    ('beam = "raft"', 'beam = "raf"', "systems.section4.stages[2].beam", "undefined beam"),
+    ("x = [0.050, 0.100, 0.200, 0.250]", "x = [0.050, 0.100, 0.200, 0.350]",
+     "systems.section4.stages[2].inputs.x[3]", "on the beam"),
+    ("x = [0.050, 0.100, 0.200, 0.250]", "x = [0.050, 0.100, 0.200, 0.260]",
+     "systems.section4.stages[2].inputs.x[3]", "centre + offset"),
+    ('skin = "top", x = [0.050', 'skin = "middle", x = [0.050', "systems.section4.stages[2].inputs.skin",
+     "top, bottom"),
+    ('kind = "isolators"', 'kind = "springs"', "systems.section4.stages[1].kind", "one of"),
+    ("n_modes = 60", "n_modes = 0", "systems.section4.n_modes", "at least 1"),
+    ("max = 1000.0", "max = 0.5", "systems.section4.frequency_hz.max", "exceed"),
+    ("forces = [1.0, 2.0]", "forces = [1.0]", "systems.section4.excitation.forces", "2 entries"),
+    ("count = 4", "count = 4\ncolour = 2", "systems.section4.stages[1].colour", "unknown key"),
+    ("n_modes = 60", "n_mode = 60", "systems.section4.n_mode", "unknown key"),
+    ("mount_offsets = [[-0.025, 0.025], [-0.025, 0.025]]", "mount_offsets = [[-0.025, 0.025], 3]",
+     "systems.section4.stages[0].mount_offsets[1]", "list"),
+]
+
+
+@pytest.mark.parametrize("old, new, key, words", BAD, ids=[b[2] for b in BAD])
+def test_bad_system_exits_2_naming_the_key(tmp_path, capsys, old, new, key, words):
+    path = edit(tmp_path, old, new)
+    code, out, err = run(capsys, "power", path, "--points", "3")
+    assert code == 2 and out == ""
+    assert str(path) in err and key in err and words in err, err
+    assert "Traceback" not in err
+
+
+@pytest.mark.parametrize("argv, key", [
+    (["--fmin", "0"], "--fmin"),
+    (["--fmin", "100", "--fmax", "10"], "--fmax"),
+    (["--points", "1"], "--points"),
+    (["--modes", "0"], "--modes"),
+    (["--method", "full", "--degree", "2"], "--degree"),
+    (["--elements", "4"], "--elements"),
+    (["--system", "nope"], "systems.nope"),
+    (["--csv", "/nonexistent/dir/p.csv", "--points", "3", "--modes", "5"], "--csv"),
+])
+def test_bad_power_options_exit_2(capsys, argv, key):
+    code, out, err = run(capsys, "power", SECTION4, *argv)
+    assert code == 2 and key in err and "Traceback" not in err, err
+
+
+def test_case_without_systems_exits_2(capsys):
+    from cases.loader import CASES_DIR
+
+    code, _, err = run(capsys, "power", CASES_DIR / "appendix_b.toml")
+    assert code == 2 and "systems" in err
+
+
+def test_section4_case_states_every_value_and_assumption():
+    s = section4()
+    machines, s2, raft, s4, base = s.stages
+    assert machines.masses == (50.0, 30.0)
+    assert machines.mount_offsets == ((-0.025, 0.025), (-0.025, 0.025))
+    assert (s2.count, s2.stiffness, s2.mass, s2.loss_factor) == (4, 20e3, 0.5, 0.05)
+    assert (s4.count, s4.stiffness, s4.mass, s4.loss_factor) == (3, 40e3, 0.5, 0.05)
+    assert raft.edges == ("free", "free") and raft.inputs.skin == "top" \
+        and raft.outputs.skin == "bottom"
+    assert base.edges == ("clamped", "clamped") and base.inputs.skin == "top" \
+        and base.outputs is None
+    for b in (raft.beam, base.beam):
+        assert (b.length, b.width, b.top.thickness, b.core.thickness) == (0.3, 0.03, 0.001, 0.02)
+        assert b.core.material.G == 20e6 and b.core.material.eta == 0.05
+        assert b.top.material.E == 36e9 and b.top.material.eta == 0.0
+    assert s.excitation.forces == (1.0, 2.0)
+    # every value the paper leaves open is an explicit assumption with its reason
+    assert set(s.assumptions) == {"inertias", "machine_positions", "lower_isolator_positions",
+                                  "frequency_range", "n_modes"}
+    assert np.allclose(machines.inertias, [50 * 0.005 / 12, 30 * 0.005 / 12], rtol=1e-15)
+    assert "ASSUMPTION" in GOOD
+
+
+def test_reader_is_registered_and_systems_are_immutable():
+    case = load_case(SECTION4)
+    system = case.sections["systems"]["section4"]
+    with pytest.raises(AttributeError):
+        system.n_modes = 3
+    with pytest.raises(ValueError, match="outputs"):
+        system.replace_stage("upper_isolators", system.stage("lower_isolators"))
+    assert isinstance(CaseError("a", "b", "c"), Exception)
