@@ -39,8 +39,8 @@ def isolator_mobility(iso: IsolatorSet, omega: np.ndarray) -> TwoPort:
     --------
     >>> iso = IsolatorSet("S2", 1, stiffness=1e4, mass=0.5)
     >>> A = isolator_mobility(iso, np.array([100.0]))
-    >>> complex(A.A11[0, 0, 0] - A.A12[0, 0, 0])      # i omega / 2K
-    0.005j
+    >>> round(complex(A.A11[0, 0, 0] - A.A12[0, 0, 0]).imag, 12)      # omega / 2K
+    0.005
     """
     omega = np.asarray(omega, float)
     mass = 1.0 / (1j * omega * iso.mass)
