@@ -20,7 +20,7 @@ all frequencies; each frequency is one sparse LU solve.
 Why the 1D HSAPT model and not the 2D plane model: it has the same
 kinematics as the modes of the progressive method, so full minus progressive
 is exactly the modal truncation (and nothing else: with every mode of the
-same mesh the two agree to round-off, ``tests/test_pfa_full.py``); the ports
+same mesh the two agree to 5e-9, ``tests/test_pfa_system.py``); the ports
 are points on a skin, which a 1D skin takes exactly while a plane model would
 need a contact patch and resolve the local stress concentration; and the
 plane FE package was not available to this package when it was written.
