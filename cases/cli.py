@@ -5,6 +5,8 @@ scripts rely on them):
 
 ``modes``
     Free vibration of one beam of a case file by one model.
+``power``
+    Power flow spectra of a system of a case file (:mod:`pfa.cli`).
 ``run``
     Every study of the given (default: every shipped) case file, checked,
     into one report directory. Exit 0 when every check passes, 1 when any
@@ -60,6 +62,9 @@ def build_parser() -> argparse.ArgumentParser:
     h.add_argument("--elements", type=int, help="number of p-elements (default: from --modes)")
     h.add_argument("--degree", type=int, help="degree of the deflections, >= 3 (default 16)")
     m.set_defaults(func=cmd_modes)
+
+    from pfa.cli import add_power_parser  # the power subcommand's options live in pfa/cli.py
+    add_power_parser(sub)
 
     r = sub.add_parser("run", help="run the validation suite and write a report",
                        description="Run every study of the case files (default: all shipped "
