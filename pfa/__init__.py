@@ -25,8 +25,21 @@ from .power import METHODS, PowerResult, chain_mobilities, power_flow, stage_mob
 from .progressive import equivalent_mobilities, progressive
 from .response import ChainResponse
 from .twoport import TwoPort
-from .studies import STUDIES, Studies, Study, study
-from .claims import CLAIMS, ClaimResult, evaluate_claims
+
+# The studies and claims (and scipy.signal behind them) load on first use
+# (PEP 562): every ``sandwich-vv`` command imports pfa.cli to build its parser.
+_LAZY = {"STUDIES": "studies", "Studies": "studies", "Study": "studies", "study": "studies",
+         "CLAIMS": "claims", "ClaimResult": "claims", "evaluate_claims": "claims"}
+
+
+def __getattr__(name):
+    if name not in _LAZY:
+        raise AttributeError(f"module 'pfa' has no attribute {name!r}")
+    import importlib
+
+    value = getattr(importlib.import_module(f".{_LAZY[name]}", __name__), name)
+    globals()[name] = value
+    return value
 
 __all__ = [
     "power_flow", "PowerResult", "METHODS", "chain_mobilities", "stage_mobility",
