@@ -205,7 +205,8 @@ def _compare(c: float, r: float | None, tol) -> tuple[float, bool]:
         lo = -math.inf if tol.min is None else tol.min
         hi = math.inf if tol.max is None else tol.max
         err = (c - lo) if c < lo else (c - hi) if c > hi else 0.0
-        return err, lo <= c <= hi
+        inside = (lo < c < hi) if tol.strict else (lo <= c <= hi)
+        return err, inside
     if tol.rel is not None:
         if r == 0:
             return math.inf, c == 0
@@ -218,7 +219,7 @@ def _compare(c: float, r: float | None, tol) -> tuple[float, bool]:
 def _offence(c, r, err, check) -> str:
     tol = check.tolerance
     if tol.is_bounds:
-        return f"computed {c:.6g} outside [{tol.min}, {tol.max}] by {err:+.3g}"
+        return f"computed {c:.6g} not {tol.describe()} (by {err:+.3g})"
     if tol.rel is not None:
         return f"computed {c:.6g} ~ reference {r:.6g} = rel {err:+.3e} (tolerance {tol.rel:g})"
     return f"computed {c:.6g} ~ reference {r:.6g} = abs {err:+.3e} (tolerance {tol.abs:g})"

@@ -46,13 +46,14 @@ class Tolerance:
 
     Exactly one form: ``rel`` (|c - r| <= rel |r|), ``abs`` (|c - r| <= abs), or
     bounds ``min`` / ``max`` on the computed value itself (the reference is
-    then only shown).
+    then only shown), inclusive unless ``strict``.
     """
 
     rel: float | None = None
     abs: float | None = None
     min: float | None = None
     max: float | None = None
+    strict: bool = False
 
     @property
     def is_bounds(self) -> bool:
@@ -65,14 +66,17 @@ class Tolerance:
             return f"abs {self.abs:g}"
         parts = []
         if self.min is not None:
-            parts.append(f">= {self.min:g}")
+            parts.append(f"{'>' if self.strict else '>='} {self.min:g}")
         if self.max is not None:
-            parts.append(f"<= {self.max:g}")
+            parts.append(f"{'<' if self.strict else '<='} {self.max:g}")
         return " and ".join(parts)
 
     def to_dict(self) -> dict:
-        return {k: v for k, v in (("rel", self.rel), ("abs", self.abs), ("min", self.min),
-                                  ("max", self.max)) if v is not None}
+        d = {k: v for k, v in (("rel", self.rel), ("abs", self.abs), ("min", self.min),
+                               ("max", self.max)) if v is not None}
+        if self.strict:
+            d["strict"] = True
+        return d
 
 
 @dataclass(frozen=True)
@@ -177,18 +181,21 @@ def _tolerance(t: Table) -> Tolerance:
             if key in ("rel", "abs") and not v > 0:
                 raise t.error(key, f"must be positive, got {v!r}")
             vals[key] = v
+    strict = t.boolean("strict", default=False)
     t.finish()
     forms = [k for k in ("rel", "abs") if k in vals]
     if len(forms) > 1 or (forms and ("min" in vals or "max" in vals)):
         raise t.error("", "give exactly one of rel, abs, or min/max bounds")
     if not vals:
         raise t.error("", "missing: give rel, abs, or min/max bounds")
+    if strict and forms:
+        raise t.error("strict", "applies to min/max bounds only")
     if "min" in vals and "max" in vals and not vals["min"] <= vals["max"]:
         raise t.error("min", "must not exceed max")
     for v in vals.values():
         if not math.isfinite(v):
             raise t.error("", "must be finite")
-    return Tolerance(**vals)
+    return Tolerance(**vals, strict=strict)
 
 
 register_section("studies", read_studies)

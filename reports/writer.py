@@ -101,7 +101,7 @@ def _checks_md(rows) -> str:
     out = ["| status | reference kind | check | reference | computed | error | tolerance |",
            "|---|---|---|---|---|---|---|"]
     for r in rows:
-        tol = ", ".join(f"{k} {v:g}" for k, v in r.tolerance.items())
+        tol = _tol(r.tolerance)
         out.append(f"| {_STATUS_MARK[r.status]} | {r.reference_kind} | `{r.check}` {r.label} | "
                    f"{_fmt(r.reference)} | {_fmt(r.computed)} | {_err(r)} | {tol} |")
     return "\n".join(out)
@@ -249,7 +249,7 @@ def render_html(outcome, directory: Path) -> str:
                              "<th>reference</th><th>computed</th><th>error</th><th>tolerance</th>"
                              "<th>message</th></tr>")
                 for r in rows:
-                    tol = ", ".join(f"{k} {v:g}" for k, v in r.tolerance.items())
+                    tol = _tol(r.tolerance)
                     mark = _STATUS_MARK[r.status]
                     parts.append(f"<tr class='{mark}'><td>{mark}</td><td>{esc(r.reference_kind)}</td>"
                                  f"<td><code>{esc(r.check)}</code> {esc(r.label)}</td>"
@@ -260,6 +260,16 @@ def render_html(outcome, directory: Path) -> str:
                     parts.append(f"<p><code>{esc(cid)}</code>: {esc(note)}</p>")
     parts.append(f"<h2>Provenance</h2><pre>{esc(json.dumps(prov, indent=1))}</pre></body></html>")
     return "\n".join(parts)
+
+
+def _tol(t: dict) -> str:
+    if "rel" in t:
+        return f"rel {t['rel']:g}"
+    if "abs" in t:
+        return f"abs {t['abs']:g}"
+    lt, gt = ("<", ">") if t.get("strict") else ("<=", ">=")
+    parts = ([f"{gt} {t['min']:g}"] if "min" in t else []) + ([f"{lt} {t['max']:g}"] if "max" in t else [])
+    return " and ".join(parts)
 
 
 def _slug(s: str) -> str:
