@@ -1,0 +1,79 @@
+"""CalculiX 2.20 as a peer: the same plane mesh as ``fem`` in a ``*FREQUENCY`` step.
+
+Writes the nodes and CPE4 elements of :class:`fem.SandwichMesh` (the same node
+coordinates and connectivity as our q4 mesh), one solid section per layer with
+the beam width as the out-of-plane thickness, and reads the eigenfrequencies
+back from the ``.dat`` file. CalculiX expands each CPE4 into a fully
+integrated C3D8 brick (no B-bar), so its numbers are those of our ``q4`` on
+the same mesh. Used by the benchmark only; tests do not need CalculiX.
+"""
+
+from __future__ import annotations
+
+import re
+import shutil
+import subprocess
+import time
+from pathlib import Path
+
+import numpy as np
+
+from fem.mesh import LAYERS, SandwichMesh
+
+__all__ = ["ccx_available", "write_input", "run_ccx", "read_frequencies"]
+
+
+def ccx_available() -> str | None:
+    """Path of the ``ccx`` executable, or None."""
+    return shutil.which("ccx")
+
+
+def write_input(smesh: SandwichMesh, path: Path, n_modes: int, plane: str = "strain") -> Path:
+    """Write a CalculiX input deck ``path`` (``.inp``) for the free-free modes."""
+    beam = smesh.beam
+    etype = {"strain": "CPE4", "stress": "CPS4"}[plane]
+    p, t = smesh.mesh.p, smesh.mesh.t
+    lines = ["*HEADING", f"sandwich-vv fem peer: {beam.name} {smesh.nx}x{smesh.ny}", "*NODE"]
+    lines += [f"{i + 1}, {x:.12e}, {y:.12e}" for i, (x, y) in enumerate(p.T)]
+    # CalculiX wants counter-clockwise nodes; skfem's tensor mesh runs clockwise
+    for layer in LAYERS:
+        cells = smesh.layer_elements(layer)
+        lines.append(f"*ELEMENT, TYPE={etype}, ELSET=E{layer.upper()}")
+        for e in cells:
+            n = t[::-1, e] + 1
+            lines.append(f"{e + 1}, {n[0]}, {n[1]}, {n[2]}, {n[3]}")
+    for layer in LAYERS:
+        mat = getattr(beam, layer).material
+        lines.append(f"*MATERIAL, NAME=M{layer.upper()}")
+        if mat.is_isotropic:
+            lines += ["*ELASTIC", f"{mat.E:.10e}, {mat.nu:.10e}"]
+        else:
+            E, nu, G = mat.E, mat.nu, mat.G
+            lines += ["*ELASTIC, TYPE=ENGINEERING CONSTANTS",
+                      f"{E:.10e}, {E:.10e}, {E:.10e}, {nu:.10e}, {nu:.10e}, {nu:.10e}, {G:.10e}, {G:.10e},",
+                      f"{G:.10e}"]
+        lines += ["*DENSITY", f"{mat.rho:.10e}"]
+        lines += [f"*SOLID SECTION, ELSET=E{layer.upper()}, MATERIAL=M{layer.upper()}",
+                  f"{beam.width:.10e}"]
+    lines += ["*STEP", "*FREQUENCY", f"{n_modes}", "*END STEP", ""]
+    path = Path(path)
+    path.write_text("\n".join(lines))
+    return path
+
+
+def run_ccx(inp: Path) -> float:
+    """Run ``ccx`` on a deck; return the wall time [s]."""
+    inp = Path(inp)
+    t = time.perf_counter()
+    subprocess.run(["ccx", "-i", inp.stem], cwd=inp.parent, check=True,
+                   stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    return time.perf_counter() - t
+
+
+def read_frequencies(inp: Path) -> np.ndarray:
+    """Eigenfrequencies [Hz] from the ``.dat`` file of a ``*FREQUENCY`` run."""
+    text = Path(inp).with_suffix(".dat").read_text()
+    block = text.split("E I G E N V A L U E   O U T P U T")[1]
+    block = block.split("P A R T I C I P A T I O N")[0]
+    rows = re.findall(r"^\s*(\d+)\s+(\S+)\s+(\S+)\s+(\S+)\s+(\S+)\s*$", block, re.M)
+    return np.array([float(r[3]) for r in rows])

@@ -1,0 +1,169 @@
+"""Free vibration of a sandwich beam by the plane FE model.
+
+``K x = lambda M x`` with ``K = sum_l (1 + i eta_l) K_l`` (complex symmetric
+when a layer is lossy) and the consistent mass M, on the unknowns the edge
+conditions leave free. The rigid-body modes the edges admit are built exactly
+(:mod:`fem.edges`) and the elastic ones found by shift-invert
+(:mod:`fem.eigen`), which deflates the rigid ones.
+
+As in ``hsapt``: ``f = sqrt(Re lambda) / (2 pi)``, ``eta = Im lambda / Re lambda``;
+every mode is normalised with the unconjugated transpose, ``x^T M x = 1``, M
+the consistent mass of the whole plane body (width b); the sign of each mode
+makes its largest skin displacement sample (at the 201 points of
+:meth:`cases.modal.ModalSolution.sample_points`) have a positive real part;
+modes are listed rigid first, then by ascending Re lambda.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from cases.modal import classify, skin_lever
+from cases.model import EDGE_CONDITIONS, Beam
+
+from .assembly import assemble
+from .constitutive import PLANES
+from .edges import admissible_rigid_modes, held_dofs, rigid_motions
+from .eigen import lowest_modes
+from .elements import ELEMENTS
+from .mesh import SandwichMesh
+from .solution import FemSolution
+
+__all__ = ["solve", "default_mesh"]
+
+
+def default_mesh(element: str, n_modes: int) -> tuple[int, int, int]:
+    """(nx, ny_skin, ny_core) converged for the lowest ``n_modes`` elastic modes.
+
+    For q9: two elements per skin, eight through the core, and along the span
+    ``max(40, 4 n_modes)`` elements. On the Appendix B beam (free and clamped
+    ends) this gives the lowest 20 frequencies within about 2e-5 of a mesh
+    refined twice over in every direction (``tests/test_fem_convergence.py``).
+    The bilinear elements need far finer meshes for the same accuracy; their
+    default, twice as many elements along the span and through each layer as
+    q9's, is a fair mesh but not a converged one.
+    """
+    if element not in ELEMENTS:
+        raise ValueError(f"unknown element {element!r}; choose from {', '.join(ELEMENTS)}")
+    nx, ns, nc = max(40, 4 * n_modes), 2, 8
+    if element == "q9":
+        return nx, ns, nc
+    return 2 * nx, 2 * ns, 2 * nc
+
+
+def solve(beam: Beam, edges: tuple[str, str] = ("free", "free"), n_modes: int = 10, *,
+          element: str = "q9", plane: str = "strain", nx: int | None = None,
+          ny_skin: int | None = None, ny_core: int | None = None,
+          tol: float = 1e-8) -> FemSolution:
+    """The lowest ``n_modes`` elastic modes (and every rigid-body mode) of a beam.
+
+    Parameters
+    ----------
+    beam : Beam
+    edges : (str, str)
+        Left and right edge conditions, from :data:`cases.model.EDGE_CONDITIONS`.
+    n_modes : int
+        Number of elastic modes.
+    element : str
+        ``q4``, ``q4-bbar``, ``q4i`` or ``q9`` (:mod:`fem.elements`).
+    plane : str
+        ``strain`` (default, as the paper) or ``stress``.
+    nx, ny_skin, ny_core : int, optional
+        Elements along the span, through each skin and through the core;
+        defaults from :func:`default_mesh`.
+    tol : float
+        Relative residual of the eigenpairs (:func:`fem.eigen.lowest_modes`).
+
+    Returns
+    -------
+    FemSolution
+
+    Examples
+    --------
+    >>> from cases.loader import load_case, CASES_DIR
+    >>> beam = load_case(CASES_DIR / "appendix_b.toml").beams["appendix_b"]
+    >>> s = solve(beam, ("free", "free"), 2, element="q4", nx=150, ny_skin=1, ny_core=10)
+    >>> s.labels
+    ['rigid-axial', 'rigid-translation', 'rigid-rotation', 'flexural', 'flexural']
+    >>> round(float(s.frequency_hz[3]), 1)
+    689.4
+    """
+    for e in edges:
+        if e not in EDGE_CONDITIONS:
+            raise ValueError(f"unknown edge condition {e!r}; choose from {', '.join(EDGE_CONDITIONS)}")
+    if element not in ELEMENTS:
+        raise ValueError(f"unknown element {element!r}; choose from {', '.join(ELEMENTS)}")
+    if plane not in PLANES:
+        raise ValueError(f"unknown plane {plane!r}; choose from {', '.join(PLANES)}")
+    if n_modes < 1:
+        raise ValueError("n_modes must be at least 1")
+    dnx, dns, dnc = default_mesh(element, n_modes)
+    smesh = SandwichMesh.of(beam, nx or dnx, ny_skin or dns, ny_core or dnc)
+    lm = assemble(smesh, element, plane)
+    K, M = lm.total_stiffness(), lm.total_mass()
+
+    held = held_dofs(lm, tuple(edges))
+    free = np.setdiff1d(np.arange(K.shape[0]), held)
+    rigid, rigid_labels = admissible_rigid_modes(rigid_motions(lm), held, M)
+    rigid[held] = 0.0
+    if n_modes > free.size - rigid.shape[1] - 1:
+        raise ValueError(f"the mesh has only {free.size} free unknowns; ask for fewer "
+                         f"than {n_modes} modes or refine it")
+    loc = lm.basis.doflocs[:, free]
+    band_order = np.lexsort((loc[1], loc[0]))  # along the span: a narrow band
+    sigma = -0.01 * _first_bending_estimate(beam)
+    lam, vec = lowest_modes(K[free][:, free], M[free][:, free], n_modes, sigma=sigma,
+                            deflate=rigid[free], order=band_order, tol=tol)
+    if abs(lam[0]) < 1e-8 * abs(lam[-1]):
+        raise RuntimeError("a zero-frequency mode that the edge conditions do not admit")
+
+    full = np.zeros((K.shape[0], vec.shape[1]), dtype=vec.dtype)
+    full[free] = vec
+    norms = np.einsum("ij,ij->j", full, M @ full)
+    full = full / np.sqrt(norms.astype(complex) if np.iscomplexobj(full) else norms)
+    vectors = np.hstack([rigid.astype(full.dtype), full])
+    n_rigid = rigid.shape[1]
+    sol = FemSolution(
+        beam=beam, edges=tuple(edges),
+        eigenvalues=np.concatenate([np.zeros(n_rigid), lam]).astype(complex),
+        labels=[], discretization=_discretization(lm, free.size), matrices=lm, vectors=vectors)
+    shapes = sol.skin_shapes(sol.sample_points())
+    stacked = shapes.stacked()
+    peak = stacked[np.arange(stacked.shape[0]), np.argmax(np.abs(stacked), axis=1)]
+    sign = np.where(peak.real < 0, -1.0, 1.0)
+    sol.vectors = sol.vectors * sign
+    lever = skin_lever(beam)  # (the kinds do not depend on the signs)
+    sol.labels = rigid_labels + [classify(shapes.select(i), lever)
+                                 for i in range(n_rigid, sol.n_modes)]
+    return sol
+
+
+def _discretization(lm, n_free: int) -> dict:
+    sm = lm.smesh
+    return {
+        "method": "plane finite elements (scikit-fem)",
+        "element": lm.spec.name,
+        "plane": lm.plane,
+        "nx": sm.nx,
+        "ny_skin": sm.ny_skin,
+        "ny_core": sm.ny_core,
+        "nodes": int(lm.basis.N // 2),
+        "elements": sm.n_elements,
+        "dofs": int(n_free),
+        "skin_lines": (f"skin mid-lines, {1e3 * sm.skin_midline('top'):.6g} mm and "
+                       f"{1e3 * sm.skin_midline('bottom'):.6g} mm above the bottom face"),
+    }
+
+
+def _first_bending_estimate(beam: Beam) -> float:
+    """omega^2 of the first mode of a simply supported Euler-Bernoulli beam with
+    the section's full bending stiffness (an order of magnitude for the shift;
+    a shear-soft core makes the true one lower)."""
+    t = np.array([l.thickness for l in (beam.bottom, beam.core, beam.top)])
+    E = np.array([l.material.E for l in (beam.bottom, beam.core, beam.top)])
+    y = np.cumsum(t) - 0.5 * t
+    y_na = (E * t) @ y / (E @ t)
+    EI = beam.width * float(E @ (t ** 3 / 12 + t * (y - y_na) ** 2))
+    return EI * (math.pi / beam.length) ** 4 / beam.mass_per_length
