@@ -23,12 +23,14 @@ import json  # noqa: E402
 import sys  # noqa: E402
 from pathlib import Path  # noqa: E402
 
+from fem import cli as fem_cli  # noqa: E402
+
 from .errors import CaseError  # noqa: E402
 from .model import EDGE_CONDITIONS, parse_edges  # noqa: E402
 
 __all__ = ["main", "build_parser"]
 
-MODELS = ("hsapt",)
+MODELS = ("hsapt", "fem")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -55,6 +57,7 @@ def build_parser() -> argparse.ArgumentParser:
     h = m.add_argument_group("hsapt discretization")
     h.add_argument("--elements", type=int, help="number of p-elements (default: from --modes)")
     h.add_argument("--degree", type=int, help="degree of the deflections, >= 3 (default 16)")
+    fem_cli.add_arguments(m)
     m.set_defaults(func=cmd_modes)
     return parser
 
@@ -103,6 +106,9 @@ def cmd_modes(args) -> int:
 
 def solve_modes(args, beam, edges):
     """Dispatch to the model named by ``--model``."""
+    if args.model == "fem":
+        return fem_cli.solve_from_args(args, beam, edges)
+    fem_cli.check_model_options(args)
     if args.model == "hsapt":
         from hsapt import solve
 

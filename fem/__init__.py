@@ -4,10 +4,16 @@ A 2D continuum model of any beam of a case file: a structured mesh of the
 three layers (:mod:`fem.mesh`), plane strain or plane stress
 (:mod:`fem.constitutive`), the elements q4, q4-bbar, q4i and q9
 (:mod:`fem.elements`) with the weak forms of :mod:`fem.forms`, layer loss
-factors as complex moduli, edge conditions and exact rigid-body modes
-(:mod:`fem.edges`), and sparse shift-invert for the lowest modes
-(:mod:`fem.eigen`). It shares no physics code with :mod:`hsapt`, so that each
-can judge the other through :mod:`cases.modal` (kinds, MAC, pairing).
+factors as complex moduli (:mod:`fem.assembly`), edge conditions and exact
+rigid-body modes (:mod:`fem.edges`), and sparse shift-invert for the lowest
+modes (:mod:`fem.eigen`). Around it: mesh convergence studies
+(:mod:`fem.convergence`), VTU output (:mod:`fem.vtu`) and the command line
+options (:mod:`fem.cli`). It shares no physics code with :mod:`hsapt`, so
+that each can judge the other through :mod:`cases.modal` (kinds, MAC,
+pairing).
+
+The public names load on first use, so that ``import fem.cli`` (done by
+every ``sandwich-vv`` call) does not import scikit-fem.
 
 Examples
 --------
@@ -18,15 +24,31 @@ Examples
 (['flexural'], 422)
 """
 
-from cases.modal import pair_modes
+import importlib
 
-from .assembly import LayerMatrices, assemble
-from .constitutive import PLANES, LayerModuli
-from .elements import ELEMENTS, ElementQuad1Incompatible
-from .mesh import LAYERS, PAPER_MESH, SandwichMesh
-from .solution import FemSolution
-from .solver import default_mesh, solve
+_EXPORTS = {
+    "solve": "solver", "default_mesh": "solver",
+    "FemSolution": "solution",
+    "SandwichMesh": "mesh", "LAYERS": "mesh", "PAPER_MESH": "mesh",
+    "assemble": "assembly", "LayerMatrices": "assembly",
+    "LayerModuli": "constitutive", "PLANES": "constitutive",
+    "ELEMENTS": "elements", "ElementQuad1Incompatible": "elements",
+    "convergence_study": "convergence", "ConvergenceStudy": "convergence",
+    "write_vtu": "vtu",
+}
 
-__all__ = ["solve", "FemSolution", "default_mesh", "SandwichMesh", "assemble", "LayerMatrices",
-           "LayerModuli", "ElementQuad1Incompatible", "ELEMENTS", "PLANES", "LAYERS",
-           "PAPER_MESH", "pair_modes"]
+__all__ = sorted(_EXPORTS) + ["pair_modes"]
+
+
+def __getattr__(name):
+    if name == "pair_modes":
+        from cases.modal import pair_modes
+
+        return pair_modes
+    if name in _EXPORTS:
+        return getattr(importlib.import_module(f".{_EXPORTS[name]}", __name__), name)
+    raise AttributeError(f"module 'fem' has no attribute {name!r}")
+
+
+def __dir__():
+    return __all__

@@ -31,7 +31,7 @@ from .elements import ElementSpec, element_spec
 from .forms import mass, stiffness, stiffness_bbar
 from .mesh import LAYERS, SandwichMesh
 
-__all__ = ["LayerMatrices", "assemble", "condense_incompatible"]
+__all__ = ["LayerMatrices", "assemble", "layer_stiffness", "layer_mass", "condense_incompatible"]
 
 
 @dataclass
@@ -93,26 +93,42 @@ def assemble(smesh: SandwichMesh, element: str = "q9", plane: str = "strain", *,
     LayerMatrices
     """
     spec = element_spec(element, taylor=taylor)
-    mesh = smesh.mesh
-    vector = ElementVector(spec.scalar)
-    basis = Basis(mesh, vector, intorder=spec.intorder)
-    width = smesh.beam.width
+    basis = Basis(smesh.mesh, ElementVector(spec.scalar), intorder=spec.intorder)
     K, M = {}, {}
     for layer in LAYERS:
         moduli = LayerModuli.of(getattr(smesh.beam, layer).material, plane)
-        params = {**moduli.params(), "b": width}
         cells = smesh.layer_elements(layer)
-        lb = Basis(mesh, vector, intorder=spec.intorder, elements=cells)
-        M[layer] = mass.assemble(lb, **params)
-        if spec.enriched is not None:
-            eb = Basis(mesh, ElementVector(spec.enriched), intorder=spec.intorder, elements=cells)
-            local = stiffness.elemental(eb, **params).tolocal()
-            K[layer] = _from_local(condense_incompatible(local, lb.Nbfun), lb.element_dofs, basis.N)
-        elif spec.bbar:
-            K[layer] = stiffness_bbar.assemble(lb, dx=lb.dx, **params)
-        else:
-            K[layer] = stiffness.assemble(lb, **params)
+        lb = Basis(smesh.mesh, basis.elem, intorder=spec.intorder, elements=cells)
+        K[layer] = layer_stiffness(smesh.mesh, spec, moduli, smesh.beam.width, cells, basis=lb)
+        M[layer] = layer_mass(smesh.mesh, spec, moduli, smesh.beam.width, cells, basis=lb)
     return LayerMatrices(smesh, spec, plane, basis, K, M)
+
+
+def layer_stiffness(mesh, spec: ElementSpec, moduli: LayerModuli, width: float,
+                    cells=None, basis: CellBasis | None = None) -> sp.csr_matrix:
+    """The real stiffness of one material on the cells ``cells`` of any quad mesh,
+    on the unknowns of the compatible vector basis ``ElementVector(spec.scalar)``
+    (``basis``, that basis on ``cells``, if already built)."""
+    params = {**moduli.params(), "b": width}
+    if basis is None:
+        basis = Basis(mesh, ElementVector(spec.scalar), intorder=spec.intorder, elements=cells)
+    if spec.enriched is not None:
+        enriched = Basis(mesh, ElementVector(spec.enriched), intorder=spec.intorder,
+                         elements=cells)
+        local = stiffness.elemental(enriched, **params).tolocal()
+        return _from_local(condense_incompatible(local, basis.Nbfun), basis.element_dofs,
+                           basis.N)
+    if spec.bbar:
+        return stiffness_bbar.assemble(basis, dx=basis.dx, **params)
+    return stiffness.assemble(basis, **params)
+
+
+def layer_mass(mesh, spec: ElementSpec, moduli: LayerModuli, width: float,
+               cells=None, basis: CellBasis | None = None) -> sp.csr_matrix:
+    """The consistent mass of one material on ``cells`` (see :func:`layer_stiffness`)."""
+    if basis is None:
+        basis = Basis(mesh, ElementVector(spec.scalar), intorder=spec.intorder, elements=cells)
+    return mass.assemble(basis, rho=moduli.rho, b=width)
 
 
 def condense_incompatible(local: np.ndarray, n_kept: int) -> np.ndarray:

@@ -6,26 +6,25 @@ free unknowns. With a shift ``sigma < 0`` below the spectrum, the operator
 
     OP = P (K - sigma M)^-1 M,      P = I - R R^T M,
 
-(R the rigid-body modes, M-orthonormal, deflated by P) has the wanted modes as
-its dominant eigenvectors: ``theta = 1 / (lambda - sigma)``. We grow a block
-Krylov space of OP, orthonormal in the M inner product (two passes of block
-Gram-Schmidt and a Cholesky QR, all BLAS-3), and extract Ritz pairs of the
-original pencil from it by Rayleigh-Ritz: ``V^H K V y = theta y`` (Hermitian
-when K is real). The space grows until the k wanted pairs have relative
-residuals ``||K x - lambda M x|| / (|lambda| ||M x||)`` below ``tol`` (beyond what
-rounding in the product K x alone leaves).
-For a complex symmetric K each eigenvalue is finally refined by the
-stationary bilinear Rayleigh quotient ``x^T K x / x^T M x``.
+(R the rigid-body modes, M-orthonormal, projected out by P: a Krylov space
+grown from one vector sees a multiple zero eigenvalue only once) has the
+wanted modes as its dominant eigenvectors, ``theta = 1 / (lambda - sigma)``.
+Since every eigenvalue has a non-negative real part and the shift is negative,
+the eigenvalues nearest the shift are the lowest ones, whatever its size.
 
-This is the method ARPACK implements (implicitly restarted Lanczos/Arnoldi on
-the same operator), organised in blocks: each step factorizes nothing and
-solves p right-hand sides at once, and the orthogonalization is matrix-matrix
-work instead of ARPACK's matrix-vector work, which dominates ARPACK's time on
-meshes of some ten thousand unknowns and more.
+* real K: ARPACK's Lanczos (``eigsh``, shift-invert mode) on the pencil;
+* complex K: ARPACK's Arnoldi (``eigs``) on OP.
 
-``K - sigma M`` is factorized once: a real one by a banded Cholesky (LAPACK
-``pbtrf``) when the unknowns ordered along the span give a narrow band, else
-by SuperLU; a complex one by SuperLU.
+Each eigenvalue is finally taken as the Rayleigh quotient ``x^T K x / x^T M x``
+of its eigenvector, stationary for a symmetric and for a complex symmetric
+pencil alike, so that its error is the square of the eigenvector's: ARPACK's
+``sigma + 1/theta`` carries the error of the solves with ``K - sigma M``,
+whose condition number on fine meshes of thin stiff skins exceeds 1e12.
+
+``K - sigma M`` is factorized once: with the unknowns ordered along the span
+(for these long thin meshes a band of about two columns of nodes), by a
+banded Cholesky (real, LAPACK ``pbtrf``) or banded LU (complex, ``gbtrf``)
+when that band is narrow enough, otherwise by SuperLU in its symmetric mode.
 """
 
 from __future__ import annotations
@@ -35,10 +34,11 @@ import scipy.linalg as sla
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-__all__ = ["lowest_modes", "factorize", "BandedCholesky"]
+__all__ = ["lowest_modes", "factorize", "BandedCholesky", "BandedLU", "bandwidth"]
 
-#: Largest ``n kd^2`` (flops of a banded Cholesky) before SuperLU is used instead.
-BANDED_FLOP_LIMIT = 2.5e9
+#: Largest ``n kd^2`` for a banded Cholesky (real) and a banded LU (complex, about
+#: eight times the work) before SuperLU is used instead.
+BANDED_LIMIT = (1e9, 1.25e8)
 
 
 class BandedCholesky:
@@ -50,12 +50,19 @@ class BandedCholesky:
         Real symmetric positive definite.
     order : ndarray of int, optional
         A permutation of the unknowns that makes the band narrow.
+
+    Examples
+    --------
+    >>> A = sp.diags([-1.0, 2.0, -1.0], [-1, 0, 1], shape=(5, 5))
+    >>> x = BandedCholesky(A).solve(np.ones(5))
+    >>> np.allclose(A @ x, 1.0)
+    True
     """
 
     def __init__(self, A: sp.spmatrix, order: np.ndarray | None = None):
         n = A.shape[0]
-        self.order = np.arange(n) if order is None else np.asarray(order)
-        Ap = A[self.order][:, self.order].tocoo() if order is not None else A.tocoo()
+        self.order = None if order is None else np.asarray(order)
+        Ap = (A if order is None else A[self.order][:, self.order]).tocoo()
         upper = Ap.row <= Ap.col
         r, c, v = Ap.row[upper], Ap.col[upper], Ap.data[upper]
         kd = int(np.max(c - r)) if r.size else 0
@@ -64,51 +71,86 @@ class BandedCholesky:
         self.factor = sla.cholesky_banded(ab, lower=False, overwrite_ab=True, check_finite=False)
         self.bandwidth = kd
 
-    def solve(self, B: np.ndarray) -> np.ndarray:
-        X = np.empty_like(B)
-        X[self.order] = sla.cho_solve_banded((self.factor, False), B[self.order],
+    def solve(self, b: np.ndarray) -> np.ndarray:
+        if self.order is None:
+            return sla.cho_solve_banded((self.factor, False), b, check_finite=False)
+        x = np.empty_like(b)
+        x[self.order] = sla.cho_solve_banded((self.factor, False), b[self.order],
                                              check_finite=False)
-        return X
+        return x
+
+
+class BandedLU:
+    """LU factor (partial pivoting, LAPACK ``gbtrf``) of a sparse matrix in band form,
+    for complex symmetric matrices with a narrow band (same parameters as
+    :class:`BandedCholesky`)."""
+
+    def __init__(self, A: sp.spmatrix, order: np.ndarray | None = None):
+        n = A.shape[0]
+        self.order = None if order is None else np.asarray(order)
+        Ap = (A if order is None else A[self.order][:, self.order]).tocoo()
+        kd = int(np.max(np.abs(Ap.row - Ap.col))) if Ap.nnz else 0
+        ab = np.zeros((3 * kd + 1, n), dtype=Ap.dtype)
+        ab[2 * kd + Ap.row - Ap.col, Ap.col] = Ap.data
+        gbtrf, self._gbtrs = sla.get_lapack_funcs(("gbtrf", "gbtrs"), (ab,))
+        self.factor, self.piv, info = gbtrf(ab, kd, kd, overwrite_ab=True)
+        if info != 0:
+            raise np.linalg.LinAlgError(f"gbtrf: singular matrix (info {info})")
+        self.bandwidth = kd
+
+    def solve(self, b: np.ndarray) -> np.ndarray:
+        kd = self.bandwidth
+        b = b.astype(self.factor.dtype)
+        if self.order is None:
+            return self._gbtrs(self.factor, kd, kd, b, self.piv)[0]
+        x = np.empty_like(b)
+        x[self.order] = self._gbtrs(self.factor, kd, kd, b[self.order], self.piv)[0]
+        return x
 
 
 class _SuperLU:
-    def __init__(self, A: sp.spmatrix):
-        self.lu = spla.splu(A.tocsc(), permc_spec="MMD_AT_PLUS_A")
+    """SuperLU in its symmetric mode: minimum degree on A + A^T, diagonal pivots
+    (on these symmetric, diagonally strong matrices about half the fill of
+    COLAMD with partial pivoting, and twice as fast)."""
 
-    def solve(self, B: np.ndarray) -> np.ndarray:
-        return self.lu.solve(B)
+    def __init__(self, A: sp.spmatrix):
+        self.lu = spla.splu(A.tocsc(), permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0,
+                            options={"SymmetricMode": True})
+
+    def solve(self, b: np.ndarray) -> np.ndarray:
+        return self.lu.solve(b.astype(self.lu.L.dtype) if np.iscomplexobj(self.lu.L.data) else b)
 
 
 def bandwidth(A: sp.spmatrix, order: np.ndarray | None = None) -> int:
     """Half bandwidth of A with its unknowns permuted by ``order``."""
     A = A.tocoo()
+    if not A.nnz:
+        return 0
     if order is None:
-        return int(np.max(np.abs(A.row - A.col))) if A.nnz else 0
+        return int(np.max(np.abs(A.row - A.col)))
     inv = np.empty_like(order)
     inv[order] = np.arange(order.size)
-    return int(np.max(np.abs(inv[A.row] - inv[A.col]))) if A.nnz else 0
+    return int(np.max(np.abs(inv[A.row] - inv[A.col])))
 
 
 def factorize(A: sp.spmatrix, order: np.ndarray | None = None):
-    """A factorization of A with a ``solve(B)`` method for blocks of right-hand sides.
+    """A factorization of A with a ``solve(b)`` method.
 
-    A banded Cholesky (unknowns permuted by ``order``) when A is real and the
-    band is narrow enough, else SuperLU.
+    With the unknowns permuted by ``order``: a banded Cholesky (real A) or a
+    banded LU (complex A) when the band is narrow enough, else SuperLU.
     """
-    if not np.iscomplexobj(A.data):
-        kd = bandwidth(A, order)
-        if A.shape[0] * kd ** 2 <= BANDED_FLOP_LIMIT:
-            try:
-                return BandedCholesky(A, order)
-            except np.linalg.LinAlgError:  # not positive definite: let LU decide
-                pass
+    is_complex = np.iscomplexobj(A.data)
+    if A.shape[0] * bandwidth(A, order) ** 2 <= BANDED_LIMIT[int(is_complex)]:
+        try:
+            return BandedLU(A, order) if is_complex else BandedCholesky(A, order)
+        except np.linalg.LinAlgError:  # not positive definite: let SuperLU decide
+            pass
     return _SuperLU(A)
 
 
 def lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int, *, sigma: float,
                  deflate: np.ndarray | None = None, order: np.ndarray | None = None,
-                 tol: float = 1e-7, block: int | None = None,
-                 max_dim: int | None = None, seed: int = 0, steady_tol: float = 1e-11) -> tuple[np.ndarray, np.ndarray]:
+                 tol: float = 1e-10) -> tuple[np.ndarray, np.ndarray]:
     """The ``k`` lowest eigenpairs of ``K x = lambda M x`` outside span(deflate).
 
     Parameters
@@ -116,18 +158,13 @@ def lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int, *, sigma: float,
     K, M : sparse (n, n)
     k : int
     sigma : float
-        A negative shift (a small fraction of the first eigenvalue).
+        A negative shift (about a hundredth of the first eigenvalue).
     deflate : ndarray (n, r), optional
         Exact eigenvectors of eigenvalue zero (rigid-body modes), M-orthonormal.
     order : ndarray of int, optional
         A band-narrowing permutation of the unknowns (see :func:`factorize`).
     tol : float
-        Relative residual at which a Ritz pair is accepted (its eigenvalue is
-        then accurate to about ``tol^2`` relative, times lambda over its gap).
-    block : int, optional
-        Block size; default ``max(4, ceil(k / 4))``.
-    max_dim : int, optional
-        Largest dimension of the search space; default ``max(6 k, 60)``.
+        ARPACK's relative tolerance on the Ritz values of OP.
 
     Returns
     -------
@@ -138,7 +175,6 @@ def lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int, *, sigma: float,
 
     Examples
     --------
-    >>> import scipy.sparse as sp
     >>> n = 200; h = 1.0 / (n + 1)
     >>> K = sp.diags([-1, 2, -1], [-1, 0, 1], shape=(n, n)) / h**2
     >>> lam, X = lowest_modes(K, sp.identity(n), 3, sigma=-1.0)
@@ -148,105 +184,31 @@ def lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int, *, sigma: float,
     n = K.shape[0]
     if not sigma < 0:
         raise ValueError("the shift must be negative")
-    if not 1 <= k < n:
+    n_rigid = 0 if deflate is None else deflate.shape[1]
+    if not 1 <= k < n - n_rigid - 1:
         raise ValueError(f"cannot find {k} modes of a pencil of size {n}")
-    is_complex = np.iscomplexobj(K.data)
-    dtype = complex if is_complex else float
     K = K.tocsr()
     M = M.tocsr()
+    is_complex = np.iscomplexobj(K.data)
     F = factorize((K - sigma * M).tocsc(), order)
-    absK = abs(K)
-    R = None if deflate is None or deflate.shape[1] == 0 else np.asarray(deflate, dtype=float)
-    MR = M @ R if R is not None else None
+    R = None if not n_rigid else np.asarray(deflate, dtype=float)
+    MR = None if R is None else M @ R
 
-    def deflated(Y):
-        return Y if R is None else Y - R @ (MR.T @ Y)
+    def deflated(y):
+        return y if R is None else y - R @ (MR.T @ y)
 
-    p = block or max(4, -(-k // 4))
-    m_max = min(max_dim or max(6 * k, 60), n - (0 if R is None else R.shape[1]))
-
-    rng = np.random.default_rng(seed)
-    # column-major, so that every leading block V[:, :m] is contiguous for BLAS
-    V = np.zeros((n, m_max), dtype=dtype, order="F")
-    KV = np.zeros((n, m_max), dtype=dtype, order="F")
-    T = np.zeros((m_max, m_max), dtype=dtype)
-    m = 0
-    theta_old = None
-    res = np.array([np.inf])
-    X = deflated(F.solve(M @ rng.standard_normal((n, p))))
-    while m < m_max:
-        X, MX = _orthonormal_block(X, V[:, :m], M, m_max - m)
-        if X.shape[1] == 0:  # the space became invariant: restart the block
-            X = deflated(F.solve(M @ rng.standard_normal((n, p))))
-            continue
-        q = X.shape[1]
-        KX = K @ X
-        V[:, m:m + q], KV[:, m:m + q] = X, KX
-        T[:m + q, m:m + q] = _hdot(V[:, :m + q], KX)
-        T[m:m + q, :m] = _hdot(X, KV[:, :m])
-        m += q
-        if m >= k + p:
-            theta, Y = _ritz_values(T[:m, :m], k, is_complex)
-            # residuals are costly (n m k): look at them once the Ritz values stand still
-            steady = (theta_old is not None and
-                      np.all(np.abs(theta - theta_old) <= steady_tol * np.abs(theta)))
-            theta_old = theta
-            if steady or m >= m_max:
-                res = _residuals(theta, Y, V[:, :m], KV[:, :m], M, absK)
-                if np.all(res < tol):
-                    break
-        X = deflated(F.solve(MX))
-    if np.any(res >= tol):
-        raise RuntimeError(f"the eigensolver did not converge in a space of {m} vectors "
-                           f"(largest relative residual {np.max(res):.1e})")
-    Xk = V[:, :m] @ Y
-    lam = theta
-    if is_complex:  # the stationary bilinear Rayleigh quotient of a complex symmetric pencil
-        lam = np.einsum("ij,ij->j", Xk, K @ Xk) / np.einsum("ij,ij->j", Xk, M @ Xk)
-    order_ = np.argsort(lam.real)
-    return lam[order_].astype(complex), Xk[:, order_]
-
-
-def _orthonormal_block(X, V, M, p_max):
-    """X made M-orthonormal to V (M-orthonormal) and within itself: two passes
-    of block Gram-Schmidt, each followed by an eigenvalue-based Cholesky QR;
-    rank-deficient directions dropped. Returns X and M X."""
-    for _ in range(2):
-        if V.shape[1]:
-            X = X - V @ _hdot(V, M @ X)
-        MX = M @ X
-        G = _hdot(X, MX)
-        s, U = np.linalg.eigh(0.5 * (G + G.conj().T))
-        keep = s > 1e-20 * max(s.max(), 0.0) if s.size else s > 0
-        if not np.any(keep):
-            return X[:, :0], MX[:, :0]
-        S = U[:, keep] / np.sqrt(s[keep])
-        X, MX = X @ S, MX @ S
-    return X[:, :p_max], MX[:, :p_max]
-
-
-def _hdot(A, B):
-    """A^H B without copying A (A real, or complex and tall)."""
-    if np.iscomplexobj(A):
-        return (B.conj().T @ A).conj().T if B.shape[1] <= A.shape[1] else A.conj().T @ B
-    return A.T @ B
-
-
-def _ritz_values(T, k, is_complex):
-    """The k lowest Ritz values and their coordinate vectors (V^H M V = I)."""
+    # a start vector free of rigid motion, smooth: one shift-invert step
+    v0 = deflated(F.solve((M @ np.ones(n)).astype(K.dtype)))
+    ncv = min(n - n_rigid - 1, max(2 * k + 1, 20))
     if is_complex:
-        theta, Y = np.linalg.eig(T)
-        idx = np.argsort(theta.real)[:k]
-        return theta[idx], Y[:, idx]
-    return sla.eigh(0.5 * (T + T.T), subset_by_index=[0, k - 1])
-
-
-def _residuals(theta, Y, V, KV, M, absK):
-    """Relative residuals ``||K x - theta M x|| / (|theta| ||M x||)`` of the Ritz
-    pairs, less the part that rounding in K x alone leaves (``64 eps || |K| |x| ||``)."""
-    X = V @ Y
-    KX = KV @ Y
-    MX = M @ X
-    scale = np.abs(theta) * np.linalg.norm(MX, axis=0)
-    rounding = 64 * np.finfo(float).eps * np.linalg.norm(absK @ np.abs(X), axis=0)
-    return np.maximum(np.linalg.norm(KX - MX * theta, axis=0) - rounding, 0.0) / scale
+        op = spla.LinearOperator((n, n), matvec=lambda v: deflated(F.solve(M @ v)),
+                                 dtype=complex)
+        theta, X = spla.eigs(op, k=k, which="LM", tol=tol, v0=v0, ncv=ncv)
+        lam = np.einsum("ij,ij->j", X, K @ X) / np.einsum("ij,ij->j", X, M @ X)
+    else:
+        opinv = spla.LinearOperator((n, n), matvec=lambda v: deflated(F.solve(v)), dtype=float)
+        _, X = spla.eigsh(K, k=k, M=M, sigma=sigma, OPinv=opinv, which="LM", tol=tol,
+                          v0=v0, ncv=ncv)
+        lam = (np.einsum("ij,ij->j", X, K @ X) / np.einsum("ij,ij->j", X, M @ X)).astype(complex)
+    idx = np.argsort(lam.real)
+    return lam[idx], X[:, idx]

@@ -35,28 +35,37 @@ __all__ = ["solve", "default_mesh"]
 
 
 def default_mesh(element: str, n_modes: int) -> tuple[int, int, int]:
-    """(nx, ny_skin, ny_core) converged for the lowest ``n_modes`` elastic modes.
+    """(nx, ny_skin, ny_core) for the lowest ``n_modes`` elastic modes.
 
-    For q9: two elements per skin, eight through the core, and along the span
-    ``max(40, 4 n_modes)`` elements. On the Appendix B beam (free and clamped
-    ends) this gives the lowest 20 frequencies within about 2e-5 of a mesh
-    refined twice over in every direction (``tests/test_fem_convergence.py``).
-    The bilinear elements need far finer meshes for the same accuracy; their
-    default, twice as many elements along the span and through each layer as
-    q9's, is a fair mesh but not a converged one.
+    For q9: ``nx = max(40, 12 (n_modes + 2))`` elements along the span, one
+    through each skin, and 4 (up to 12 modes), 6 (up to 24) or 8 through the
+    core. The span direction dominates the error: in the 0.5 mm skins of the
+    Appendix B beam q9 is still pre-asymptotic (its error falls like about
+    h^3 until the elements are as short as the skins are thick). With these
+    meshes the lowest 10 and 20 frequencies of that beam, simply supported,
+    lie within 1e-4 of the exact plane-elasticity solution
+    (:mod:`fem.exact`); clamped ends, where the stress is singular at the
+    corners, converge more slowly and keep a few 1e-4
+    (``tests/test_fem_convergence.py``).
+
+    The bilinear elements get twice as many elements in every direction (the
+    same number of nodes as q9): a fair mesh, not a converged one: q4 and
+    q4-bbar lock in shear in thin skins (errors of a few per cent at the
+    tenth mode), q4i is within about 1e-3.
     """
     if element not in ELEMENTS:
         raise ValueError(f"unknown element {element!r}; choose from {', '.join(ELEMENTS)}")
-    nx, ns, nc = max(40, 4 * n_modes), 2, 8
+    nx = max(40, 12 * (n_modes + 2))
+    nc = 4 if n_modes <= 12 else 6 if n_modes <= 24 else 8
     if element == "q9":
-        return nx, ns, nc
-    return 2 * nx, 2 * ns, 2 * nc
+        return nx, 1, nc
+    return 2 * nx, 2, 2 * nc
 
 
 def solve(beam: Beam, edges: tuple[str, str] = ("free", "free"), n_modes: int = 10, *,
           element: str = "q9", plane: str = "strain", nx: int | None = None,
           ny_skin: int | None = None, ny_core: int | None = None,
-          tol: float = 1e-8) -> FemSolution:
+          tol: float = 1e-10) -> FemSolution:
     """The lowest ``n_modes`` elastic modes (and every rigid-body mode) of a beam.
 
     Parameters
@@ -74,7 +83,7 @@ def solve(beam: Beam, edges: tuple[str, str] = ("free", "free"), n_modes: int = 
         Elements along the span, through each skin and through the core;
         defaults from :func:`default_mesh`.
     tol : float
-        Relative residual of the eigenpairs (:func:`fem.eigen.lowest_modes`).
+        Relative accuracy of the eigensolver (:func:`fem.eigen.lowest_modes`).
 
     Returns
     -------

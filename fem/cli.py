@@ -1,0 +1,82 @@
+"""The ``--model fem`` options of ``sandwich-vv modes`` and the solve behind them.
+
+:mod:`cases.cli` calls :func:`add_arguments` when it builds its parser and
+:func:`solve_from_args` for ``--model fem``; :func:`check_model_options`
+refuses options of one model given to the other. Importing this module
+imports nothing heavy (scikit-fem loads on the first solve).
+"""
+
+from __future__ import annotations
+
+import argparse
+
+from cases.errors import CaseError
+
+__all__ = ["add_arguments", "solve_from_args", "check_model_options", "FEM_OPTIONS"]
+
+#: (attribute, option) of the fem-only options.
+FEM_OPTIONS = (("element", "--element"), ("plane", "--plane"), ("nx", "--nx"),
+               ("ny_skin", "--ny-skin"), ("ny_core", "--ny-core"), ("vtu", "--vtu"))
+_HSAPT_OPTIONS = (("elements", "--elements"), ("degree", "--degree"))
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Add the fem option group to the ``modes`` parser."""
+    g = parser.add_argument_group("fem discretization (--model fem)")
+    g.add_argument("--element", metavar="E",
+                   help="q4 | q4-bbar | q4i | q9 (default q9): bilinear with full "
+                        "integration (CalculiX CPE4), with B-bar (Abaqus CPE4), with "
+                        "incompatible modes (CPE4I), or biquadratic")
+    g.add_argument("--plane", metavar="P", help="strain | stress (default strain)")
+    g.add_argument("--nx", type=int, metavar="N", help="elements along the span "
+                   "(default: converged for --modes; the paper's mesh is 150 1 10)")
+    g.add_argument("--ny-skin", type=int, metavar="N", help="element layers through each skin")
+    g.add_argument("--ny-core", type=int, metavar="N", help="element layers through the core")
+    g.add_argument("--vtu", metavar="DIR", help="write the mesh and the mode shapes to "
+                   "DIR/*.vtu (ParaView)")
+
+
+def _error(option: str, problem: str) -> CaseError:
+    return CaseError("command line", option, problem)
+
+
+def check_model_options(args) -> None:
+    """Refuse an option that belongs to the other model."""
+    own, other = ((_HSAPT_OPTIONS, FEM_OPTIONS) if args.model == "hsapt"
+                  else (FEM_OPTIONS, _HSAPT_OPTIONS))
+    for attr, option in other:
+        if getattr(args, attr, None) is not None:
+            raise _error(option, f"is not an option of --model {args.model}")
+
+
+def solve_from_args(args, beam, edges):
+    """Validate the fem options, solve, and write ``--vtu`` if asked."""
+    from .constitutive import PLANES
+    from .elements import ELEMENTS
+
+    check_model_options(args)
+    element = args.element or "q9"
+    plane = args.plane or "strain"
+    if element not in ELEMENTS:
+        raise _error("--element", f"unknown element {element!r}; choose from {', '.join(ELEMENTS)}")
+    if plane not in PLANES:
+        raise _error("--plane", f"unknown plane {plane!r}; choose from {', '.join(PLANES)}")
+    for attr, option in (("nx", "--nx"), ("ny_skin", "--ny-skin"), ("ny_core", "--ny-core")):
+        value = getattr(args, attr)
+        if value is not None and value < 1:
+            raise _error(option, f"must be at least 1, got {value}")
+    from .solver import solve
+
+    try:
+        solution = solve(beam, edges, args.modes, element=element, plane=plane, nx=args.nx,
+                         ny_skin=args.ny_skin, ny_core=args.ny_core)
+    except ValueError as exc:
+        raise _error("--modes", str(exc)) from None
+    if args.vtu:
+        from .vtu import write_vtu
+
+        try:
+            write_vtu(solution, args.vtu)
+        except OSError as exc:
+            raise _error("--vtu", f"cannot write to {args.vtu}: {exc.strerror or exc}") from None
+    return solution

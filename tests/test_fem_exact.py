@@ -1,0 +1,75 @@
+"""The FE model against closed-form solutions (reference kind: closed form).
+
+1. A homogeneous bar with nu = 0: its axial modes (u_x(x) through the whole
+   depth, u_y = 0) are exact eigenvectors of the bilinear discretization,
+   whose eigenvalues then follow the 1D dispersion relation of linear
+   elements with a consistent mass,
+   ``omega^2 = (6 c^2 / h^2) (1 - cos k h) / (2 + cos k h)``, k = n pi / L:
+   to round-off, for q4, q4-bbar and q4i.
+2. The simply supported sandwich against the exact plane-elasticity solution
+   of :mod:`fem.exact` (separation of variables, no mesh), elastic and lossy,
+   plane strain and plane stress: every mode below 5.3 kHz, whatever its kind.
+"""
+
+import numpy as np
+import pytest
+
+import fem
+from cases.model import Beam, Layer, Material
+from fem.exact import simply_supported_modes
+
+
+def test_exact_solution_knows_the_axial_bar_mode():
+    st = Material("st", 200e9, 0.0, 7800.0)
+    bar = Beam("bar", 1.0, 0.01, Layer(st, 0.01), Layer(st, 0.01), Layer(st, 0.01))
+    modes = simply_supported_modes(bar, 6000.0, plane="stress")
+    c = np.sqrt(200e9 / 7800.0)
+    axial = sorted(m.frequency_hz for m in modes if abs(m.frequency_hz / (m.n * c / 2) - 1) < 1e-9
+                   if m.n)
+    assert len(axial) == 2  # n = 1, 2 below 6 kHz (c / 2L = 2532 Hz)
+
+
+@pytest.mark.parametrize("element", ["q4", "q4-bbar", "q4i"])
+def test_bilinear_axial_modes_follow_the_discrete_dispersion_relation(element):
+    st = Material("st", 70e9, 0.0, 2700.0)
+    bar = Beam("bar", 0.5, 0.01, Layer(st, 1e-3), Layer(st, 4e-3), Layer(st, 1e-3))
+    nx = 20
+    sol = fem.solve(bar, ("free", "free"), 12, element=element, plane="stress", nx=nx,
+                    ny_skin=1, ny_core=2)
+    f_axial = np.sort([sol.frequency_hz[i] for i in sol.elastic if sol.kinds[i] == "axial"])
+    c2, h = 70e9 / 2700.0, bar.length / nx
+    n = np.arange(1, f_axial.size + 1)
+    kh = n * np.pi / nx
+    f_discrete = np.sqrt(6 * c2 / h ** 2 * (1 - np.cos(kh)) / (2 + np.cos(kh))) / (2 * np.pi)
+    print(f"\n{element}: axial modes {np.round(f_axial, 3)}")
+    assert f_axial.size >= 2
+    assert np.max(np.abs(f_axial / f_discrete - 1)) < 1e-10
+    # and they converge to c n / 2L from above
+    assert np.all(f_axial > n * np.sqrt(c2) / (2 * bar.length))
+
+
+@pytest.mark.parametrize("beam_name, plane", [("beam_b", "strain"), ("beam_b_lossy", "strain"),
+                                              ("beam_b_lossy", "stress")])
+def test_simply_supported_sandwich_against_exact_plane_elasticity(request, beam_name, plane):
+    beam = request.getfixturevalue(beam_name)
+    exact = simply_supported_modes(beam, 5300.0, plane=plane)
+    sol = fem.solve(beam, ("simply-supported", "simply-supported"), len(exact), element="q9",
+                    plane=plane, nx=160, ny_skin=1, ny_core=4)
+    el = sol.elastic
+    print(f"\n{beam.name}, plane {plane}: q9 160 x (1, 4, 1) against the exact solution")
+    print(f"  {'n':>2} {'br':>2} {'kind':<9} {'exact Hz':>11} {'fem Hz':>11} {'rel':>9} "
+          f"{'eta exact':>10} {'eta fem':>10} {'rel':>9}")
+    dev_f, dev_eta = [], []
+    for m, i in zip(exact, el):
+        df = sol.frequency_hz[i] / m.frequency_hz - 1
+        de = sol.loss_factor[i] / m.loss_factor - 1 if m.loss_factor else sol.loss_factor[i]
+        dev_f.append(df)
+        dev_eta.append(de)
+        print(f"  {m.n:>2} {m.branch:>2} {sol.kinds[i]:<9} {m.frequency_hz:>11.4f} "
+              f"{sol.frequency_hz[i]:>11.4f} {df:>+9.1e} {m.loss_factor:>10.6f} "
+              f"{sol.loss_factor[i]:>10.6f} {de:>+9.1e}")
+    kinds = {sol.kinds[i] for i in el}
+    assert {"flexural", "axial", "sliding"} <= kinds  # all kinds of mode, not only bending
+    assert len(exact) == 14
+    assert np.max(np.abs(dev_f)) < 1e-4
+    assert np.max(np.abs(dev_eta)) < 2e-4

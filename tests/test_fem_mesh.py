@@ -1,0 +1,82 @@
+"""The structured mesh and invariants of the assembled matrices."""
+
+import numpy as np
+import pytest
+
+from fem import PAPER_MESH, SandwichMesh, assemble
+from fem.edges import admissible_rigid_modes, held_dofs, rigid_motions
+from fem.elements import ELEMENTS
+
+
+def test_paper_mesh_has_1800_elements_and_1963_nodes(beam_b):
+    m = SandwichMesh.of(beam_b, *PAPER_MESH)
+    assert (m.n_elements, m.n_nodes) == (1800, 1963)
+    assert {k: len(v) for k, v in m.mesh.subdomains.items()} == {"bottom": 150, "core": 1500,
+                                                                  "top": 150}
+    b = m.mesh.boundaries
+    assert (len(b["left"]), len(b["left_top"]), len(b["left_core"]), len(b["left_bottom"])) == \
+        (12, 1, 10, 1)
+    assert len(b["right"]) == 12
+    assert np.allclose(m.interfaces, [0.0, 5e-4, 5e-4 + 0.01905, 0.02005])
+    assert m.skin_midline("bottom") == pytest.approx(2.5e-4)
+    assert m.skin_midline("top") == pytest.approx(0.02005 - 2.5e-4)
+
+
+def test_every_element_of_a_layer_lies_in_it(asymmetric_beam):
+    m = SandwichMesh.of(asymmetric_beam, 7, 2, 3)
+    yc = m.mesh.p[1, m.mesh.t].mean(axis=0)
+    for k, layer in enumerate(("bottom", "core", "top")):
+        y = yc[m.layer_elements(layer)]
+        assert len(y) == 7 * (3 if layer == "core" else 2)
+        assert np.all((y > m.interfaces[k]) & (y < m.interfaces[k + 1]))
+
+
+@pytest.mark.parametrize("element", ELEMENTS)
+def test_mass_and_rigid_motions(asymmetric_beam, element):
+    """The consistent mass carries the beam's mass and its first moments, and
+    the rigid motions cost no strain energy (to round-off), for every element."""
+    m = SandwichMesh.of(asymmetric_beam, 12, 2, 3)
+    lm = assemble(m, element, "strain")
+    K, M = lm.total_stiffness(), lm.total_mass()
+    R = rigid_motions(lm)
+    mass = asymmetric_beam.mass
+    assert R[:, 0] @ M @ R[:, 0] == pytest.approx(mass, rel=1e-12)
+    assert R[:, 1] @ M @ R[:, 1] == pytest.approx(mass, rel=1e-12)
+    # the rotation is about the centre of mass: no coupling with the translations
+    assert abs(R[:, 0] @ M @ R[:, 2]) < 1e-12 * mass * asymmetric_beam.length
+    assert abs(R[:, 1] @ M @ R[:, 2]) < 1e-12 * mass * asymmetric_beam.length
+    scale = abs(K).max() * np.abs(R).max(axis=0)
+    assert np.all(np.abs(K @ R).max(axis=0) < 1e-9 * scale)
+
+
+@pytest.mark.parametrize("edges, labels", [
+    (("free", "free"), ["rigid-axial", "rigid-translation", "rigid-rotation"]),
+    (("simply-supported", "simply-supported"), ["rigid-axial"]),
+    # held vertically at one end only: axial and the rotation about that end,
+    # labelled by its leading motion in the canonical order, as hsapt does
+    (("simply-supported", "free"), ["rigid-axial", "rigid-translation"]),
+    (("clamped", "free"), []),
+    (("clamped-skins", "free"), []),
+])
+def test_admissible_rigid_modes(beam_b, edges, labels):
+    lm = assemble(SandwichMesh.of(beam_b, 10, 1, 2), "q4", "strain")
+    M = lm.total_mass()
+    held = held_dofs(lm, edges)
+    modes, got = admissible_rigid_modes(rigid_motions(lm), held, M)
+    assert got == labels
+    if modes.size:
+        assert np.allclose(modes.T @ M @ modes, np.eye(len(labels)), atol=1e-12)
+        assert np.abs(modes[held]).max(initial=0.0) < 1e-12 * np.abs(modes).max()
+
+
+def test_clamped_skins_hold_only_the_skin_end_faces(beam_b):
+    lm = assemble(SandwichMesh.of(beam_b, 10, 2, 4), "q9", "strain")
+    clamped = held_dofs(lm, ("clamped", "free"))
+    skins = held_dofs(lm, ("clamped-skins", "free"))
+    y = lm.basis.doflocs[1]
+    # whole face: 2 (2 ny) + 1 = 17 q9 nodes, two components each; skins: 2 x 5 nodes
+    assert clamped.size == 2 * 17 and skins.size == 2 * 10
+    assert set(skins) < set(clamped)
+    d_b, c = beam_b.bottom.thickness, beam_b.core.thickness
+    inside_core = (y[skins] > d_b + 1e-12) & (y[skins] < d_b + c - 1e-12)
+    assert not inside_core.any()

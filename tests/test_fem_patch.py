@@ -1,0 +1,82 @@
+"""The patch test: a constant strain state reproduced exactly, by every element.
+
+MacNeal & Harder's five-element patch of distorted quadrilaterals
+(0.24 x 0.12, interior nodes off any symmetry). The displacements of a
+linear field are prescribed on the patch's boundary; the interior unknowns
+solve ``K u = 0``. Every interior unknown must take the linear field's value
+and the strain energy must be that of the constant stress, to round-off.
+q4i passes only with Taylor's correction of the incompatible modes: without
+it the same test fails, which shows that the test can fail.
+"""
+
+import numpy as np
+import pytest
+import scipy.sparse.linalg as spla
+from skfem import Basis, ElementVector, MeshQuad1
+
+from cases.model import Material
+from fem.assembly import layer_stiffness
+from fem.constitutive import LayerModuli
+from fem.edges import component_of_dofs
+from fem.elements import ELEMENTS, element_spec
+
+P = np.array([[0.0, 0.0], [0.24, 0.0], [0.24, 0.12], [0.0, 0.12],
+              [0.04, 0.02], [0.18, 0.03], [0.16, 0.08], [0.08, 0.08]]).T
+T = np.array([[0, 1, 5, 4], [1, 2, 6, 5], [2, 3, 7, 6], [3, 0, 4, 7], [4, 5, 6, 7]]).T
+WIDTH = 0.02
+STRAIN = np.array([2e-3, 3e-3, 2e-3])  # eps_xx, eps_yy, gamma_xy of the field below
+
+MATERIALS = {
+    "isotropic": Material("steel", 200e9, 0.3, 7800.0),
+    "orthotropic-shear": Material("foam", 80e6, 0.3, 80.0, G=25e6),
+}
+
+
+def linear_field(x, y):
+    return 1e-3 * (1.0 + 2.0 * x + y), 1e-3 * (-1.0 + x + 3.0 * y)
+
+
+def patch_solution(element, material, plane, taylor=True):
+    mesh = MeshQuad1(P, T)
+    spec = element_spec(element, taylor=taylor)
+    moduli = LayerModuli.of(material, plane)
+    K = layer_stiffness(mesh, spec, moduli, WIDTH)
+    basis = Basis(mesh, ElementVector(spec.scalar), intorder=spec.intorder)
+    comp = component_of_dofs(basis)
+    x, y = basis.doflocs
+    ux, uy = linear_field(x, y)
+    exact = np.where(comp == 0, ux, uy)
+    boundary = basis.get_dofs().all()
+    interior = np.setdiff1d(np.arange(basis.N), boundary)
+    u = exact.copy()
+    u[interior] = spla.spsolve(K[interior][:, interior].tocsc(),
+                               -K[interior][:, boundary] @ exact[boundary])
+    C11, C12 = moduli.lam + 2 * moduli.mu, moduli.lam
+    D = np.array([[C11, C12, 0.0], [C12, C11, 0.0], [0.0, 0.0, moduli.G]])
+    area = 0.24 * 0.12
+    energy_exact = WIDTH * area * STRAIN @ D @ STRAIN
+    return u, exact, interior, float(u @ (K @ u)), energy_exact
+
+
+@pytest.mark.parametrize("material", MATERIALS, ids=list(MATERIALS))
+@pytest.mark.parametrize("plane", ["strain", "stress"])
+@pytest.mark.parametrize("element", ELEMENTS)
+def test_patch_test(element, plane, material):
+    u, exact, interior, energy, energy_exact = patch_solution(element, MATERIALS[material], plane)
+    err = np.max(np.abs(u[interior] - exact[interior])) / np.max(np.abs(exact))
+    print(f"\n{element} plane {plane} {material}: interior error {err:.1e}, "
+          f"energy {energy:.12e} vs {energy_exact:.12e}")
+    assert interior.size >= 8
+    assert err < 1e-10
+    assert abs(energy / energy_exact - 1) < 1e-10
+
+
+def test_incompatible_modes_fail_the_patch_test_without_taylors_correction():
+    """The same test has teeth: Wilson's element with uncorrected gradients is
+    not exact for a constant strain on distorted elements."""
+    u, exact, interior, energy, energy_exact = patch_solution(
+        "q4i", MATERIALS["isotropic"], "strain", taylor=False)
+    err = np.max(np.abs(u[interior] - exact[interior])) / np.max(np.abs(exact))
+    print(f"\nq4i without Taylor's correction: interior error {err:.2e}, "
+          f"energy error {energy / energy_exact - 1:+.2e}")
+    assert err > 1e-4
