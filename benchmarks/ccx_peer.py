@@ -28,8 +28,21 @@ def ccx_available() -> str | None:
     return shutil.which("ccx")
 
 
-def write_input(smesh: SandwichMesh, path: Path, n_modes: int, plane: str = "strain") -> Path:
-    """Write a CalculiX input deck ``path`` (``.inp``) for the free-free modes."""
+def end_nodes(smesh: SandwichMesh, edge: str, end: str) -> np.ndarray:
+    """0-based nodes of one end face that an edge condition holds (q4 mesh)."""
+    p = smesh.mesh.p
+    x0 = 0.0 if end == "left" else smesh.beam.length
+    on = np.abs(p[0] - x0) < 1e-9 * smesh.beam.length
+    if edge == "clamped-skins":
+        y, yi = p[1], smesh.interfaces
+        eps = 1e-9 * smesh.beam.depth
+        on &= (y <= yi[1] + eps) | (y >= yi[2] - eps)
+    return np.flatnonzero(on)
+
+
+def write_input(smesh: SandwichMesh, path: Path, n_modes: int, plane: str = "strain",
+                edges: tuple[str, str] = ("free", "free")) -> Path:
+    """Write a CalculiX input deck ``path`` (``.inp``) for the lowest modes."""
     beam = smesh.beam
     etype = {"strain": "CPE4", "stress": "CPS4"}[plane]
     p, t = smesh.mesh.p, smesh.mesh.t
@@ -55,6 +68,14 @@ def write_input(smesh: SandwichMesh, path: Path, n_modes: int, plane: str = "str
         lines += ["*DENSITY", f"{mat.rho:.10e}"]
         lines += [f"*SOLID SECTION, ELSET=E{layer.upper()}, MATERIAL=M{layer.upper()}",
                   f"{beam.width:.10e}"]
+    bc = []
+    for end, edge in zip(("left", "right"), edges):
+        if edge == "free":
+            continue
+        dofs = "2, 2" if edge == "simply-supported" else "1, 2"
+        bc += [f"{n + 1}, {dofs}" for n in end_nodes(smesh, edge, end)]
+    if bc:
+        lines += ["*BOUNDARY"] + bc
     lines += ["*STEP", "*FREQUENCY", f"{n_modes}", "*END STEP", ""]
     path = Path(path)
     path.write_text("\n".join(lines))
@@ -77,3 +98,35 @@ def read_frequencies(inp: Path) -> np.ndarray:
     block = block.split("P A R T I C I P A T I O N")[0]
     rows = re.findall(r"^\s*(\d+)\s+(\S+)\s+(\S+)\s+(\S+)\s+(\S+)\s*$", block, re.M)
     return np.array([float(r[3]) for r in rows])
+
+
+GOLD = Path(__file__).resolve().parents[1] / "cases" / "gold" / "calculix_appendix_b_paper_mesh.json"
+
+
+def write_gold(path: Path = GOLD, workdir: Path | None = None) -> dict:
+    """Run CalculiX on the paper's mesh (q4 = CPE4, plane strain) of the
+    Appendix B beam for three edge conditions and store the elastic
+    frequencies as a peer reference for ``tests/test_fem_paper.py``.
+    Regenerate on purpose only (``python benchmarks/fem_bench.py --write-gold``)."""
+    import json
+    import tempfile
+
+    from cases.loader import CASES_DIR, load_case
+
+    beam = load_case(CASES_DIR / "appendix_b.toml").beams["appendix_b"]
+    smesh = SandwichMesh.of(beam, 150, 1, 10)
+    workdir = Path(workdir or tempfile.mkdtemp(prefix="ccx_gold_"))
+    version = subprocess.run(["ccx", "-v"], capture_output=True, text=True).stdout.strip()
+    out = {"source": "CalculiX " + version.replace("This is Version ", "") +
+                     " (Debian calculix-ccx), *FREQUENCY, CPE4 plane strain, written by "
+                     "benchmarks/ccx_peer.py write_gold()",
+           "beam": "cases/appendix_b.toml appendix_b", "mesh": [150, 1, 10],
+           "frequencies_hz": {}}
+    for bc in ("free", "clamped", "clamped-skins"):
+        n_rigid = 3 if bc == "free" else 0
+        inp = write_input(smesh, workdir / f"gold_{bc}.inp", 13 + n_rigid, edges=(bc, bc))
+        run_ccx(inp)
+        out["frequencies_hz"][bc] = [float(v) for v in read_frequencies(inp)[n_rigid:]]
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(json.dumps(out, indent=1) + "\n")
+    return out

@@ -17,9 +17,10 @@ every ``sandwich-vv`` call) does not import scikit-fem.
 
 Examples
 --------
+>>> import fem
 >>> from cases.loader import load_case, CASES_DIR
 >>> beam = load_case(CASES_DIR / "appendix_b.toml").beams["appendix_b"]
->>> s = solve(beam, ("clamped", "clamped"), 1, element="q9", nx=40, ny_skin=1, ny_core=4)
+>>> s = fem.solve(beam, ("clamped", "clamped"), 1, element="q9", nx=40, ny_skin=1, ny_core=4)
 >>> s.kinds, round(float(s.frequency_hz[0]))
 (['flexural'], 422)
 """

@@ -175,11 +175,10 @@ def lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int, *, sigma: float,
 
     Examples
     --------
-    >>> n = 200; h = 1.0 / (n + 1)
-    >>> K = sp.diags([-1, 2, -1], [-1, 0, 1], shape=(n, n)) / h**2
-    >>> lam, X = lowest_modes(K, sp.identity(n), 3, sigma=-1.0)
-    >>> np.round(np.sqrt(lam.real) / np.pi, 4)
-    array([1., 2., 3.])
+    >>> K = sp.diags(np.arange(1.0, 101.0) ** 2).tocsr()
+    >>> lam, X = lowest_modes(K, sp.identity(100, format="csr"), 3, sigma=-0.5)
+    >>> np.round(lam.real, 10)
+    array([1., 4., 9.])
     """
     n = K.shape[0]
     if not sigma < 0:

@@ -125,7 +125,7 @@ def simply_supported_modes(beam: Beam, f_max: float, *, plane: str = "strain",
     >>> bar = Beam("bar", 1.0, 0.01, Layer(st, 0.01), Layer(st, 0.01), Layer(st, 0.01))
     >>> modes = simply_supported_modes(bar, 3000.0, plane="stress")
     >>> m = [m for m in modes if m.n == 1 and m.branch == 1][0]   # the first axial mode
-    >>> round(m.frequency_hz / (np.sqrt(200e9 / 7800.0) / 2), 6)
+    >>> round(float(m.frequency_hz / (np.sqrt(200e9 / 7800.0) / 2)), 6)
     1.0
     """
     elastic = _layers(beam, plane, False)

@@ -106,11 +106,11 @@ class SandwichMesh:
 
     @property
     def n_elements(self) -> int:
-        return self.mesh.nelements
+        return int(self.mesh.nelements)
 
     @property
     def n_nodes(self) -> int:
-        return self.mesh.nvertices
+        return int(self.mesh.nvertices)
 
     # ------------------------------------------------------------ geometry
     def layer_elements(self, layer: str) -> np.ndarray:

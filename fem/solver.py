@@ -109,7 +109,8 @@ def solve(beam: Beam, edges: tuple[str, str] = ("free", "free"), n_modes: int = 
     if n_modes < 1:
         raise ValueError("n_modes must be at least 1")
     dnx, dns, dnc = default_mesh(element, n_modes)
-    smesh = SandwichMesh.of(beam, nx or dnx, ny_skin or dns, ny_core or dnc)
+    smesh = SandwichMesh.of(beam, dnx if nx is None else nx, dns if ny_skin is None else ny_skin,
+                            dnc if ny_core is None else ny_core)
     lm = assemble(smesh, element, plane)
     K, M = lm.total_stiffness(), lm.total_mass()
 

@@ -38,8 +38,8 @@ def vtu_mesh(solution: FemSolution):
         nn, nf = smesh.n_nodes, smesh.mesh.nfacets
         t2f = smesh.mesh.t2f
         corners = t[::-1]
-        # edge midpoints after reversal: facets 3-0, 2-3, 1-2, 0-1 of skfem's numbering
-        edges = nn + t2f[[3, 2, 1, 0]]
+        # corners reversed to (3, 2, 1, 0): their edges are skfem's facets 2, 1, 0, 3
+        edges = nn + t2f[[2, 1, 0, 3]]
         centre = nn + nf + np.arange(smesh.n_elements)[None, :]
         cells = np.vstack([corners, edges, centre]).T
     return points, lm.spec.vtk, cells, loc_dofs

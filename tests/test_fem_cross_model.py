@@ -1,0 +1,114 @@
+"""hsapt against fem (reference kind: cross-model).
+
+The plane model in plane stress (HSAPT's skins carry E, not E / (1 - nu^2)),
+converged (default q9 mesh), against HSAPT on the Appendix B beam with the
+lossy core and on the asymmetric beam (unequal skins, lossy skin, lossy
+foam core with G independent of E and nu), free-free and clamped. Modes are
+paired by the MAC of all four skin displacements (w and u of both skins: on
+the deflections alone an axial mode of the asymmetric beam, whose small
+deflection has the shape of the first bending mode, would be taken for it);
+then for the first 10 flexural modes of HSAPT: MAC on the skin deflections
+>= 0.98, frequencies within 3 %, loss factors within 5 %.
+
+One case misses the loss-factor criterion: the first free-free mode of the
+asymmetric beam, where fem's loss factor is 5.3 % above HSAPT's. It is
+expected to fail (strict): the exact plane-elasticity solution of the same
+beam simply supported (below) puts fem within 1e-4 of it and HSAPT 6 %
+below, so the disagreement is HSAPT's model, not fem's discretization.
+"""
+
+import numpy as np
+import pytest
+
+import fem
+import hsapt
+from cases.modal import mac_matrix, pair_modes
+from fem.exact import simply_supported_modes
+
+CASES = [("beam_b_lossy", "free"), ("beam_b_lossy", "clamped"),
+         ("asymmetric_beam", "free"), ("asymmetric_beam", "clamped")]
+
+
+def compare(h, f, n_flexural=10):
+    x = h.sample_points()
+    wh = h.skin_shapes(x).stacked(("w_t", "w_b"))
+    wf = f.skin_shapes(x).stacked(("w_t", "w_b"))
+    rows = []
+    for p in pair_modes(h, f):
+        if h.kinds[p.i] != "flexural":
+            continue
+        mac_w = float(mac_matrix(wh[p.i], wf[p.j])[0, 0])
+        rows.append((p.i, p.j, p.mac, mac_w, f.frequency_hz[p.j] / h.frequency_hz[p.i] - 1,
+                     f.loss_factor[p.j] / h.loss_factor[p.i] - 1))
+        if len(rows) == n_flexural:
+            break
+    print(f"\n{h.beam.name}, {','.join(h.edges)}: hsapt vs fem (q9, plane stress, "
+          f"{f.discretization['nx']} x {f.discretization['ny_skin']}/{f.discretization['ny_core']})")
+    print(f"  {'#':>2} {'hsapt Hz':>9} {'fem Hz':>9} {'df %':>6} {'eta hsapt':>9} {'eta fem':>8} "
+          f"{'deta %':>7} {'MAC':>8} {'MAC w':>8}  fem kind")
+    for k, (i, j, mac, mac_w, df, de) in enumerate(rows, 1):
+        print(f"  {k:>2} {h.frequency_hz[i]:>9.2f} {f.frequency_hz[j]:>9.2f} {100 * df:>+6.2f} "
+              f"{h.loss_factor[i]:>9.5f} {f.loss_factor[j]:>8.5f} {100 * de:>+7.2f} {mac:>8.5f} "
+              f"{mac_w:>8.5f}  {f.kinds[j]}")
+    return rows
+
+
+@pytest.fixture(scope="module")
+def solutions(request):
+    cache = {}
+
+    def get(beam, bc):
+        key = (beam.name, bc)
+        if key not in cache:
+            cache[key] = (hsapt.solve(beam, (bc, bc), 16),
+                          fem.solve(beam, (bc, bc), 16, plane="stress"))
+        return cache[key]
+    return get
+
+
+@pytest.mark.parametrize("beam_name, bc", CASES)
+def test_hsapt_and_fem_agree_in_frequency_and_shape(request, solutions, beam_name, bc):
+    h, f = solutions(request.getfixturevalue(beam_name), bc)
+    rows = compare(h, f)
+    assert len(rows) == 10
+    for i, j, mac, mac_w, df, de in rows:
+        assert mac_w >= 0.98
+        assert abs(df) < 0.03
+
+
+LOSS_CASES = [pytest.param(*c, marks=pytest.mark.xfail(
+    strict=True, reason="first free-free mode: fem's loss factor 5.3 % above HSAPT's; the exact "
+                        "plane solution sides with fem"))
+              if c == ("asymmetric_beam", "free") else c for c in CASES]
+
+
+@pytest.mark.parametrize("beam_name, bc", LOSS_CASES)
+def test_hsapt_and_fem_agree_in_loss_factor(request, solutions, beam_name, bc):
+    h, f = solutions(request.getfixturevalue(beam_name), bc)
+    rows = compare(h, f)
+    worst = max(rows, key=lambda r: abs(r[5]))
+    print(f"  largest loss factor deviation {100 * worst[5]:+.2f} %")
+    assert all(abs(de) < 0.05 for *_, de in rows)
+
+
+@pytest.mark.parametrize("beam_name", ["beam_b_lossy", "asymmetric_beam"])
+def test_loss_factors_against_the_exact_plane_solution(request, beam_name):
+    """The judge of the two: simply supported, plane stress, exact."""
+    beam = request.getfixturevalue(beam_name)
+    exact = [m for m in simply_supported_modes(beam, 2500.0, plane="stress") if m.branch == 0
+             and m.n > 0][:5]
+    edges = ("simply-supported", "simply-supported")
+    h = hsapt.solve(beam, edges, 8)
+    f = fem.solve(beam, edges, 8, plane="stress")
+    flex_h = [i for i in h.elastic if h.kinds[i] == "flexural"][:5]
+    flex_f = [i for i in f.elastic if f.kinds[i] == "flexural"][:5]
+    print(f"\n{beam.name}, simply supported, plane stress: loss factors against the exact solution")
+    print(f"  {'n':>2} {'exact':>9} {'fem':>9} {'rel':>9} {'hsapt':>9} {'rel':>8}")
+    dev_f, dev_h = [], []
+    for m, i, j in zip(exact, flex_h, flex_f):
+        dev_f.append(f.loss_factor[j] / m.loss_factor - 1)
+        dev_h.append(h.loss_factor[i] / m.loss_factor - 1)
+        print(f"  {m.n:>2} {m.loss_factor:>9.6f} {f.loss_factor[j]:>9.6f} {dev_f[-1]:>+9.1e} "
+              f"{h.loss_factor[i]:>9.6f} {100 * dev_h[-1]:>+7.2f}%")
+    assert np.max(np.abs(dev_f)) < 1e-4
+    assert abs(dev_h[0]) > 10 * abs(dev_f[0])  # the disagreement is HSAPT's

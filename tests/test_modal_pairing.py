@@ -1,0 +1,52 @@
+"""cases.modal.pair_modes: optimal against greedy assignment, and fem with fem."""
+
+import numpy as np
+
+import fem
+from cases.modal import ModalSolution, SkinShapes, pair_modes
+
+
+class Prescribed(ModalSolution):
+    """Modes with prescribed skin deflections (w_t = w_b = rows of ``W``)."""
+
+    model = "test"
+
+    def __init__(self, beam, W):
+        self.beam, self.edges, self.W = beam, ("free", "free"), np.asarray(W, float)
+        self.eigenvalues = np.arange(1.0, len(self.W) + 1)
+        self.labels = ["flexural"] * len(self.W)
+        self.discretization = {}
+
+    def skin_shapes(self, x):
+        n = np.arange(len(x))
+        W = np.array([np.interp(n, np.linspace(0, len(x) - 1, w.size), w) for w in self.W])
+        return SkinShapes(x, W, W, 0 * W, 0 * W)
+
+
+def test_optimal_assignment_beats_greedy(beam_b):
+    """MAC [[0.9, 0.8], [0.85, 0.1]] (approximately): greedy takes the best
+    pair (0, 0) first and is left with (1, 1); the optimal assignment pairs
+    (0, 1) and (1, 0), of larger total MAC."""
+    e = np.eye(3)
+    a = [e[0], 0.75 * e[0] + np.sqrt(1 - 0.75 ** 2) * e[2]]
+    b = [np.sqrt(0.9) * e[0] + np.sqrt(0.1) * e[1], np.sqrt(0.8) * e[0] - np.sqrt(0.2) * e[2]]
+    first, second = Prescribed(beam_b, a), Prescribed(beam_b, b)
+    greedy = pair_modes(first, second, n_points=3, components=("w_t",), method="greedy")
+    optimal = pair_modes(first, second, n_points=3, components=("w_t",))
+    print("\ngreedy", greedy, "\noptimal", optimal)
+    assert [(p.i, p.j) for p in greedy] == [(0, 0), (1, 1)]
+    assert [(p.i, p.j) for p in optimal] == [(0, 1), (1, 0)]
+    assert sum(p.mac for p in optimal) > sum(p.mac for p in greedy)
+
+
+def test_fem_pairs_with_fem_across_element_types(beam_b):
+    """On the paper's mesh q4 puts the axial mode below the ninth flexural
+    one; pairing by shape finds each mode of q9 in q4 regardless."""
+    q9 = fem.solve(beam_b, ("free", "free"), 11, element="q9", nx=60, ny_skin=1, ny_core=4)
+    q4 = fem.solve(beam_b, ("free", "free"), 11, element="q4", nx=150, ny_skin=1, ny_core=10)
+    pairs = pair_modes(q9, q4, min_mac=0.9)
+    k9 = [q9.kinds[p.i] for p in pairs]
+    k4 = [q4.kinds[p.j] for p in pairs]
+    assert len(pairs) >= 10 and k9 == k4
+    axial = [p for p in pairs if q9.kinds[p.i] == "axial"][0]
+    assert axial.i - 3 == 9 and axial.j - 3 == 8  # tenth in q9, ninth in q4
