@@ -50,7 +50,14 @@ class FemSolution(ModalSolution):
 
     def displacement(self, x: np.ndarray, y: float) -> tuple[np.ndarray, np.ndarray]:
         """(u_x, u_y) of every mode at the points (x_i, y): arrays (n_modes, len(x))."""
-        Px, Py = line_interpolation(self.matrices, np.atleast_1d(np.asarray(x, float)), y)
+        x = np.atleast_1d(np.asarray(x, float))
+        key = (x.tobytes(), float(y))
+        cache = self.__dict__.setdefault("_interpolation", {})
+        if key not in cache:
+            if len(cache) >= 4:  # a few lines (both skins at the last points) are enough
+                cache.clear()
+            cache[key] = line_interpolation(self.matrices, x, y)
+        Px, Py = cache[key]
         return np.asarray((Px @ self.vectors).T), np.asarray((Py @ self.vectors).T)
 
     def skin_shapes(self, x: np.ndarray) -> SkinShapes:
