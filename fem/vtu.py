@@ -5,8 +5,9 @@ One file per solution: the mesh (``quad`` cells for the bilinear elements,
 z = 0), the layer of each cell (cell data ``layer``: 0 bottom, 1 core, 2 top)
 and every mode as a point-data vector padded to three components: ``mode_NN``
 (the real part; ``mode_NN_imag`` too when the model is lossy) with the
-frequency and label in the name, e.g. ``mode_04_687.79Hz_flexural``.
-In ParaView: open the file, then *Warp By Vector* with a mode.
+frequency and label in the name, e.g. ``mode_04_687.79Hz_flexural``. For
+q4i these are the nodal displacements (its incompatible modes live inside
+the elements and are condensed out). In ParaView: open the file, then *Warp By Vector* with a mode.
 """
 
 from __future__ import annotations

@@ -72,7 +72,7 @@ def test_bilinear_elements_converge_at_order_two(beam_b, element):
         assert abs(e_ext) < 0.2 * abs(e_fine)  # Richardson removes most of it
 
 
-def test_q9_converges_at_order_four_where_elements_are_not_longer_than_the_skins(asymmetric_beam):
+def test_q9_converges_at_order_four_where_elements_are_not_longer_than_the_skins():
     beam = thick_skin_sandwich()
     exact = np.array([m.frequency_hz for m in simply_supported_modes(beam, 3000.0)])
     study = fem.convergence_study(beam, SS, 3, "q9", [(40, 1, 2), (80, 2, 4), (160, 4, 8)])

@@ -24,9 +24,8 @@ def test_exact_solution_knows_the_axial_bar_mode():
     bar = Beam("bar", 1.0, 0.01, Layer(st, 0.01), Layer(st, 0.01), Layer(st, 0.01))
     modes = simply_supported_modes(bar, 6000.0, plane="stress")
     c = np.sqrt(200e9 / 7800.0)
-    axial = sorted(m.frequency_hz for m in modes if abs(m.frequency_hz / (m.n * c / 2) - 1) < 1e-9
-                   if m.n)
-    assert len(axial) == 2  # n = 1, 2 below 6 kHz (c / 2L = 2532 Hz)
+    axial = [m for m in modes if m.n and abs(m.frequency_hz / (m.n * c / 2) - 1) < 1e-9]
+    assert [m.n for m in axial] == [1, 2]  # below 6 kHz (c / 2L = 2532 Hz)
 
 
 @pytest.mark.parametrize("element", ["q4", "q4-bbar", "q4i"])
