@@ -31,7 +31,7 @@ _EXPORTS = {
     "solve": "solver", "default_mesh": "solver",
     "FemSolution": "solution",
     "SandwichMesh": "mesh", "LAYERS": "mesh", "PAPER_MESH": "mesh",
-    "assemble": "assembly", "LayerMatrices": "assembly",
+    "assemble": "assembly", "FeMatrices": "assembly",
     "LayerModuli": "constitutive", "PLANES": "constitutive",
     "ELEMENTS": "elements", "ElementQuad1Incompatible": "elements",
     "convergence_study": "convergence", "ConvergenceStudy": "convergence",

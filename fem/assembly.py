@@ -1,18 +1,20 @@
-"""Assembly of the layer stiffness and mass matrices of a sandwich mesh.
+"""Assembly of the stiffness and mass matrices of a sandwich mesh.
 
-Each layer is assembled on its own elements with its real moduli, giving
-``K_l`` and ``M_l``. A layer's loss factor scales all its moduli by
-``(1 + i eta_l)``, and with them its stiffness (for q4i too: the static
-condensation of an element scales with its moduli), so the complex stiffness
-is exactly
+All elements are assembled in one pass, each with the moduli of its layer
+(element-wise parameters of the forms of :mod:`fem.forms`). A layer's loss
+factor scales all its moduli by ``(1 + i eta_l)``, and the stiffness is
+linear in the moduli (for q4i too: the static condensation of an element
+scales with its moduli), so the complex stiffness is exactly
 
-    K = sum_l (1 + i eta_l) K_l,        M = sum_l M_l.
+    K = K[moduli] + i K[eta * moduli],        M = M[rho],
+
+two real assemblies, the second only when a layer is lossy.
 
 For q4i the stiffness is assembled element by element on the enriched basis
 and the incompatible modes are condensed out element by element,
 ``K_e = K_cc - K_ci K_ii^-1 K_ic``, vectorised over the elements; the
 incompatible modes carry no mass. Every matrix acts on the unknowns of the
-compatible basis (:attr:`LayerMatrices.basis`).
+compatible basis (:attr:`FeMatrices.basis`).
 """
 
 from __future__ import annotations
@@ -31,12 +33,16 @@ from .elements import ElementSpec, element_spec
 from .forms import mass, stiffness, stiffness_bbar
 from .mesh import LAYERS, SandwichMesh
 
-__all__ = ["LayerMatrices", "assemble", "layer_stiffness", "layer_mass", "condense_incompatible"]
+__all__ = ["FeMatrices", "assemble", "stiffness_matrix", "mass_matrix", "condense_incompatible",
+           "MODULI"]
+
+#: The modulus parameters of the stiffness forms (all scale with a loss factor).
+MODULI = ("lam", "mu", "G", "kappa")
 
 
 @dataclass
-class LayerMatrices:
-    """The real stiffness and mass matrices of each layer.
+class FeMatrices:
+    """The assembled matrices of one mesh, element and plane idealisation.
 
     Attributes
     ----------
@@ -45,37 +51,38 @@ class LayerMatrices:
     plane : str
     basis : CellBasis
         The compatible vector basis on the whole mesh (numbering of the unknowns).
-    stiffness : dict of str to csr_matrix
-        ``K_l`` per layer, real (storage moduli).
-    mass : dict of str to csr_matrix
-        ``M_l`` per layer.
+    storage : csr_matrix
+        The stiffness with the real (storage) moduli.
+    loss : csr_matrix or None
+        The stiffness with the moduli times each layer's loss factor (None when
+        no layer is lossy): ``K = storage + i loss``.
+    mass : csr_matrix
+        The consistent mass.
     """
 
     smesh: SandwichMesh
     spec: ElementSpec
     plane: str
     basis: CellBasis
-    stiffness: dict
-    mass: dict
+    storage: sp.csr_matrix
+    loss: sp.csr_matrix | None
+    mass: sp.csr_matrix
 
     @property
     def beam(self) -> Beam:
         return self.smesh.beam
 
     def total_stiffness(self) -> sp.csr_matrix:
-        """``sum_l (1 + i eta_l) K_l``: complex when any layer is lossy, else real."""
-        etas = {layer: getattr(self.beam, layer).material.eta for layer in LAYERS}
-        if not any(etas.values()):
-            return sum(self.stiffness[layer] for layer in LAYERS).tocsr()
-        return sum((1.0 + 1j * etas[layer]) * self.stiffness[layer] for layer in LAYERS).tocsr()
+        """``K[moduli] + i K[eta moduli]``: complex when any layer is lossy, else real."""
+        return self.storage if self.loss is None else (self.storage + 1j * self.loss).tocsr()
 
     def total_mass(self) -> sp.csr_matrix:
-        return sum(self.mass[layer] for layer in LAYERS).tocsr()
+        return self.mass
 
 
 def assemble(smesh: SandwichMesh, element: str = "q9", plane: str = "strain", *,
-             taylor: bool = True) -> LayerMatrices:
-    """Assemble every layer of a sandwich mesh.
+             taylor: bool = True) -> FeMatrices:
+    """Assemble a sandwich mesh.
 
     Parameters
     ----------
@@ -90,45 +97,74 @@ def assemble(smesh: SandwichMesh, element: str = "q9", plane: str = "strain", *,
 
     Returns
     -------
-    LayerMatrices
+    FeMatrices
     """
     spec = element_spec(element, taylor=taylor)
     basis = Basis(smesh.mesh, ElementVector(spec.scalar), intorder=spec.intorder)
-    K, M = {}, {}
+    nq = basis.X.shape[1]
+    per_element = {k: np.zeros(smesh.n_elements) for k in (*MODULI, "d", "rho", "eta")}
     for layer in LAYERS:
-        moduli = LayerModuli.of(getattr(smesh.beam, layer).material, plane)
-        cells = smesh.layer_elements(layer)
-        lb = Basis(smesh.mesh, basis.elem, intorder=spec.intorder, elements=cells)
-        K[layer] = layer_stiffness(smesh.mesh, spec, moduli, smesh.beam.width, cells, basis=lb)
-        M[layer] = layer_mass(smesh.mesh, spec, moduli, smesh.beam.width, cells, basis=lb)
-    return LayerMatrices(smesh, spec, plane, basis, K, M)
+        material = getattr(smesh.beam, layer).material
+        params = {**LayerModuli.of(material, plane).params(), "eta": material.eta}
+        for k, v in params.items():
+            per_element[k][smesh.layer_elements(layer)] = v
+    field = {k: np.repeat(v[:, None], nq, axis=1) for k, v in per_element.items()}
+    width = smesh.beam.width
+    eta = per_element["eta"]
+    loss = None
+    if spec.enriched is not None:  # condense once; the loss part scales each element
+        local = _condensed_locals(smesh.mesh, spec, field, width, basis)
+        storage = _from_local(local, basis.element_dofs, basis.N)
+        if np.any(eta != 0):
+            loss = _from_local(local * eta[:, None, None], basis.element_dofs, basis.N)
+    else:
+        storage = stiffness_matrix(smesh.mesh, spec, field, width, basis=basis)
+        if np.any(eta != 0):
+            lossy = {**field, **{k: field[k] * field["eta"] for k in MODULI}}
+            loss = stiffness_matrix(smesh.mesh, spec, lossy, width, basis=basis)
+    M = mass_matrix(smesh.mesh, spec, field["rho"], width, basis=basis)
+    return FeMatrices(smesh, spec, plane, basis, storage, loss, M)
 
 
-def layer_stiffness(mesh, spec: ElementSpec, moduli: LayerModuli, width: float,
-                    cells=None, basis: CellBasis | None = None) -> sp.csr_matrix:
-    """The real stiffness of one material on the cells ``cells`` of any quad mesh,
-    on the unknowns of the compatible vector basis ``ElementVector(spec.scalar)``
-    (``basis``, that basis on ``cells``, if already built)."""
-    params = {**moduli.params(), "b": width}
+def stiffness_matrix(mesh, spec: ElementSpec, moduli, width: float, cells=None,
+                     basis: CellBasis | None = None) -> sp.csr_matrix:
+    """The stiffness of any quadrilateral mesh (or of its cells ``cells``).
+
+    ``moduli`` holds ``lam, mu, G, kappa, d``: numbers, or arrays
+    (n_elements, n_quadrature_points) of element-wise values (a
+    :class:`fem.constitutive.LayerModuli` works too). The matrix acts on the
+    unknowns of ``ElementVector(spec.scalar)``; ``basis`` is that basis if
+    already built (on ``cells``).
+    """
+    if isinstance(moduli, LayerModuli):
+        moduli = moduli.params()
+    params = {k: moduli[k] for k in (*MODULI, "d")}
+    params["b"] = width
     if basis is None:
         basis = Basis(mesh, ElementVector(spec.scalar), intorder=spec.intorder, elements=cells)
     if spec.enriched is not None:
-        enriched = Basis(mesh, ElementVector(spec.enriched), intorder=spec.intorder,
-                         elements=cells)
-        local = stiffness.elemental(enriched, **params).tolocal()
-        return _from_local(condense_incompatible(local, basis.Nbfun), basis.element_dofs,
-                           basis.N)
+        local = _condensed_locals(mesh, spec, moduli, width, basis, cells)
+        return _from_local(local, basis.element_dofs, basis.N)
     if spec.bbar:
         return stiffness_bbar.assemble(basis, dx=basis.dx, **params)
     return stiffness.assemble(basis, **params)
 
 
-def layer_mass(mesh, spec: ElementSpec, moduli: LayerModuli, width: float,
-               cells=None, basis: CellBasis | None = None) -> sp.csr_matrix:
-    """The consistent mass of one material on ``cells`` (see :func:`layer_stiffness`)."""
+def _condensed_locals(mesh, spec, moduli, width, basis, cells=None) -> np.ndarray:
+    """q4i: the element stiffness matrices on the enriched basis, condensed."""
+    params = {k: moduli[k] for k in (*MODULI, "d")}
+    enriched = Basis(mesh, ElementVector(spec.enriched), intorder=spec.intorder, elements=cells)
+    local = stiffness.elemental(enriched, **params, b=width).tolocal()
+    return condense_incompatible(local, basis.Nbfun)
+
+
+def mass_matrix(mesh, spec: ElementSpec, rho, width: float, cells=None,
+                basis: CellBasis | None = None) -> sp.csr_matrix:
+    """The consistent mass (``rho`` a number or element-wise values; see
+    :func:`stiffness_matrix`)."""
     if basis is None:
         basis = Basis(mesh, ElementVector(spec.scalar), intorder=spec.intorder, elements=cells)
-    return mass.assemble(basis, rho=moduli.rho, b=width)
+    return mass.assemble(basis, rho=rho, b=width)
 
 
 def condense_incompatible(local: np.ndarray, n_kept: int) -> np.ndarray:

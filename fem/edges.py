@@ -32,7 +32,7 @@ import scipy.linalg as sla
 
 from cases.model import EDGE_CONDITIONS
 
-from .assembly import LayerMatrices
+from .assembly import FeMatrices
 
 __all__ = ["held_dofs", "rigid_motions", "admissible_rigid_modes", "RIGID_ORDER",
            "component_of_dofs"]
@@ -50,7 +50,7 @@ def component_of_dofs(basis) -> np.ndarray:
     return comp
 
 
-def held_dofs(lm: LayerMatrices, edges: tuple[str, str]) -> np.ndarray:
+def held_dofs(lm: FeMatrices, edges: tuple[str, str]) -> np.ndarray:
     """Sorted indices of the unknowns held by the edge conditions (left, right)."""
     basis = lm.basis
     comp = component_of_dofs(basis)
@@ -75,7 +75,7 @@ def held_dofs(lm: LayerMatrices, edges: tuple[str, str]) -> np.ndarray:
     return np.unique(np.concatenate(held)).astype(np.int64)
 
 
-def rigid_motions(lm: LayerMatrices) -> np.ndarray:
+def rigid_motions(lm: FeMatrices) -> np.ndarray:
     """(n_dofs, 3) the rigid motions in :data:`RIGID_ORDER` (not normalised)."""
     basis = lm.basis
     comp = component_of_dofs(basis)

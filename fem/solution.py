@@ -17,7 +17,7 @@ import scipy.sparse as sp
 from cases.modal import ModalSolution, SkinShapes
 from cases.model import Beam
 
-from .assembly import LayerMatrices
+from .assembly import FeMatrices
 
 __all__ = ["FemSolution", "line_interpolation"]
 
@@ -28,7 +28,7 @@ class FemSolution(ModalSolution):
 
     Attributes (besides those of :class:`cases.modal.ModalSolution`)
     ----------------------------------------------------------------
-    matrices : LayerMatrices
+    matrices : FeMatrices
         The mesh, the basis and the layer matrices the modes come from.
     vectors : ndarray (n_dofs, n_modes)
         Mode shapes over all unknowns of ``matrices.basis`` (held ones zero),
@@ -40,7 +40,7 @@ class FemSolution(ModalSolution):
     eigenvalues: np.ndarray
     labels: list[str]
     discretization: dict
-    matrices: LayerMatrices
+    matrices: FeMatrices
     vectors: np.ndarray
     model: str = "fem"
 
@@ -67,7 +67,7 @@ class FemSolution(ModalSolution):
         return SkinShapes(x, -vt, -vb, ut, ub)
 
 
-def line_interpolation(lm: LayerMatrices, x: np.ndarray, y: float) -> tuple[sp.csr_matrix, sp.csr_matrix]:
+def line_interpolation(lm: FeMatrices, x: np.ndarray, y: float) -> tuple[sp.csr_matrix, sp.csr_matrix]:
     """Sparse matrices giving u_x and u_y at the points (x_i, y) from a dof vector."""
     basis = lm.basis
     cells = lm.smesh.locate(x, y)

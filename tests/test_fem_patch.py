@@ -15,7 +15,7 @@ import scipy.sparse.linalg as spla
 from skfem import Basis, ElementVector, MeshQuad1
 
 from cases.model import Material
-from fem.assembly import layer_stiffness
+from fem.assembly import stiffness_matrix
 from fem.constitutive import LayerModuli
 from fem.edges import component_of_dofs
 from fem.elements import ELEMENTS, element_spec
@@ -40,7 +40,7 @@ def patch_solution(element, material, plane, taylor=True):
     mesh = MeshQuad1(P, T)
     spec = element_spec(element, taylor=taylor)
     moduli = LayerModuli.of(material, plane)
-    K = layer_stiffness(mesh, spec, moduli, WIDTH)
+    K = stiffness_matrix(mesh, spec, moduli, WIDTH)
     basis = Basis(mesh, ElementVector(spec.scalar), intorder=spec.intorder)
     comp = component_of_dofs(basis)
     x, y = basis.doflocs
