@@ -9,6 +9,9 @@ Targets (issue: fem), on the 2-core reference machine:
   plane-strain q4 mesh (CPE4), 30 modes, free-free: the whole
   ``sandwich-vv modes`` process at most a quarter of CalculiX's time, the two
   timed alternately in one run. Skipped, and said so, when ``ccx`` is missing.
+  Both run on one core: OpenBLAS is set to one thread here (and so for the
+  child processes), and CalculiX 2.20 uses one CPU unless OMP_NUM_THREADS or
+  CCX_NPROC_EQUATION_SOLVER say otherwise (it reports "Using up to 1 cpu(s)").
 
 "Solve time" is ``fem.solve``: mesh, assembly, eigensolution, shapes and kinds.
 Run: ``python benchmarks/fem_bench.py [--rounds N] [--write-gold]`` (last line:
@@ -27,8 +30,9 @@ import tempfile
 import time
 from pathlib import Path
 
+from _timing import best_of, emit  # first: sets OPENBLAS_NUM_THREADS=1 before numpy loads
+
 import numpy as np
-from _timing import best_of, emit
 
 import ccx_peer
 import fem
