@@ -1,1 +1,55 @@
-"""fem: see the README (work in progress)."""
+"""An independent plane finite element model of sandwich beams (scikit-fem).
+
+A 2D continuum model of any beam of a case file: a structured mesh of the
+three layers (:mod:`fem.mesh`), plane strain or plane stress
+(:mod:`fem.constitutive`), the elements q4, q4-bbar, q4i and q9
+(:mod:`fem.elements`) with the weak forms of :mod:`fem.forms`, layer loss
+factors as complex moduli (:mod:`fem.assembly`), edge conditions and exact
+rigid-body modes (:mod:`fem.edges`), and sparse shift-invert for the lowest
+modes (:mod:`fem.eigen`). Around it: mesh convergence studies
+(:mod:`fem.convergence`), VTU output (:mod:`fem.vtu`) and the command line
+options (:mod:`fem.cli`). It shares no physics code with :mod:`hsapt`, so
+that each can judge the other through :mod:`cases.modal` (kinds, MAC,
+pairing).
+
+The public names load on first use, so that ``import fem.cli`` (done by
+every ``sandwich-vv`` call) does not import scikit-fem.
+
+Examples
+--------
+>>> import fem
+>>> from cases.loader import load_case, CASES_DIR
+>>> beam = load_case(CASES_DIR / "appendix_b.toml").beams["appendix_b"]
+>>> s = fem.solve(beam, ("clamped", "clamped"), 1, element="q9", nx=40, ny_skin=1, ny_core=4)
+>>> s.kinds, round(float(s.frequency_hz[0]))
+(['flexural'], 422)
+"""
+
+import importlib
+
+_EXPORTS = {
+    "solve": "solver", "default_mesh": "solver",
+    "FemSolution": "solution",
+    "SandwichMesh": "mesh", "LAYERS": "mesh", "PAPER_MESH": "mesh",
+    "assemble": "assembly", "FeMatrices": "assembly",
+    "LayerModuli": "constitutive", "PLANES": "constitutive",
+    "ELEMENTS": "elements", "ElementQuad1Incompatible": "elements",
+    "convergence_study": "convergence", "ConvergenceStudy": "convergence",
+    "write_vtu": "vtu",
+}
+
+__all__ = sorted(_EXPORTS) + ["pair_modes"]
+
+
+def __getattr__(name):
+    if name == "pair_modes":
+        from cases.modal import pair_modes
+
+        return pair_modes
+    if name in _EXPORTS:
+        return getattr(importlib.import_module(f".{_EXPORTS[name]}", __name__), name)
+    raise AttributeError(f"module 'fem' has no attribute {name!r}")
+
+
+def __dir__():
+    return __all__

@@ -1,0 +1,213 @@
+"""The lowest modes of ``K x = lambda M x`` by sparse shift-invert.
+
+K is real symmetric, or complex symmetric when a layer is lossy
+(``K = sum (1 + i eta_l) K_l``); M is real symmetric positive definite on the
+free unknowns. With a shift ``sigma < 0`` below the spectrum, the operator
+
+    OP = P (K - sigma M)^-1 M,      P = I - R R^T M,
+
+(R the rigid-body modes, M-orthonormal, projected out by P: a Krylov space
+grown from one vector sees a multiple zero eigenvalue only once) has the
+wanted modes as its dominant eigenvectors, ``theta = 1 / (lambda - sigma)``.
+Since every eigenvalue has a non-negative real part and the shift is negative,
+the eigenvalues nearest the shift are the lowest ones, whatever its size.
+
+* real K: ARPACK's Lanczos (``eigsh``, shift-invert mode) on the pencil;
+* complex K: ARPACK's Arnoldi (``eigs``) on OP.
+
+Each eigenvalue is finally taken as the Rayleigh quotient ``x^T K x / x^T M x``
+of its eigenvector, stationary for a symmetric and for a complex symmetric
+pencil alike, so that its error is the square of the eigenvector's: ARPACK's
+``sigma + 1/theta`` carries the error of the solves with ``K - sigma M``,
+whose condition number on fine meshes of thin stiff skins exceeds 1e12.
+
+``K - sigma M`` is factorized once: with the unknowns ordered along the span
+(for these long thin meshes a band of about two columns of nodes), by a
+banded Cholesky (real, LAPACK ``pbtrf``) or banded LU (complex, ``gbtrf``)
+when that band is narrow enough, otherwise by SuperLU in its symmetric mode.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.linalg as sla
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+
+__all__ = ["lowest_modes", "factorize", "BandedCholesky", "BandedLU", "bandwidth"]
+
+#: Largest ``n kd^2`` for a banded Cholesky (real) and a banded LU (complex, about
+#: eight times the work) before SuperLU is used instead.
+BANDED_LIMIT = (1e9, 1.25e8)
+
+
+class BandedCholesky:
+    """Cholesky factor of a sparse symmetric positive definite matrix in band form.
+
+    Parameters
+    ----------
+    A : sparse (n, n)
+        Real symmetric positive definite.
+    order : ndarray of int, optional
+        A permutation of the unknowns that makes the band narrow.
+
+    Examples
+    --------
+    >>> A = sp.diags([-1.0, 2.0, -1.0], [-1, 0, 1], shape=(5, 5))
+    >>> x = BandedCholesky(A).solve(np.ones(5))
+    >>> np.allclose(A @ x, 1.0)
+    True
+    """
+
+    def __init__(self, A: sp.spmatrix, order: np.ndarray | None = None):
+        n = A.shape[0]
+        self.order = None if order is None else np.asarray(order)
+        Ap = (A if order is None else A[self.order][:, self.order]).tocoo()
+        upper = Ap.row <= Ap.col
+        r, c, v = Ap.row[upper], Ap.col[upper], Ap.data[upper]
+        kd = int(np.max(c - r)) if r.size else 0
+        ab = np.zeros((kd + 1, n))
+        ab[kd + r - c, c] = v
+        self.factor = sla.cholesky_banded(ab, lower=False, overwrite_ab=True, check_finite=False)
+        self.bandwidth = kd
+
+    def solve(self, b: np.ndarray) -> np.ndarray:
+        if self.order is None:
+            return sla.cho_solve_banded((self.factor, False), b, check_finite=False)
+        x = np.empty_like(b)
+        x[self.order] = sla.cho_solve_banded((self.factor, False), b[self.order],
+                                             check_finite=False)
+        return x
+
+
+class BandedLU:
+    """LU factor (partial pivoting, LAPACK ``gbtrf``) of a sparse matrix in band form,
+    for complex symmetric matrices with a narrow band (same parameters as
+    :class:`BandedCholesky`)."""
+
+    def __init__(self, A: sp.spmatrix, order: np.ndarray | None = None):
+        n = A.shape[0]
+        self.order = None if order is None else np.asarray(order)
+        Ap = (A if order is None else A[self.order][:, self.order]).tocoo()
+        kd = int(np.max(np.abs(Ap.row - Ap.col))) if Ap.nnz else 0
+        ab = np.zeros((3 * kd + 1, n), dtype=Ap.dtype)
+        ab[2 * kd + Ap.row - Ap.col, Ap.col] = Ap.data
+        gbtrf, self._gbtrs = sla.get_lapack_funcs(("gbtrf", "gbtrs"), (ab,))
+        self.factor, self.piv, info = gbtrf(ab, kd, kd, overwrite_ab=True)
+        if info != 0:
+            raise np.linalg.LinAlgError(f"gbtrf: singular matrix (info {info})")
+        self.bandwidth = kd
+
+    def solve(self, b: np.ndarray) -> np.ndarray:
+        kd = self.bandwidth
+        b = b.astype(self.factor.dtype)
+        if self.order is None:
+            return self._gbtrs(self.factor, kd, kd, b, self.piv)[0]
+        x = np.empty_like(b)
+        x[self.order] = self._gbtrs(self.factor, kd, kd, b[self.order], self.piv)[0]
+        return x
+
+
+class _SuperLU:
+    """SuperLU in its symmetric mode: minimum degree on A + A^T, diagonal pivots
+    (on these symmetric, diagonally strong matrices about half the fill of
+    COLAMD with partial pivoting, and twice as fast)."""
+
+    def __init__(self, A: sp.spmatrix):
+        self.lu = spla.splu(A.tocsc(), permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0,
+                            options={"SymmetricMode": True})
+
+    def solve(self, b: np.ndarray) -> np.ndarray:
+        return self.lu.solve(b.astype(self.lu.L.dtype) if np.iscomplexobj(self.lu.L.data) else b)
+
+
+def bandwidth(A: sp.spmatrix, order: np.ndarray | None = None) -> int:
+    """Half bandwidth of A with its unknowns permuted by ``order``."""
+    A = A.tocoo()
+    if not A.nnz:
+        return 0
+    if order is None:
+        return int(np.max(np.abs(A.row - A.col)))
+    inv = np.empty_like(order)
+    inv[order] = np.arange(order.size)
+    return int(np.max(np.abs(inv[A.row] - inv[A.col])))
+
+
+def factorize(A: sp.spmatrix, order: np.ndarray | None = None):
+    """A factorization of A with a ``solve(b)`` method.
+
+    With the unknowns permuted by ``order``: a banded Cholesky (real A) or a
+    banded LU (complex A) when the band is narrow enough, else SuperLU.
+    """
+    is_complex = np.iscomplexobj(A.data)
+    if A.shape[0] * bandwidth(A, order) ** 2 <= BANDED_LIMIT[int(is_complex)]:
+        try:
+            return BandedLU(A, order) if is_complex else BandedCholesky(A, order)
+        except np.linalg.LinAlgError:  # not positive definite: let SuperLU decide
+            pass
+    return _SuperLU(A)
+
+
+def lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int, *, sigma: float,
+                 deflate: np.ndarray | None = None, order: np.ndarray | None = None,
+                 tol: float = 1e-10) -> tuple[np.ndarray, np.ndarray]:
+    """The ``k`` lowest eigenpairs of ``K x = lambda M x`` outside span(deflate).
+
+    Parameters
+    ----------
+    K, M : sparse (n, n)
+    k : int
+    sigma : float
+        A negative shift (about a hundredth of the first eigenvalue).
+    deflate : ndarray (n, r), optional
+        Exact eigenvectors of eigenvalue zero (rigid-body modes), M-orthonormal.
+    order : ndarray of int, optional
+        A band-narrowing permutation of the unknowns (see :func:`factorize`).
+    tol : float
+        ARPACK's relative tolerance on the Ritz values of OP.
+
+    Returns
+    -------
+    lam : ndarray (k,) complex
+        Ascending real part.
+    X : ndarray (n, k)
+        Eigenvectors (not normalised), real when K is real.
+
+    Examples
+    --------
+    >>> K = sp.diags(np.arange(1.0, 101.0) ** 2).tocsr()
+    >>> lam, X = lowest_modes(K, sp.identity(100, format="csr"), 3, sigma=-0.5)
+    >>> np.round(lam.real, 10)
+    array([1., 4., 9.])
+    """
+    n = K.shape[0]
+    if not sigma < 0:
+        raise ValueError("the shift must be negative")
+    n_rigid = 0 if deflate is None else deflate.shape[1]
+    if not 1 <= k < n - n_rigid - 1:
+        raise ValueError(f"cannot find {k} modes of a pencil of size {n}")
+    K = K.tocsr()
+    M = M.tocsr()
+    is_complex = np.iscomplexobj(K.data)
+    F = factorize((K - sigma * M).tocsc(), order)
+    R = None if not n_rigid else np.asarray(deflate, dtype=float)
+    MR = None if R is None else M @ R
+
+    def deflated(y):
+        return y if R is None else y - R @ (MR.T @ y)
+
+    # a start vector free of rigid motion, smooth: one shift-invert step
+    v0 = deflated(F.solve((M @ np.ones(n)).astype(K.dtype)))
+    ncv = min(n - n_rigid - 1, max(2 * k + 1, 20))
+    if is_complex:
+        op = spla.LinearOperator((n, n), matvec=lambda v: deflated(F.solve(M @ v)),
+                                 dtype=complex)
+        theta, X = spla.eigs(op, k=k, which="LM", tol=tol, v0=v0, ncv=ncv)
+        lam = np.einsum("ij,ij->j", X, K @ X) / np.einsum("ij,ij->j", X, M @ X)
+    else:
+        opinv = spla.LinearOperator((n, n), matvec=lambda v: deflated(F.solve(v)), dtype=float)
+        _, X = spla.eigsh(K, k=k, M=M, sigma=sigma, OPinv=opinv, which="LM", tol=tol,
+                          v0=v0, ncv=ncv)
+        lam = (np.einsum("ij,ij->j", X, K @ X) / np.einsum("ij,ij->j", X, M @ X)).astype(complex)
+    idx = np.argsort(lam.real)
+    return lam[idx], X[:, idx]
