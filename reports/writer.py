@@ -10,6 +10,7 @@ import re
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 
 __all__ = ["write_report", "render_markdown", "render_html", "render_junit", "summary_dict"]
@@ -110,11 +111,10 @@ def _checks_md(rows) -> str:
 def _table_md(frame: pd.DataFrame) -> str:
     cols = list(frame.columns)
     out = ["| " + " | ".join(str(c) for c in cols) + " |", "|" + "---|" * len(cols)]
-    for _, row in frame.iterrows():
+    for row in frame.itertuples(index=False):  # itertuples keeps each column's type
         cells = []
-        for c in cols:
-            v = row[c]
-            if isinstance(v, float):
+        for v in row:
+            if isinstance(v, (float, np.floating)):
                 cells.append("—" if not math.isfinite(v) else
                              (f"{v:.2f}" if abs(v) >= 1 or v == 0 else f"{v:.4g}"))
             else:

@@ -29,15 +29,30 @@ def _axial_closed_form(beam) -> float:
 
 # ====================================================================== Table 2
 @dataclass(frozen=True)
+class Table2Fem:
+    """The FE columns of a Table 2 study."""
+
+    paper_mesh: object
+    paper_elements: tuple[str, ...]
+    converged_element: str
+    converged_meshes: tuple
+    quick_converged_meshes: tuple
+    stress_mesh: object
+    quick_stress_mesh: object
+    peer: dict | None = None  # {"source": str, "frequencies_hz": [...]} on the paper mesh
+
+
+@dataclass(frozen=True)
 class Table2Params:
     beam: str
     edges: tuple[str, str]
     source: str
     abaqus: tuple[float, ...]
-    hsapt: tuple[float, ...]
-    hsapt_kinds: tuple[str, ...]
+    hsapt: tuple[float, ...] | None
+    hsapt_kinds: tuple[str, ...] | None
     hsapt_modes: int
     rigid_core_factor: float
+    fem: Table2Fem | None
 
 
 class Table2(StudyType):
@@ -55,18 +70,38 @@ class Table2(StudyType):
     def read_params(self, t: Table, case: Case) -> Table2Params:
         beam = read_beam(t, case)
         edges = read_edges(t)
+        from .femcfg import ELEMENTS, read_mesh, read_meshes
+
         pub = t.table("published")
         source = pub.string("source")
         abaqus = pub.numbers("abaqus", positive=True, min_length=1)
-        hsapt = pub.numbers("hsapt", positive=True, min_length=1)
-        kinds = pub.strings("hsapt_kinds")
-        pub.check("hsapt_kinds", len(kinds) == len(hsapt), "needs one kind per hsapt value")
-        for k in kinds:
-            pub.check("hsapt_kinds", k in KINDS, f"unknown kind {k!r}; kinds are {', '.join(KINDS)}")
+        hsapt = kinds = None
+        if pub.has("hsapt"):
+            hsapt = tuple(pub.numbers("hsapt", positive=True, min_length=1))
+            kinds = tuple(pub.strings("hsapt_kinds"))
+            pub.check("hsapt_kinds", len(kinds) == len(hsapt), "needs one kind per hsapt value")
+            for k in kinds:
+                pub.check("hsapt_kinds", k in KINDS, f"unknown kind {k!r}; kinds are {', '.join(KINDS)}")
         pub.finish()
-        n = t.integer("hsapt_modes", default=len(hsapt) + 4, minimum=len(hsapt))
+        n_pub = len(hsapt) if hsapt else len(abaqus)
+        n = t.integer("hsapt_modes", default=n_pub + 4, minimum=n_pub)
         factor = t.number("rigid_core_factor", default=1000.0, positive=True)
-        return Table2Params(beam, edges, source, tuple(abaqus), tuple(hsapt), tuple(kinds), n, factor)
+        fem = None
+        if t.has("fem"):
+            ft = t.table("fem")
+            elements = tuple(ft.strings("paper_elements", default=["q4", "q4-bbar", "q4i"]))
+            for e in elements:
+                ft.check("paper_elements", e in ELEMENTS, f"unknown element {e!r}")
+            conv = ft.string("converged_element", default="q9", choices=ELEMENTS)
+            peer = None
+            if ft.has("peer"):
+                peer = _read_peer(ft, "peer", case, edges, read_mesh(ft, "paper_mesh"))
+            fem = Table2Fem(read_mesh(ft, "paper_mesh"), elements, conv,
+                            read_meshes(ft, "converged_meshes", 3),
+                            read_meshes(ft, "quick_converged_meshes", 3),
+                            read_mesh(ft, "stress_mesh"), read_mesh(ft, "quick_stress_mesh"), peer)
+            ft.finish()
+        return Table2Params(beam, edges, source, tuple(abaqus), hsapt, kinds, n, factor, fem)
 
     def run(self, case: Case, spec, ctx: RunContext) -> StudyResult:
         import hsapt
@@ -75,12 +110,21 @@ class Table2(StudyType):
         res = StudyResult(spec.id, spec.title, spec.description)
         beam = case.beams[p.beam]
         t0 = time.perf_counter()
+        res.add("published.abaqus", p.abaqus, label_modes(["mode"] * len(p.abaqus), "abaqus"), "Hz")
+        sol = hsapt.solve(beam, p.edges, p.hsapt_modes)
+        if p.hsapt is not None:
+            self._hsapt_columns(res, spec, ctx, p, beam, sol)
+        if p.fem is not None:
+            self._fem_columns(res, spec, ctx, p, beam, sol)
+        res.seconds = time.perf_counter() - t0
+        return res
+
+    def _hsapt_columns(self, res, spec, ctx, p, beam, sol):
+        import hsapt
+
         n_pub = len(p.hsapt)
         labels = label_modes(list(p.hsapt_kinds))
         res.add("published.hsapt", p.hsapt, labels, "Hz")
-        res.add("published.abaqus", p.abaqus, label_modes(["mode"] * len(p.abaqus), "abaqus"), "Hz")
-
-        sol = hsapt.solve(beam, p.edges, p.hsapt_modes)
         el = list(sol.elastic)
         kinds = [sol.kinds[i] for i in el]
         f = sol.frequency_hz[el]
@@ -124,8 +168,144 @@ class Table2(StudyType):
         res.tables.append(ResultTable(f"Our HSAPT modes, {edges_text(p.edges)} (stated inputs)",
                                       pd.DataFrame(all_rows), f"{spec.name}_hsapt_modes"))
         res.figures.append(_deviation_figure(ctx, spec.name, p, ours, rigid))
-        res.seconds = time.perf_counter() - t0
-        return res
+
+    def _fem_columns(self, res, spec, ctx, p, beam, hs):
+        """The paper's ABAQUS column against our plane-strain FE: converged (Richardson
+        and GCI over three meshes), on the paper's own mesh with each element, and the
+        plane-stress diagnosis; HSAPT against plane-stress FE (cross-model)."""
+        import fem
+        from cases.modal import mac_matrix, pair_modes
+
+        from .femcfg import fem_solve
+
+        cfg = p.fem
+        n_pub = len(p.abaqus)
+        meshes = cfg.quick_converged_meshes if ctx.quick else cfg.converged_meshes
+        cs = fem.convergence_study(beam, p.edges, n_pub + 2, cfg.converged_element,
+                                   [(m.nx, m.ny_skin, m.ny_core) for m in meshes], plane="strain")
+        fine = fem_solve(beam, p.edges, n_pub + 6, cfg.converged_element, "strain", meshes[-1])
+        modes = cs.modes[:n_pub]
+        kinds = [m.kind for m in modes]
+        labels = label_modes(kinds)
+        abq = np.array(p.abaqus, dtype=float)
+        res.add("published.abaqus_paired", abq, labels, "Hz")
+        f_ext = np.array([m.extrapolated_hz for m in modes])
+        res.add("fem_converged.f", f_ext, labels, "Hz")
+        res.add("fem_converged.gci", [m.gci for m in modes], labels)
+        fine_el = list(fine.elastic)
+
+        def paired_to_fine(sol):
+            pairs = {q.i: q.j for q in pair_modes(fine, sol)}
+            return nan_if_none([sol.frequency_hz[pairs[fine_el[k]]] if fine_el[k] in pairs else None
+                                for k in range(n_pub)])
+
+        paper = {}
+        for e in cfg.paper_elements:
+            sol_e = fem_solve(beam, p.edges, n_pub + 6, e, "strain", cfg.paper_mesh)
+            paper[e] = paired_to_fine(sol_e)
+            res.add(f"fem_paper_{e.replace('-', '_')}.f", paper[e], labels, "Hz")
+        if cfg.peer is not None and "q4" in cfg.paper_elements:
+            # the same element on the identical mesh: compare index by index
+            q4 = fem_solve(beam, p.edges, n_pub, "q4", "strain", cfg.paper_mesh)
+            ours = q4.frequency_hz[q4.elastic][:n_pub]
+            theirs = np.array(cfg.peer["frequencies_hz"][:n_pub])
+            lab = [f"mode{k + 1:02d}" for k in range(min(len(ours), len(theirs)))]
+            res.add("peer.f", theirs[:len(lab)], lab, "Hz")
+            res.add("fem_q4_paper_mesh_by_index.f", ours[:len(lab)], lab, "Hz")
+            res.tables.append(ResultTable(
+                f"Our q4 against a third-party solver on the paper's mesh, {edges_text(p.edges)}",
+                pd.DataFrame({"mode": np.arange(1, len(lab) + 1), "our q4 [Hz]": ours[:len(lab)],
+                              "peer [Hz]": theirs[:len(lab)],
+                              "rel. difference": ours[:len(lab)] / theirs[:len(lab)] - 1}),
+                f"{spec.name}_peer", note=f"Peer: {cfg.peer['source']}."))
+        smesh = cfg.quick_stress_mesh if ctx.quick else cfg.stress_mesh
+        stress = fem_solve(beam, p.edges, n_pub + 6, cfg.converged_element, "stress", smesh)
+        f_stress = paired_to_fine(stress)
+        res.add("fem_stress.f", f_stress, labels, "Hz")
+
+        rows = []
+        for k in range(n_pub):
+            row = {"mode": k + 1, "kind (our FE)": kinds[k], "paper ABAQUS [Hz]": abq[k],
+                   f"FE {cfg.converged_element} converged [Hz]": f_ext[k],
+                   "GCI [%]": 100 * modes[k].gci, "dev [%]": 100 * (f_ext[k] / abq[k] - 1)}
+            for e in cfg.paper_elements:
+                row[f"{e} paper mesh, dev [%]"] = 100 * (paper[e][k] / abq[k] - 1)
+            row["plane stress, dev [%]"] = 100 * (f_stress[k] / abq[k] - 1)
+            rows.append(row)
+        res.tables.append(ResultTable(
+            f"Table 2, {edges_text(p.edges)}: the paper's ABAQUS column against our plane FE",
+            pd.DataFrame(rows), f"{spec.name}_fem",
+            note=(f"Paired by kind: the paper's ABAQUS column lists the 10 lowest plane-strain "
+                  f"modes, so its mode k is our converged plane-strain FE's mode k, whose kind is "
+                  f"shown. Converged: {cfg.converged_element} on "
+                  f"{', '.join(m.text() for m in meshes)}, Richardson-extrapolated, with the grid "
+                  f"convergence index (safety factor 1.25). Paper mesh: {cfg.paper_mesh.text()} "
+                  f"(1800 elements), modes paired with the converged ones by MAC. Plane stress: "
+                  f"{cfg.converged_element} on {smesh.text()}.")))
+        conv_rows = []
+        for m in modes:
+            row = {"mode": m.index + 1, "kind": m.kind}
+            for mesh, fv in zip(cs.meshes, m.frequencies_hz):
+                row[f"{mesh[0]}x({mesh[1]}+{mesh[2]}+{mesh[1]}) [Hz]"] = fv
+            row.update({"observed order": m.order, "oscillatory": m.oscillatory,
+                        "extrapolated [Hz]": m.extrapolated_hz, "GCI": m.gci})
+            conv_rows.append(row)
+        res.tables.append(ResultTable(
+            f"Mesh convergence of the plane-strain FE, {edges_text(p.edges)}",
+            pd.DataFrame(conv_rows), f"{spec.name}_fem_convergence",
+            note="Modes matched across meshes by MAC; the observed order from the three meshes."))
+
+        # HSAPT against plane-stress FE (HSAPT's skins are plane-stress beams)
+        pairs = {q.i: q for q in pair_modes(hs, stress)}
+        x = np.linspace(0.0, beam.length, 201)
+        sh, sf = hs.skin_shapes(x), stress.skin_shapes(x)
+        flex = [i for i in hs.elastic if hs.kinds[i] == "flexural" and int(i) in pairs][:n_pub]
+        ratio, macw, flabels = [], [], []
+        for n, i in enumerate(flex):
+            j = pairs[int(i)].j
+            ratio.append(stress.frequency_hz[j] / hs.frequency_hz[i] - 1)
+            macw.append(float(mac_matrix(sh.stacked(("w_t", "w_b"))[i],
+                                         sf.stacked(("w_t", "w_b"))[j])[0, 0]))
+            flabels.append(f"flexural{n + 1:02d}")
+        res.add("hsapt_vs_fem_stress.f_rel", ratio, flabels)
+        res.add("hsapt_vs_fem_stress.mac_w", macw, flabels)
+        res.figures.append(_fem_deviation_figure(ctx, spec.name, p, abq, f_ext, paper, f_stress,
+                                                 cfg.converged_element))
+
+
+
+def _read_peer(t: Table, key: str, case: Case, edges, paper_mesh) -> dict:
+    """A third-party solver's frequencies on the paper's mesh, from a JSON file
+    beside the case (written by ``benchmarks/fem_bench.py --write-gold``)."""
+    import json
+
+    name = t.string(key)
+    path = case.path.parent / name
+    try:
+        data = json.loads(path.read_text())
+    except (OSError, ValueError) as exc:
+        raise t.error(key, f"cannot read {path}: {exc}") from None
+    bc = edges[0] if edges[0] == edges[1] else ",".join(edges)
+    freqs = data.get("frequencies_hz", {}).get(bc)
+    if freqs is None:
+        raise t.error(key, f"{path} has no frequencies for the edges {bc!r}")
+    if list(data.get("mesh", [])) != [paper_mesh.nx, paper_mesh.ny_skin, paper_mesh.ny_core]:
+        raise t.error(key, f"{path} is for the mesh {data.get('mesh')}, not the paper mesh")
+    return {"source": data.get("source", name), "frequencies_hz": [float(v) for v in freqs]}
+
+
+def _fem_deviation_figure(ctx, name, p, abq, f_ext, paper, f_stress, conv_element):
+    from reports.figures import deviation_plot
+
+    path, rel = ctx.figure_path(f"{name}_fem_deviation.png")
+    series = {f"{conv_element} converged (plane strain)": 100 * (f_ext / abq - 1)}
+    for e, f in paper.items():
+        series[f"{e} on the paper's mesh"] = 100 * (f / abq - 1)
+    series[f"{conv_element} plane stress"] = 100 * (f_stress / abq - 1)
+    title = f"Deviation from the paper's ABAQUS column, {edges_text(p.edges)}"
+    deviation_plot(path, np.arange(1, len(abq) + 1), series, title=title,
+                   xlabel="mode (paper's index)", ylabel="deviation [%]")
+    return ResultFigure(title, rel)
 
 
 def _deviation_figure(ctx, name, p, ours, rigid):
