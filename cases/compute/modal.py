@@ -489,10 +489,135 @@ class LossFactors(_HsaptVsFem):
         return res
 
 
+@dataclass(frozen=True)
+class ReportParams:
+    beam: str
+    bcs: tuple
+    modes: int
+    element: str
+    plane: str
+    meshes: tuple
+    quick_meshes: tuple
+
+
 class BeamReport(StudyType):
-    """The report of a new material case (filled in with the fem model)."""
+    """The report of any beam (a new material case): for each edge condition,
+    HSAPT against the plane FE model (Richardson-extrapolated over three meshes,
+    with the grid convergence index), paired by MAC; the HSAPT discretization's
+    own refinement check; modal loss factors when a layer is lossy; mode shapes.
+
+    Quantities carry the edge condition in their labels (``free/flexural01``),
+    so the checks of a case do not depend on the list of edge conditions.
+    """
 
     name = "beam_report"
 
-    def read_params(self, t, case):
-        raise t.error("type", "beam_report needs the fem model, not available yet")
+    def read_params(self, t: Table, case: Case) -> ReportParams:
+        from cases.model import parse_edges
+
+        from .femcfg import ELEMENTS, PLANES, read_meshes
+
+        beam = read_beam(t, case)
+        bcs = []
+        for i, text in enumerate(t.strings("bcs", default=["free", "clamped"])):
+            try:
+                bcs.append(parse_edges(text))
+            except ValueError as exc:
+                raise t.error(f"bcs[{i}]", str(exc)) from None
+        t.check("bcs", bool(bcs), "needs at least one edge condition")
+        modes = t.integer("modes", default=10, minimum=1)
+        ft = t.table("fem")
+        element = ft.string("element", default="q9", choices=ELEMENTS)
+        plane = ft.string("plane", default="stress", choices=PLANES)
+        meshes = read_meshes(ft, "meshes", 3)
+        quick = read_meshes(ft, "quick_meshes", 3) if ft.has("quick_meshes") else meshes
+        ft.finish()
+        return ReportParams(beam, tuple(bcs), modes, element, plane, meshes, quick)
+
+    def run(self, case: Case, spec, ctx: RunContext) -> StudyResult:
+        import fem
+        import hsapt
+        from reports.figures import bars_plot, shapes_plot
+
+        from .femcfg import fem_solve
+
+        p: ReportParams = spec.params
+        beam = case.beams[p.beam]
+        res = StudyResult(spec.id, spec.title, spec.description)
+        meshes = p.quick_meshes if ctx.quick else p.meshes
+        mesh_text = ", ".join(m.text() for m in meshes)
+        acc = {k: ([], []) for k in ("f_rel", "mac_w", "eta_rel", "gci", "hsapt_refinement", "hsapt_f")}
+
+        def put(key, value, label):
+            acc[key][0].append(value)
+            acc[key][1].append(label)
+
+        shapes_done = False
+        for edges in p.bcs:
+            bc = edges_text(edges)
+            hs = hsapt.solve(beam, edges, p.modes)
+            ne, deg = hs.discretization["elements"], hs.discretization["degree_w"]
+            fine_hs = hsapt.solve(beam, edges, p.modes, elements=2 * ne, degree=deg + 2)
+            put("hsapt_refinement", float(np.max(np.abs(hs.eigenvalues[hs.elastic] /
+                                                        fine_hs.eigenvalues[fine_hs.elastic] - 1))), bc)
+            cs = fem.convergence_study(beam, edges, p.modes + 2, p.element,
+                                       [(m.nx, m.ny_skin, m.ny_core) for m in meshes], plane=p.plane)
+            fe = fem_solve(beam, edges, p.modes + 6, p.element, p.plane, meshes[-1])
+            fe_el = [int(i) for i in fe.elastic]
+            conv = {fe_el[m.index]: m for m in cs.modes if m.index < len(fe_el)}
+            rows = _paired(hs, fe)
+            table = []
+            n_flex = 0
+            for r in rows:
+                m = conv.get(r["j"])
+                f_ext = m.extrapolated_hz if m is not None else np.nan
+                put("hsapt_f", r["f_hsapt"], f"{bc}/mode{r['i'] + 1 - (hs.n_modes - len(hs.elastic)):02d}")
+                table.append({"kind": r["kind"], "HSAPT [Hz]": r["f_hsapt"],
+                              "FE extrapolated [Hz]": f_ext,
+                              "FE GCI": m.gci if m is not None else np.nan,
+                              "FE/HSAPT - 1 [%]": 100 * (f_ext / r["f_hsapt"] - 1),
+                              "MAC w": r["mac_w"], "MAC all": r["mac"],
+                              "HSAPT eta": r["eta_hsapt"], "FE eta": r["eta_fem"]})
+                if r["kind"] == "flexural":
+                    n_flex += 1
+                    lab = f"{bc}/flexural{n_flex:02d}"
+                    put("f_rel", f_ext / r["f_hsapt"] - 1, lab)
+                    put("mac_w", r["mac_w"], lab)
+                    put("gci", m.gci if m is not None else np.nan, lab)
+                    if beam.is_lossy and r["eta_hsapt"] > 0:
+                        put("eta_rel", r["eta_fem"] / r["eta_hsapt"] - 1, lab)
+            res.tables.append(ResultTable(
+                f"{bc}: HSAPT against FE ({p.element}, plane {p.plane}), paired by MAC",
+                pd.DataFrame(table), f"{spec.name}_{bc.replace(',', '_')}",
+                note=f"FE: Richardson extrapolation over {mesh_text}, with its grid convergence "
+                     f"index. HSAPT: {ne} elements of degree {deg}; refined to {2 * ne} of degree "
+                     f"{deg + 2}, its eigenvalues change by at most "
+                     f"{acc['hsapt_refinement'][0][-1]:.1e}."))
+            if not shapes_done and rows:
+                shapes_done = True
+                x = np.linspace(0.0, beam.length, 201)
+                sh, sf = hs.skin_shapes(x), fe.skin_shapes(x)
+                panels = []
+                for r in rows[:8]:
+                    wt_h, wb_h = np.real(sh.w_t[r["i"]]), np.real(sh.w_b[r["i"]])
+                    wt_f, wb_f = np.real(sf.w_t[r["j"]]), np.real(sf.w_b[r["j"]])
+                    sc_h = max(np.abs(wt_h).max(), np.abs(wb_h).max()) or 1.0
+                    sign = np.sign(np.dot(np.r_[wt_h, wb_h], np.r_[wt_f, wb_f])) or 1.0
+                    sc_f = (max(np.abs(wt_f).max(), np.abs(wb_f).max()) or 1.0) * sign
+                    panels.append({"title": f"{r['kind']} {r['f_hsapt']:.0f} Hz, MAC w {r['mac_w']:.3f}",
+                                   "lines": [("HSAPT top", wt_h / sc_h, "b-"), ("HSAPT bottom", wb_h / sc_h, "b:"),
+                                             ("FE top", wt_f / sc_f, "r-"), ("FE bottom", wb_f / sc_f, "r:")]})
+                path, rel = ctx.figure_path(f"{spec.name}_shapes.png")
+                shapes_plot(path, 1e3 * x, panels, title=f"Skin deflections, {bc}", ylabel="w / max|w|")
+                res.figures.append(ResultFigure(f"Mode shapes, {bc}", rel))
+            if beam.is_lossy and rows:
+                path, rel = ctx.figure_path(f"{spec.name}_{bc.replace(',', '_')}_eta.png")
+                bars_plot(path, np.arange(1, len(rows) + 1),
+                          {"HSAPT": [r["eta_hsapt"] for r in rows], "FE": [r["eta_fem"] for r in rows]},
+                          title=f"Modal loss factors, {bc}", xlabel="mode", ylabel="loss factor",
+                          xticklabels=[r["kind"] for r in rows])
+                res.figures.append(ResultFigure(f"Modal loss factors, {bc}", rel))
+        for key, (vals, labels) in acc.items():
+            if vals:
+                res.add(key, vals, labels)
+        return res
