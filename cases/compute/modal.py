@@ -20,6 +20,15 @@ __all__ = ["Table2", "ModeShapes", "LossFactors", "BeamReport"]
 KINDS = ("flexural", "axial", "thickness", "sliding", "mixed")
 
 
+def _by_kind(sol, kinds) -> np.ndarray:
+    """Frequencies of a solution's elastic modes paired with a list of kinds (the
+    i-th mode of a kind with the i-th of that kind); NaN where there are too few."""
+    el = list(sol.elastic)
+    idx = pair_by_kind([sol.kinds[i] for i in el], list(kinds))
+    f = sol.frequency_hz[el]
+    return nan_if_none([f[i] if i is not None else None for i in idx])
+
+
 def _axial_closed_form(beam) -> float:
     """f = c/(2L), c = sqrt(sum of the skins' E A / mass per length) [Hz]."""
     EA = beam.width * (beam.top.material.E * beam.top.thickness
@@ -128,16 +137,11 @@ class Table2(StudyType):
         el = list(sol.elastic)
         kinds = [sol.kinds[i] for i in el]
         f = sol.frequency_hz[el]
-        idx = pair_by_kind(kinds, list(p.hsapt_kinds))
-        ours = nan_if_none([f[i] if i is not None else None for i in idx])
+        ours = _by_kind(sol, p.hsapt_kinds)
         res.add("hsapt.f", ours, labels, "Hz")
 
         stiff = beam.with_layer("core", material=beam.core.material.scaled(E=p.rigid_core_factor))
-        sol_r = hsapt.solve(stiff, p.edges, p.hsapt_modes)
-        el_r = list(sol_r.elastic)
-        idx_r = pair_by_kind([sol_r.kinds[i] for i in el_r], list(p.hsapt_kinds))
-        f_r = sol_r.frequency_hz[el_r]
-        rigid = nan_if_none([f_r[i] if i is not None else None for i in idx_r])
+        rigid = _by_kind(hsapt.solve(stiff, p.edges, p.hsapt_modes), p.hsapt_kinds)
         res.add("hsapt_rigid_core.f", rigid, labels, "Hz")
 
         axial = [f[i] for i, k in enumerate(kinds) if k == "axial"]
@@ -194,15 +198,22 @@ class Table2(StudyType):
         res.add("fem_converged.gci", [m.gci for m in modes], labels)
         fine_el = list(fine.elastic)
 
-        def paired_to_fine(sol):
-            pairs = {q.i: q.j for q in pair_modes(fine, sol)}
-            return nan_if_none([sol.frequency_hz[pairs[fine_el[k]]] if fine_el[k] in pairs else None
+        pairing = [{"mode": k + 1, "kind (converged FE)": kinds[k]} for k in range(n_pub)]
+
+        def paired_to_fine(sol, name):
+            pairs = {q.i: q for q in pair_modes(fine, sol)}
+            n_rigid = sol.n_modes - len(sol.elastic)
+            for k in range(n_pub):
+                q = pairs.get(fine_el[k])
+                pairing[k][f"{name}: mode"] = (q.j + 1 - n_rigid) if q else None
+                pairing[k][f"{name}: MAC"] = q.mac if q else np.nan
+            return nan_if_none([sol.frequency_hz[pairs[fine_el[k]].j] if fine_el[k] in pairs else None
                                 for k in range(n_pub)])
 
         paper = {}
         for e in cfg.paper_elements:
             sol_e = fem_solve(beam, p.edges, n_pub + 6, e, "strain", cfg.paper_mesh)
-            paper[e] = paired_to_fine(sol_e)
+            paper[e] = paired_to_fine(sol_e, f"{e} paper mesh")
             res.add(f"fem_paper_{e.replace('-', '_')}.f", paper[e], labels, "Hz")
         if cfg.peer is not None and "q4" in cfg.paper_elements:
             # the same element on the identical mesh: compare index by index
@@ -220,7 +231,7 @@ class Table2(StudyType):
                 f"{spec.name}_peer", note=f"Peer: {cfg.peer['source']}."))
         smesh = cfg.quick_stress_mesh if ctx.quick else cfg.stress_mesh
         stress = fem_solve(beam, p.edges, n_pub + 6, cfg.converged_element, "stress", smesh)
-        f_stress = paired_to_fine(stress)
+        f_stress = paired_to_fine(stress, "plane stress")
         res.add("fem_stress.f", f_stress, labels, "Hz")
 
         rows = []
@@ -267,6 +278,18 @@ class Table2(StudyType):
             macw.append(float(mac_matrix(sh.stacked(("w_t", "w_b"))[i],
                                          sf.stacked(("w_t", "w_b"))[j])[0, 0]))
             flabels.append(f"flexural{n + 1:02d}")
+        hs_pairs = {q.j: q for q in pair_modes(hs, fine)}
+        n_rigid_h = hs.n_modes - len(hs.elastic)
+        for k in range(n_pub):
+            q = hs_pairs.get(fine_el[k])
+            pairing[k]["HSAPT: mode"] = (q.i + 1 - n_rigid_h) if q else None
+            pairing[k]["HSAPT: kind"] = hs.kinds[q.i] if q else ""
+            pairing[k]["HSAPT: MAC"] = q.mac if q else np.nan
+        res.tables.append(ResultTable(
+            f"Mode pairing by MAC, {edges_text(p.edges)}: each model's mode paired with the "
+            f"converged plane-strain FE mode", pd.DataFrame(pairing), f"{spec.name}_pairing",
+            note="MAC of the four skin displacement fields (w and u of both skins) at 201 points, "
+                 "optimal assignment. Mode numbers count elastic modes."))
         res.add("hsapt_vs_fem_stress.f_rel", ratio, flabels)
         res.add("hsapt_vs_fem_stress.mac_w", macw, flabels)
         res.figures.append(_fem_deviation_figure(ctx, spec.name, p, abq, f_ext, paper, f_stress,
