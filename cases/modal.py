@@ -24,7 +24,7 @@ import numpy as np
 from .model import Beam
 
 __all__ = ["SkinShapes", "ModalSolution", "classify", "KINDS", "KIND_THRESHOLD",
-           "mac_matrix", "pair_modes", "classify_fractions", "skin_lever", "ModePair", "frequency_hz", "loss_factor"]
+           "mac_matrix", "pair_modes", "classify_fractions", "skin_lever", "orientation_signs", "ModePair", "frequency_hz", "loss_factor"]
 
 #: Mode kinds, with their definitions (see :func:`classify`).
 KINDS = ("flexural", "axial", "thickness", "sliding", "rigid", "mixed")
@@ -211,6 +211,23 @@ def classify(shapes: SkinShapes, lever: float, threshold: float = KIND_THRESHOLD
     fr = classify_fractions(shapes, lever)
     kind, share = max(fr.items(), key=lambda kv: kv[1])
     return kind if share >= threshold else "mixed"
+
+
+def orientation_signs(shapes: SkinShapes, fraction: float = 0.5) -> np.ndarray:
+    """The sign (+-1) of each mode that makes it point the conventional way.
+
+    Scanning the samples in the order of :meth:`SkinShapes.stacked` (w_t, w_b,
+    u_t, u_b, each along x), the first one whose magnitude reaches ``fraction``
+    of the mode's largest gets a positive real part. Unlike "the largest sample
+    is positive", this does not flip with round-off for modes whose largest
+    samples are equal and opposite (an antisymmetric mode of a symmetric beam).
+    """
+    s = shapes.stacked()
+    mag = np.abs(s)
+    first = np.argmax(mag >= fraction * mag.max(axis=1, keepdims=True), axis=1)
+    sign = np.sign(s[np.arange(s.shape[0]), first].real)
+    sign[sign == 0] = 1.0
+    return sign
 
 
 def skin_lever(beam: Beam) -> float:

@@ -9,9 +9,9 @@ conditions leave free. The rigid-body modes the edges admit are built exactly
 As in ``hsapt``: ``f = sqrt(Re lambda) / (2 pi)``, ``eta = Im lambda / Re lambda``;
 every mode is normalised with the unconjugated transpose, ``x^T M x = 1``, M
 the consistent mass of the whole plane body (width b); the sign of each mode
-makes its largest skin displacement sample (at the 201 points of
-:meth:`cases.modal.ModalSolution.sample_points`) have a positive real part;
-modes are listed rigid first, then by ascending Re lambda.
+is fixed by :func:`cases.modal.orientation_signs` on the skin displacements at
+the 201 points of :meth:`cases.modal.ModalSolution.sample_points`, as in
+hsapt; modes are listed rigid first, then by ascending Re lambda.
 """
 
 from __future__ import annotations
@@ -20,7 +20,7 @@ import math
 
 import numpy as np
 
-from cases.modal import classify, skin_lever
+from cases.modal import classify, orientation_signs, skin_lever
 from cases.model import EDGE_CONDITIONS, Beam
 
 from .assembly import assemble
@@ -140,10 +140,7 @@ def solve(beam: Beam, edges: tuple[str, str] = ("free", "free"), n_modes: int = 
         eigenvalues=np.concatenate([np.zeros(n_rigid), lam]).astype(complex),
         labels=[], discretization=_discretization(lm, free.size), matrices=lm, vectors=vectors)
     shapes = sol.skin_shapes(sol.sample_points())
-    stacked = shapes.stacked()
-    peak = stacked[np.arange(stacked.shape[0]), np.argmax(np.abs(stacked), axis=1)]
-    sign = np.where(peak.real < 0, -1.0, 1.0)
-    sol.vectors = sol.vectors * sign
+    sol.vectors = sol.vectors * orientation_signs(shapes)
     lever = skin_lever(beam)  # (the kinds do not depend on the signs)
     sol.labels = rigid_labels + [classify(shapes.select(i), lever)
                                  for i in range(n_rigid, sol.n_modes)]

@@ -15,8 +15,8 @@ transpose, M the consistent mass of the kinetic energy (skins plus the core's
 linear-through-depth motion). With that normalisation the modal expansion of
 the receptance ``(K - omega^2 M)^{-1} = sum_n x_n x_n^T / (lambda_n - omega^2)``
 holds exactly for complex symmetric K, which is what the power flow uses. The
-remaining sign is fixed so that the largest skin displacement sample of each
-mode has a positive real part.
+remaining sign is fixed by :func:`cases.modal.orientation_signs` (the first
+skin displacement sample reaching half the mode's largest is positive).
 """
 
 from __future__ import annotations
@@ -29,7 +29,7 @@ import scipy.linalg as sla
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-from cases.modal import ModalSolution, SkinShapes, classify, skin_lever
+from cases.modal import ModalSolution, SkinShapes, classify, orientation_signs, skin_lever
 from cases.model import EDGE_CONDITIONS, Beam
 
 from .assembly import Mesh
@@ -164,8 +164,7 @@ def solve(beam: Beam, edges: tuple[str, str] = ("free", "free"), n_modes: int = 
                         "degree_w": p, "degree_u_tau": p - 1, "dofs": int(free.size)},
         mesh=mesh, section=section, vectors=vectors)
     shapes = sol.skin_shapes(sol.sample_points())
-    sign = _signs(shapes)
-    sol.vectors = sol.vectors * sign
+    sol.vectors = sol.vectors * orientation_signs(shapes)
     lever = skin_lever(beam)
     sol.labels = rigid_labels + [classify(shapes.select(i), lever)
                                  for i in range(n_rigid, sol.n_modes)]
@@ -224,13 +223,3 @@ def _canonical_basis(null: np.ndarray) -> np.ndarray:
                 A[i] -= A[i, col] * A[row]
         row += 1
     return A[:row].T
-
-
-def _signs(shapes: SkinShapes) -> np.ndarray:
-    """+-1 per mode, making each mode's largest skin displacement sample have a
-    positive real part (the classification does not depend on the sign)."""
-    s = shapes.stacked()
-    idx = np.argmax(np.abs(s), axis=1)
-    sign = np.sign(s[np.arange(s.shape[0]), idx].real)
-    sign[sign == 0] = 1.0
-    return sign

@@ -35,8 +35,9 @@ def test_eigenpairs_normalisation_and_signs(request, beam_name, edges):
     assert np.all(np.diff(sol.eigenvalues.real) >= 0)
     assert np.iscomplexobj(X) == beam.is_lossy and (np.abs(X.imag).max() > 0) == beam.is_lossy
     s = sol.skin_shapes(sol.sample_points()).stacked()
-    peak = s[np.arange(s.shape[0]), np.argmax(np.abs(s), axis=1)]
-    assert np.all(peak.real > 0)
+    mag = np.abs(s)
+    first = np.argmax(mag >= 0.5 * mag.max(axis=1, keepdims=True), axis=1)
+    assert np.all(s[np.arange(s.shape[0]), first].real > 0)  # cases.modal.orientation_signs
     eta = sol.loss_factor[sol.elastic]
     if beam.is_lossy:
         assert np.all((eta > 0) & (eta < max(l.material.eta for l in beam.layers)))

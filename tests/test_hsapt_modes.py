@@ -89,3 +89,20 @@ def test_modes_are_independent_of_the_discretization_order(beam_b_lossy):
     x = np.linspace(0, beam_b_lossy.length, 41)
     sa, sb = a.skin_shapes(x), b.skin_shapes(x)
     assert np.allclose(sa.w_t, sb.w_t, atol=1e-6 * np.abs(sa.w_t).max())
+
+
+@pytest.mark.parametrize("name", ["beam_b", "beam_b_lossy"])
+def test_sparse_eigensolver_path_agrees_with_the_dense_one(name, request, monkeypatch):
+    """Very fine meshes go to ARPACK on the sparse mixed pencil (rigid modes
+    deflated); force that path on a normal mesh and compare."""
+    import hsapt.eigen as eigen
+
+    beam = request.getfixturevalue(name)
+    dense = solve(beam, ("free", "free"), 8, elements=4, degree=10)
+    monkeypatch.setattr(eigen, "DENSE_LIMIT", (0, 0))
+    sparse = solve(beam, ("free", "free"), 8, elements=4, degree=10)
+    assert sparse.labels == dense.labels
+    assert np.allclose(sparse.eigenvalues, dense.eigenvalues, rtol=1e-9, atol=1e-6)
+    x = np.linspace(0, beam.length, 31)
+    a, b = dense.skin_shapes(x), sparse.skin_shapes(x)
+    assert np.allclose(a.w_t, b.w_t, atol=1e-7 * np.abs(a.w_t).max())

@@ -50,3 +50,21 @@ def test_fem_pairs_with_fem_across_element_types(beam_b):
     assert len(pairs) >= 10 and k9 == k4
     axial = [p for p in pairs if q9.kinds[p.i] == "axial"][0]
     assert axial.i - 3 == 9 and axial.j - 3 == 8  # tenth in q9, ninth in q4
+
+
+def test_orientation_signs_do_not_flip_on_ties():
+    """An antisymmetric shape has equal and opposite largest samples; a rule based
+    on the largest sample alone flips with round-off, this one does not."""
+    import numpy as np
+
+    from cases.modal import SkinShapes, orientation_signs
+
+    x = np.linspace(0, 1, 11)
+    w = np.cos(np.pi * x)[None, :]  # +1 at x = 0, -1 at x = 1
+    for eps in (1e-15, -1e-15):
+        wt = w.copy()
+        wt[0, -1] *= 1 + eps
+        zero = np.zeros_like(wt)
+        s = SkinShapes(x, wt, wt, zero, zero)
+        assert orientation_signs(s)[0] == 1.0
+        assert orientation_signs(SkinShapes(x, -wt, -wt, zero, zero))[0] == -1.0
