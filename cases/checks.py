@@ -10,10 +10,12 @@ Statuses:
     longer there (every value now agrees: the case file must be updated).
 ``KNOWN``
     a row outside tolerance of a check that the case file declares a known
-    disagreement (``expect = "disagree"``), explained by another check
-    (``because``) that passes. It is shown with its size in every report and
-    does not fail the run. Rows of such a check that agree are ``PASS``; if
-    every row agrees, the declaration is stale and the check fails.
+    disagreement (``expect = "disagree"``): either explained by another check
+    (``because``) that passes, or (``reason``) a claim of the paper that our
+    computation does not support, the reason stated. It is shown with its size
+    in every report and does not fail the run. Rows of such a check that agree
+    are ``PASS``; if every row agrees, the declaration is stale and the check
+    fails.
 ``SKIP``
     a check declared ``quick = false`` in a ``--quick`` run.
 
@@ -115,6 +117,8 @@ def evaluate(study: StudySpec, result: StudyResult, *, quick: bool, gold: GoldFi
                 r.status = "FAIL"
                 r.message = ("declared a disagreement, but every value agrees: "
                              "update the case file")
+        if check.because is None:
+            continue
         expl = by_check.get(check.because, [])
         explained = bool(expl) and all(e.status in ("PASS", "SKIP") for e in expl)
         for r in mine:
@@ -128,7 +132,7 @@ def evaluate(study: StudySpec, result: StudyResult, *, quick: bool, gold: GoldFi
 def _evaluate_one(study, check, result, quick, mode, gold, regen_gold):
     base = dict(case=study.case, study=study.name, check=check.id, quantity=check.quantity,
                 reference_kind=check.reference_kind, tolerance=check.tolerance.to_dict(),
-                expect=check.expect, because=check.because, note=check.note)
+                expect=check.expect, because=check.because or check.reason, note=check.note)
     q = result.quantities.get(check.quantity)
     if q is None:
         msg = (f"study failed: {result.error}" if result.error else
@@ -137,6 +141,8 @@ def _evaluate_one(study, check, result, quick, mode, gold, regen_gold):
         return [CheckRow(id=f"{study.id}.{check.id}", label="", reference=None, computed=None,
                          error=None, status="FAIL", message=msg, **base)]
     n = q.values.size
+    if n == 0:  # e.g. loss factors of a beam with no lossy layer: nothing to check
+        return []
     refs, ref_msg = _references(check, q, result, study, mode, gold, regen_gold)
     out = []
     for i in range(n):
@@ -161,8 +167,14 @@ def _evaluate_one(study, check, result, quick, mode, gold, regen_gold):
             message = "" if within else _offence(c, r, err, check)
         else:  # a declared disagreement: the rows that agree pass
             status = "PASS" if within else "KNOWN"
-            message = "" if within else (f"known disagreement, explained by "
-                                         f"{check.because!r}: " + _offence(c, r, err, check))
+            if within:
+                message = ""
+            elif check.because is not None:
+                message = (f"known disagreement, explained by {check.because!r}: "
+                           + _offence(c, r, err, check))
+            else:
+                message = (f"the paper's claim is not supported by our computation: "
+                           + _offence(c, r, err, check) + f". {check.reason}")
         out.append(CheckRow(id=rid, label=label, reference=r, computed=c, error=err,
                             status=status, message=message, **base))
     return out

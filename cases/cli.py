@@ -37,6 +37,9 @@ from .model import EDGE_CONDITIONS, parse_edges  # noqa: E402
 __all__ = ["main", "build_parser"]
 
 MODELS = ("hsapt", "fem")
+#: More HSAPT modes than this is almost certainly a typo: the mesh, the memory
+#: and the time grow with the number of modes.
+MAX_HSAPT_MODES = 500
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -59,7 +62,8 @@ def build_parser() -> argparse.ArgumentParser:
                    help="number of elastic modes (rigid-body modes are listed in addition)")
     m.add_argument("--json", action="store_true", help="print one JSON object")
     m.add_argument("--shapes", type=int, default=0, metavar="N",
-                   help="with --json, add the skin mode shapes sampled at N points")
+                   help="with --json, add the skin mode shapes w_t, w_b, u_t, u_b sampled at N "
+                        "points (real parts of complex modes)")
     h = m.add_argument_group("hsapt discretization")
     h.add_argument("--elements", type=int, help="number of p-elements (default: from --modes)")
     h.add_argument("--degree", type=int, help="degree of the deflections, >= 3 (default 16)")
@@ -163,6 +167,9 @@ def solve_modes(args, beam, edges):
             raise _option_error("--degree", f"must be at least 3, got {args.degree}")
         if args.elements is not None and args.elements < 1:
             raise _option_error("--elements", f"must be at least 1, got {args.elements}")
+        if args.modes > MAX_HSAPT_MODES:
+            raise _option_error("--modes", f"at most {MAX_HSAPT_MODES} for --model hsapt, "
+                                           f"got {args.modes}")
         try:
             return solve(beam, edges, args.modes, elements=args.elements, degree=args.degree)
         except ValueError as exc:

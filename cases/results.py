@@ -23,7 +23,7 @@ class Quantity:
     unit: str = ""
 
     def __post_init__(self):
-        self.values = np.atleast_1d(np.asarray(self.values, dtype=float))
+        self.values = np.asarray(self.values, dtype=float).reshape(-1)
         if len(self.labels) != self.values.size:
             raise ValueError("one label per value")
 

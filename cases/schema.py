@@ -59,7 +59,12 @@ class Table:
         self._used.add(key)
         if key not in self.data:
             if default is MISSING:
-                raise self.error(key, "missing required key")
+                import difflib
+
+                near = difflib.get_close_matches(key, [k for k in self.data if k not in self._used],
+                                                 n=1, cutoff=0.6)
+                hint = f" (found {near[0]!r}: a typo?)" if near else ""
+                raise self.error(key, f"missing required key{hint}")
             return default
         return self.data[key]
 

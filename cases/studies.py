@@ -17,6 +17,8 @@ parameters, and the checks on the quantities it produces, declared beside it::
     tolerance = { rel = 0.01 }           # or { abs = ... }, or { min = ..., max = ... }
     expect = "disagree"                  # optional: a known disagreement ...
     because = "rigid_core_vs_paper"      # ... explained by this check, which must pass
+    # reason = "..."                     # ... or, for a claim of the paper that our
+                                         # computation does not support, why
     note = "why this reference and this tolerance"
 
 A quantity holding several values (one per mode, say) gives one check row per
@@ -90,6 +92,7 @@ class CheckSpec:
     tolerance: Tolerance
     expect: str = "agree"
     because: str | None = None
+    reason: str | None = None
     note: str = ""
     quick: bool = True  # also checked by --quick runs
     key_path: str = ""
@@ -161,16 +164,19 @@ def _check(t: Table, study: str) -> CheckSpec:
         raise t.error("tolerance", "a non-regression check needs rel or abs")
     expect = t.string("expect", default="agree", choices=EXPECT)
     because = t.string("because", default=None) if t.has("because") else None
-    if expect == "disagree" and because is None:
-        raise t.error("because", "a known disagreement must name the check that explains it")
-    if expect == "agree" and because is not None:
-        raise t.error("because", "only a check with expect = \"disagree\" names an explanation")
+    reason = t.string("reason", default=None) if t.has("reason") else None
+    if expect == "disagree" and (because is None) == (reason is None):
+        raise t.error("because", "a known disagreement needs either 'because' (the check that "
+                                 "explains it) or 'reason' (why the paper's claim is not supported)")
+    if expect == "agree" and (because is not None or reason is not None):
+        raise t.error("because" if because else "reason",
+                      "only a check with expect = \"disagree\" names an explanation")
     note = t.string("note", default="")
     quick = t.boolean("quick", default=True)
     t.finish()
     return CheckSpec(id=cid, quantity=quantity, reference=reference, reference_kind=kind,
-                     tolerance=tol, expect=expect, because=because, note=note, quick=quick,
-                     key_path=t.path)
+                     tolerance=tol, expect=expect, because=because, reason=reason, note=note,
+                     quick=quick, key_path=t.path)
 
 
 def _tolerance(t: Table) -> Tolerance:

@@ -15,7 +15,8 @@ import pandas as pd
 
 __all__ = ["write_report", "render_markdown", "render_html", "render_junit", "summary_dict"]
 
-_STATUS_MARK = {"PASS": "OK", "FAIL": "NOOK", "KNOWN": "KNOWN", "SKIP": "SKIP"}
+# the same status words in every output (summary.json, checks.csv, junit.xml, report)
+_STATUS_MARK = {"PASS": "PASS", "FAIL": "FAIL", "KNOWN": "KNOWN", "SKIP": "SKIP"}
 
 
 def write_report(outcome, directory: str | Path) -> None:
@@ -139,8 +140,10 @@ def render_markdown(outcome) -> str:
         "",
         "Reference kinds: *closed-form* (an exact solution), *published* (the paper), "
         "*cross-model* (another of our models), *non-regression* (our own gold value). "
-        "KNOWN marks a declared disagreement with the paper, shown with its size and "
-        "explained by the check it names; it does not fail the run.",
+        "PASS within tolerance; FAIL outside it (these fail the run); KNOWN a declared "
+        "disagreement with the paper, shown with its size and explained by the check it "
+        "names, or a claim of the paper our computation does not support, with the reason "
+        "(it does not fail the run); SKIP not checked in a quick run.",
         "",
     ]
     fails = [r for r in outcome.rows if r.status == "FAIL"]
@@ -190,7 +193,7 @@ padding:0 1em;color:#222;line-height:1.45}
 table{border-collapse:collapse;margin:0.6em 0;font-size:0.88em}
 th,td{border:1px solid #ccc;padding:0.2em 0.5em;text-align:right}
 th{background:#f2f2f2} td:first-child,th:first-child{text-align:left}
-.OK{background:#e5f5e5}.NOOK{background:#fbe0e0;font-weight:bold}.KNOWN{background:#fff3d6}
+.PASS{background:#e5f5e5}.FAIL{background:#fbe0e0;font-weight:bold}.KNOWN{background:#fff3d6}
 .SKIP{background:#eee;color:#777} img{max-width:100%} code{background:#f5f5f5;padding:0 0.2em}
 pre{background:#f7f7f7;padding:0.5em;overflow:auto}
 """
@@ -229,7 +232,7 @@ def render_html(outcome, directory: Path) -> str:
             if res.description:
                 parts.append(f"<p>{esc(res.description)}</p>")
             if res.error:
-                parts.append(f"<p class='NOOK'>The study failed: <code>{esc(res.error)}</code></p>")
+                parts.append(f"<p class='FAIL'>The study failed: <code>{esc(res.error)}</code></p>")
             for t in res.tables:
                 parts.append(f"<p><b>{esc(t.title)}</b></p>")
                 parts.append(t.frame.to_html(index=False, float_format=lambda v: f"{v:.6g}",

@@ -192,14 +192,15 @@ def test_report_directory_is_replaced_whole(tmp_path, capsys):
     assert [p.name for p in tmp_path.iterdir() if p.name.startswith(".")] == []
 
 
-@pytest.mark.parametrize("snippet, key", [
-    ('tolerance = { rel = 0.005 }', "tolerance"),
-    ('because = "nowhere"', "because"),
+@pytest.mark.parametrize("key, replacement", [
+    ("tolerance", 'tolerance = { rel = 0.005, abs = 1.0 }'),
+    ("because", 'tolerance = { rel = 0.005 }\nexpect = "disagree"\nbecause = "nowhere"'),
+    ("because", 'tolerance = { rel = 0.005 }\nexpect = "disagree"'),
+    ("because", 'tolerance = { rel = 0.005 }\nexpect = "disagree"\nbecause = "x"\nreason = "y"'),
+    ("reason", 'tolerance = { rel = 0.005 }\nreason = "an agreeing check needs none"'),
 ])
-def test_bad_check_declarations(tmp_path, capsys, snippet, key):
-    text = STIFF.replace('tolerance = { rel = 0.005 }', {
-        "tolerance": 'tolerance = { rel = 0.005, abs = 1.0 }',
-        "because": 'tolerance = { rel = 0.005 }\nexpect = "disagree"\nbecause = "nowhere"'}[key])
+def test_bad_check_declarations(tmp_path, capsys, key, replacement):
+    text = STIFF.replace('tolerance = { rel = 0.005 }', replacement)
     case = one_study_case(tmp_path, text)
     code, _, err = run(capsys, "run", case, "--out", tmp_path / "rep")
     assert code == 2 and key in err and not (tmp_path / "rep").exists()

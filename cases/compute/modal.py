@@ -48,7 +48,7 @@ class Table2Fem:
     quick_converged_meshes: tuple
     stress_mesh: object
     quick_stress_mesh: object
-    peer: dict | None = None  # {"source": str, "frequencies_hz": [...]} on the paper mesh
+    peer: str | None = None  # a JSON file of a third-party solver's frequencies on the paper mesh
 
 
 @dataclass(frozen=True)
@@ -102,9 +102,7 @@ class Table2(StudyType):
             for e in elements:
                 ft.check("paper_elements", e in ELEMENTS, f"unknown element {e!r}")
             conv = ft.string("converged_element", default="q9", choices=ELEMENTS)
-            peer = None
-            if ft.has("peer"):
-                peer = _read_peer(ft, "peer", case, edges, read_mesh(ft, "paper_mesh"))
+            peer = str(case.path.parent / ft.string("peer")) if ft.has("peer") else None
             fem = Table2Fem(read_mesh(ft, "paper_mesh"), elements, conv,
                             read_meshes(ft, "converged_meshes", 3),
                             read_meshes(ft, "quick_converged_meshes", 3),
@@ -153,7 +151,6 @@ class Table2(StudyType):
             rows.append({
                 "mode": i + 1,
                 "kind (paper HSAPT)": p.hsapt_kinds[i],
-                "paper ABAQUS [Hz]": p.abaqus[i] if i < len(p.abaqus) else np.nan,
                 "paper HSAPT [Hz]": p.hsapt[i],
                 "our HSAPT [Hz]": ours[i],
                 "dev vs paper HSAPT [%]": 100 * (ours[i] / p.hsapt[i] - 1),
@@ -215,11 +212,17 @@ class Table2(StudyType):
             sol_e = fem_solve(beam, p.edges, n_pub + 6, e, "strain", cfg.paper_mesh)
             paper[e] = paired_to_fine(sol_e, f"{e} paper mesh")
             res.add(f"fem_paper_{e.replace('-', '_')}.f", paper[e], labels, "Hz")
+        peer = None
         if cfg.peer is not None and "q4" in cfg.paper_elements:
+            try:
+                peer = _read_peer(cfg.peer, p.edges, cfg.paper_mesh)
+            except (OSError, ValueError) as exc:
+                res.notes.append(f"The third-party reference could not be read: {exc}")
+        if peer is not None:
             # the same element on the identical mesh: compare index by index
             q4 = fem_solve(beam, p.edges, n_pub, "q4", "strain", cfg.paper_mesh)
             ours = q4.frequency_hz[q4.elastic][:n_pub]
-            theirs = np.array(cfg.peer["frequencies_hz"][:n_pub])
+            theirs = np.array(peer["frequencies_hz"][:n_pub])
             lab = [f"mode{k + 1:02d}" for k in range(min(len(ours), len(theirs)))]
             res.add("peer.f", theirs[:len(lab)], lab, "Hz")
             res.add("fem_q4_paper_mesh_by_index.f", ours[:len(lab)], lab, "Hz")
@@ -228,7 +231,7 @@ class Table2(StudyType):
                 pd.DataFrame({"mode": np.arange(1, len(lab) + 1), "our q4 [Hz]": ours[:len(lab)],
                               "peer [Hz]": theirs[:len(lab)],
                               "rel. difference": ours[:len(lab)] / theirs[:len(lab)] - 1}),
-                f"{spec.name}_peer", note=f"Peer: {cfg.peer['source']}."))
+                f"{spec.name}_peer", note=f"Peer: {peer['source']}."))
         smesh = cfg.quick_stress_mesh if ctx.quick else cfg.stress_mesh
         stress = fem_solve(beam, p.edges, n_pub + 6, cfg.converged_element, "stress", smesh)
         f_stress = paired_to_fine(stress, "plane stress")
@@ -246,9 +249,11 @@ class Table2(StudyType):
         res.tables.append(ResultTable(
             f"Table 2, {edges_text(p.edges)}: the paper's ABAQUS column against our plane FE",
             pd.DataFrame(rows), f"{spec.name}_fem",
-            note=(f"Paired by kind: the paper's ABAQUS column lists the 10 lowest plane-strain "
-                  f"modes, so its mode k is our converged plane-strain FE's mode k, whose kind is "
-                  f"shown. Converged: {cfg.converged_element} on "
+            note=(f"The paper's ABAQUS column lists the lowest plane-strain modes of its model, "
+                  f"so its mode k is paired with mode k of our converged plane-strain FE (by "
+                  f"index, which is sound within one kind of model once both are converged; across "
+                  f"models, or on the coarse paper mesh, the order changes: see the MAC pairing "
+                  f"table); the kind shown is that of our mode. Converged: {cfg.converged_element} on "
                   f"{', '.join(m.text() for m in meshes)}, Richardson-extrapolated, with the grid "
                   f"convergence index (safety factor 1.25). Paper mesh: {cfg.paper_mesh.text()} "
                   f"(1800 elements), modes paired with the converged ones by MAC. Plane stress: "
@@ -297,24 +302,23 @@ class Table2(StudyType):
 
 
 
-def _read_peer(t: Table, key: str, case: Case, edges, paper_mesh) -> dict:
+def _read_peer(path: str, edges, paper_mesh) -> dict:
     """A third-party solver's frequencies on the paper's mesh, from a JSON file
-    beside the case (written by ``benchmarks/fem_bench.py --write-gold``)."""
+    beside the case (written by ``benchmarks/fem_bench.py --write-gold``).
+
+    Read when the study runs, so that a copy of the case elsewhere still loads;
+    a missing or mismatched file makes the peer checks fail with the reason.
+    """
     import json
 
-    name = t.string(key)
-    path = case.path.parent / name
-    try:
-        data = json.loads(path.read_text())
-    except (OSError, ValueError) as exc:
-        raise t.error(key, f"cannot read {path}: {exc}") from None
-    bc = edges[0] if edges[0] == edges[1] else ",".join(edges)
+    data = json.loads(open(path).read())
+    bc = edges_text(edges)
     freqs = data.get("frequencies_hz", {}).get(bc)
     if freqs is None:
-        raise t.error(key, f"{path} has no frequencies for the edges {bc!r}")
+        raise ValueError(f"{path} has no frequencies for the edges {bc!r}")
     if list(data.get("mesh", [])) != [paper_mesh.nx, paper_mesh.ny_skin, paper_mesh.ny_core]:
-        raise t.error(key, f"{path} is for the mesh {data.get('mesh')}, not the paper mesh")
-    return {"source": data.get("source", name), "frequencies_hz": [float(v) for v in freqs]}
+        raise ValueError(f"{path} is for the mesh {data.get('mesh')}, not the paper mesh")
+    return {"source": data.get("source", path), "frequencies_hz": [float(v) for v in freqs]}
 
 
 def _fem_deviation_figure(ctx, name, p, abq, f_ext, paper, f_stress, conv_element):
@@ -641,6 +645,5 @@ class BeamReport(StudyType):
                           xticklabels=[r["kind"] for r in rows])
                 res.figures.append(ResultFigure(f"Modal loss factors, {bc}", rel))
         for key, (vals, labels) in acc.items():
-            if vals:
-                res.add(key, vals, labels)
+            res.add(key, vals, labels)  # empty (no rows to check) e.g. eta_rel of an elastic beam
         return res

@@ -110,24 +110,48 @@ class PowerSpectra(StudyType):
         for k in ("P1", "P5"):
             a, b = band_power(ff, prog_f.power_w[k], (lo, hi)), band_power(ff, full.power_w[k], (lo, hi))
             res.add(f"full_vs_progressive.{k}_band_rel", [a / b - 1], [f"{lo:g}-{hi:.0f} Hz"])
+        # why the modal and the full model differ: modal truncation. With twice the
+        # modes the pointwise difference must shrink (the omitted modes' flexibility).
+        n_modes = system.n_modes
+        prog_2n = pfa.power_flow(system, ff, method="progressive", n_modes=2 * n_modes)
         band_rows = []
         names, vals = [], []
+        worst = {}
         for k in ("P1", "P3", "P5"):
             for bname, band in bands.items():
                 v = band_power(f, prog.power_w[k], band)
-                band_rows.append({"power": k, "band": bname, "from [Hz]": band[0], "to [Hz]": band[1],
-                                  "band power [W Hz]": v,
-                                  "full model [W Hz]": band_power(ff, full.power_w[k], band)})
+                a = band_power(ff, prog_f.power_w[k], band)
+                b = band_power(ff, full.power_w[k], band)
+                mk = (ff >= band[0]) & (ff <= band[1])
+                d_n = float(np.max(np.abs(prog_f.power_w[k][mk] / full.power_w[k][mk] - 1)))
+                d_2n = float(np.max(np.abs(prog_2n.power_w[k][mk] / full.power_w[k][mk] - 1)))
+                worst[(k, bname)] = (d_n, d_2n)
+                band_rows.append({
+                    "power": k, "band": bname, "from [Hz]": band[0], "to [Hz]": band[1],
+                    f"progressive, {f.size} f [W Hz]": v,
+                    f"progressive, {ff.size} f [W Hz]": a, f"full, {ff.size} f [W Hz]": b,
+                    "progressive/full - 1 (same grid)": a / b - 1,
+                    f"max pointwise |prog/full - 1|, {n_modes} modes": d_n,
+                    f"same, {2 * n_modes} modes": d_2n})
                 names.append(f"{k}-{bname}")
                 vals.append(v)
         res.add("band_power", vals, names, "W Hz")
+        elastic = [(k, b) for k in ("P1", "P3", "P5") for b in ("medium", "high")]
+        res.add("truncation.pointwise_ratio",
+                [worst[kb][1] / worst[kb][0] for kb in elastic], [f"{k}-{b}" for k, b in elastic])
         res.tables.append(ResultTable(
-            "Band-integrated power (integral of P over f), progressive and full model",
+            "Band-integrated power (integral of P over f): progressive and full model",
             pd.DataFrame(band_rows), f"{spec.name}_bands",
-            note=f"Bands: the paper's low/medium/high frequency ranges as pfa.claims defines them, "
-                 f"and the band below the raft's first elastic mode ({f_el:.0f} Hz, free-free), "
-                 f"where the modal model truncated at {prog.n_modes} modes and the full model "
-                 f"should agree. Full model: {full.discretization}."))
+            note=f"Bands: the paper's low, medium and high frequency ranges as pfa.claims defines "
+                 f"them, and the band below the raft's first elastic mode ({f_el:.0f} Hz, "
+                 f"free-free). Compare the models on the same grid ({ff.size} frequencies): on "
+                 f"coarser grids a band integral over sharp resonances carries quadrature error "
+                 f"of its own (the {f.size}- and {ff.size}-point progressive columns differ by "
+                 f"that alone). The remaining difference is modal truncation: the "
+                 f"{n_modes}-mode model lacks the static flexibility of the omitted modes, so its "
+                 f"resonances sit slightly high and on their flanks it differs pointwise from the "
+                 f"full model by the percentages shown; with {2 * n_modes} modes the pointwise "
+                 f"difference shrinks (the 'truncation' check). Full model: {full.discretization}."))
         path, relp = ctx.figure_path(f"{spec.name}.png")
         series = {f"{k} progressive": prog.power_w[k] for k in ("P1", "P3", "P5")}
         spectra_plot(path, f, series, title="Fig. 5: power flow spectra")
@@ -198,6 +222,7 @@ class PowerClaims(StudyType):
                          "the paper says": c.claim, "metric": c.metric,
                          "band [Hz]": f"{c.band_hz[0]:g}-{c.band_hz[1]:g}", "value": c.value,
                          "unit": c.unit, "pfa default threshold": f"{c.comparison} {c.threshold}"})
+        res.add("claims.values", [r["value"] for r in rows], [r["claim"] for r in rows])
         res.tables.append(ResultTable("The Section 4 claims as metrics", pd.DataFrame(rows),
                                       f"{spec.name}_claims",
                                       note="Each claim's pass/fail is the check below with the same "
