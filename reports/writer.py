@@ -139,7 +139,8 @@ def render_markdown(outcome) -> str:
         f"disagreements, {s['skip']} skipped.**",
         "",
         "Reference kinds: *closed-form* (an exact solution), *published* (the paper), "
-        "*cross-model* (another of our models), *non-regression* (our own gold value). "
+        "*cross-model* (another of our models, another discretization of the same model, or "
+        "CalculiX), *non-regression* (our own gold value). "
         "PASS within tolerance; FAIL outside it (these fail the run); KNOWN a declared "
         "disagreement with the paper, shown with its size and explained by the check it "
         "names, or a claim of the paper our computation does not support, with the reason "
