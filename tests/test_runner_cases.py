@@ -41,6 +41,20 @@ def test_material_template_gives_a_report_without_code(tmp_path, capsys):
     assert "HSAPT against FE" in md and "FE/HSAPT - 1 [%]" in md
 
 
+def test_material_template_with_an_elastic_beam(tmp_path, capsys):
+    """No lossy layer: the loss-factor check has no rows, and nothing fails."""
+    case = tmp_path / "elastic.toml"
+    text = (CASES_DIR / "templates" / "sandwich_beam.toml").read_text()
+    assert "eta = 0.03\n" in text
+    case.write_text(text.replace("eta = 0.03\n", "").replace(
+        'bcs = ["free", "clamped", "clamped,free"]', 'bcs = ["clamped"]'))
+    out = tmp_path / "report"
+    code, stdout, _ = run(capsys, "run", case, "--out", out, "--quick", "--no-progress")
+    checks = by_check(json.loads((out / "summary.json").read_text()))
+    assert code == 0, stdout
+    assert "loss_factors" not in checks and len(checks["frequencies"]) >= 8
+
+
 def test_section4_method_checks_pass_and_claims_are_reported(tmp_path, capsys):
     out = tmp_path / "report"
     code, stdout, _ = run(capsys, "run", CASES_DIR / "section4_raft.toml", "--out", out, "--quick",
