@@ -173,7 +173,7 @@ def _evaluate_one(study, check, result, quick, mode, gold, regen_gold):
                 message = (f"known disagreement, explained by {check.because!r}: "
                            + _offence(c, r, err, check))
             else:
-                message = (f"the paper's claim is not supported by our computation: "
+                message = ("the paper's claim is not supported by our computation: "
                            + _offence(c, r, err, check) + f". {check.reason}")
         out.append(CheckRow(id=rid, label=label, reference=r, computed=c, error=err,
                             status=status, message=message, **base))

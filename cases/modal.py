@@ -17,7 +17,7 @@ Nothing here knows any physics of a particular model, so that ``hsapt`` and
 from __future__ import annotations
 
 from abc import ABC, abstractmethod
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 

@@ -148,10 +148,6 @@ class Beam:
         """True when any layer has a non-zero loss factor."""
         return any(l.material.eta != 0.0 for l in self.layers)
 
-    def replace(self, **changes) -> "Beam":
-        """A copy with fields replaced (``dataclasses.replace``)."""
-        return dataclasses.replace(self, **changes)
-
     def with_layer(self, which: str, *, material: Material | None = None,
                    thickness: float | None = None) -> "Beam":
         """A copy with one layer ('top', 'core' or 'bottom') changed."""

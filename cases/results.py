@@ -27,10 +27,6 @@ class Quantity:
         if len(self.labels) != self.values.size:
             raise ValueError("one label per value")
 
-    @classmethod
-    def scalar(cls, value: float, label: str = "", unit: str = "") -> "Quantity":
-        return cls(np.array([value]), [label], unit)
-
 
 @dataclass
 class ResultTable:

@@ -27,7 +27,6 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg as sla
 import scipy.sparse as sp
-import scipy.sparse.linalg as spla
 
 from cases.modal import ModalSolution, SkinShapes, classify, orientation_signs, skin_lever
 from cases.model import EDGE_CONDITIONS, Beam

@@ -1,6 +1,7 @@
 """The case runner: check statuses, exit codes, the report directory and its files."""
 
 import json
+from pathlib import Path
 import xml.etree.ElementTree as ET
 
 import pytest
@@ -11,7 +12,7 @@ from cases.loader import CASES_DIR
 BASE = (CASES_DIR / "appendix_b.toml").read_text()
 
 
-def one_study_case(tmp_path, checks: str, name="mini") -> "Path":
+def one_study_case(tmp_path, checks: str, name="mini") -> Path:
     """A case with the Appendix B beam and one HSAPT-only table2 study (fast)."""
     head = BASE.split("# ---------------------------------------------------------------- Table 2")[0]
     study = """

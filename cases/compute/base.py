@@ -7,9 +7,8 @@ from typing import Any
 
 import numpy as np
 
-from ..errors import CaseError
 from ..loader import Case
-from ..model import Beam, parse_edges
+from ..model import parse_edges
 from ..results import RunContext, StudyResult
 from ..schema import Table
 
@@ -67,11 +66,3 @@ def nan_if_none(values) -> np.ndarray:
 def edges_text(edges: tuple[str, str]) -> str:
     return edges[0] if edges[0] == edges[1] else f"{edges[0]},{edges[1]}"
 
-
-def require(cond: bool, source: str, key: str, problem: str) -> None:
-    if not cond:
-        raise CaseError(source, key, problem)
-
-
-def beam_of(case: Case, name: str) -> Beam:
-    return case.beams[name]
