@@ -28,7 +28,7 @@ from skfem.assembly import CellBasis
 
 from cases.model import Beam
 
-from .constitutive import LayerModuli
+from .constitutive import CORE_MODELS, LayerModuli
 from .elements import ElementSpec, element_spec
 from .forms import mass, stiffness, stiffness_bbar
 from .mesh import LAYERS, SandwichMesh
@@ -37,7 +37,7 @@ __all__ = ["FeMatrices", "assemble", "stiffness_matrix", "mass_matrix", "condens
            "MODULI"]
 
 #: The modulus parameters of the stiffness forms (all scale with a loss factor).
-MODULI = ("lam", "mu", "G", "kappa")
+MODULI = ("C11", "C12", "C22", "G", "lam", "mu", "kappa")
 
 
 @dataclass
@@ -58,6 +58,8 @@ class FeMatrices:
         no layer is lossy): ``K = storage + i loss``.
     mass : csr_matrix
         The consistent mass.
+    core : str
+        ``"plane"`` or ``"antiplane"`` (the core's idealisation).
     """
 
     smesh: SandwichMesh
@@ -67,6 +69,7 @@ class FeMatrices:
     storage: sp.csr_matrix
     loss: sp.csr_matrix | None
     mass: sp.csr_matrix
+    core: str = "plane"
 
     @property
     def beam(self) -> Beam:
@@ -81,7 +84,7 @@ class FeMatrices:
 
 
 def assemble(smesh: SandwichMesh, element: str = "q9", plane: str = "strain", *,
-             taylor: bool = True) -> FeMatrices:
+             core: str = "plane", taylor: bool = True) -> FeMatrices:
     """Assemble a sandwich mesh.
 
     Parameters
@@ -91,6 +94,10 @@ def assemble(smesh: SandwichMesh, element: str = "q9", plane: str = "strain", *,
         One of :data:`fem.elements.ELEMENTS`.
     plane : str
         ``"strain"`` or ``"stress"``.
+    core : str
+        ``"plane"`` (plane elasticity, default) or ``"antiplane"`` (HSAPT's
+        core: no in-plane normal stress; see :mod:`fem.constitutive`). Not
+        with q4-bbar, whose volumetric split needs an isotropic layer.
     taylor : bool
         q4i only: apply Taylor's correction (leave it on; off only to show
         that the patch test fails without it).
@@ -100,12 +107,19 @@ def assemble(smesh: SandwichMesh, element: str = "q9", plane: str = "strain", *,
     FeMatrices
     """
     spec = element_spec(element, taylor=taylor)
+    if core not in CORE_MODELS:
+        raise ValueError(f"unknown core model {core!r}; choose from {', '.join(CORE_MODELS)}")
+    if core == "antiplane" and spec.bbar:
+        raise ValueError("the antiplane core has no volumetric-deviatoric split: use q4, q4i "
+                         "or q9, not q4-bbar")
     basis = Basis(smesh.mesh, ElementVector(spec.scalar), intorder=spec.intorder)
     nq = basis.X.shape[1]
     per_element = {k: np.zeros(smesh.n_elements) for k in (*MODULI, "d", "rho", "eta")}
     for layer in LAYERS:
         material = getattr(smesh.beam, layer).material
-        params = {**LayerModuli.of(material, plane).params(), "eta": material.eta}
+        moduli = (LayerModuli.antiplane_core(material, plane) if layer == "core" and core == "antiplane"
+                  else LayerModuli.of(material, plane))
+        params = {**moduli.params(), "eta": material.eta}
         for k, v in params.items():
             per_element[k][smesh.layer_elements(layer)] = v
     field = {k: np.repeat(v[:, None], nq, axis=1) for k, v in per_element.items()}
@@ -123,20 +137,22 @@ def assemble(smesh: SandwichMesh, element: str = "q9", plane: str = "strain", *,
             lossy = {**field, **{k: field[k] * field["eta"] for k in MODULI}}
             loss = stiffness_matrix(smesh.mesh, spec, lossy, width, basis=basis)
     M = mass_matrix(smesh.mesh, spec, field["rho"], width, basis=basis)
-    return FeMatrices(smesh, spec, plane, basis, storage, loss, M)
+    return FeMatrices(smesh, spec, plane, basis, storage, loss, M, core)
 
 
 def stiffness_matrix(mesh, spec: ElementSpec, moduli, width: float, cells=None,
                      basis: CellBasis | None = None) -> sp.csr_matrix:
     """The stiffness of any quadrilateral mesh (or of its cells ``cells``).
 
-    ``moduli`` holds ``lam, mu, G, kappa, d``: numbers, or arrays
+    ``moduli`` holds ``C11, C12, C22, G, lam, mu, kappa, d``: numbers, or arrays
     (n_elements, n_quadrature_points) of element-wise values (a
     :class:`fem.constitutive.LayerModuli` works too). The matrix acts on the
     unknowns of ``ElementVector(spec.scalar)``; ``basis`` is that basis if
     already built (on ``cells``).
     """
     if isinstance(moduli, LayerModuli):
+        if moduli.antiplane and spec.bbar:
+            raise ValueError("the antiplane core has no volumetric-deviatoric split (q4-bbar)")
         moduli = moduli.params()
     params = {k: moduli[k] for k in (*MODULI, "d")}
     params["b"] = width

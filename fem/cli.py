@@ -16,7 +16,8 @@ __all__ = ["add_arguments", "solve_from_args", "check_model_options", "FEM_OPTIO
 
 #: (attribute, option) of the fem-only options.
 FEM_OPTIONS = (("element", "--element"), ("plane", "--plane"), ("nx", "--nx"),
-               ("ny_skin", "--ny-skin"), ("ny_core", "--ny-core"), ("vtu", "--vtu"))
+               ("ny_skin", "--ny-skin"), ("ny_core", "--ny-core"), ("core", "--core"),
+               ("vtu", "--vtu"))
 _HSAPT_OPTIONS = (("elements", "--elements"), ("degree", "--degree"))
 
 
@@ -32,6 +33,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                    "(default: converged for --modes; the paper's mesh is 150 1 10)")
     g.add_argument("--ny-skin", type=int, metavar="N", help="element layers through each skin")
     g.add_argument("--ny-core", type=int, metavar="N", help="element layers through the core")
+    g.add_argument("--core", metavar="C", help="plane | antiplane (default plane): the core as "
+                   "a plane elastic body, or with HSAPT's idealisation (no in-plane normal "
+                   "stress), a diagnostic of what HSAPT leaves out")
     g.add_argument("--vtu", metavar="DIR", help="write the mesh and the mode shapes to "
                    "DIR/*.vtu (ParaView)")
 
@@ -51,7 +55,7 @@ def check_model_options(args) -> None:
 
 def solve_from_args(args, beam, edges):
     """Validate the fem options, solve, and write ``--vtu`` if asked."""
-    from .constitutive import PLANES
+    from .constitutive import CORE_MODELS, PLANES
     from .elements import ELEMENTS
 
     check_model_options(args)
@@ -61,6 +65,12 @@ def solve_from_args(args, beam, edges):
         raise _error("--element", f"unknown element {element!r}; choose from {', '.join(ELEMENTS)}")
     if plane not in PLANES:
         raise _error("--plane", f"unknown plane {plane!r}; choose from {', '.join(PLANES)}")
+    core = args.core or "plane"
+    if core not in CORE_MODELS:
+        raise _error("--core", f"unknown core model {core!r}; choose from {', '.join(CORE_MODELS)}")
+    if core == "antiplane" and element == "q4-bbar":
+        raise _error("--core", "the antiplane core needs q4, q4i or q9 (B-bar splits an "
+                               "isotropic volumetric strain)")
     for attr, option in (("nx", "--nx"), ("ny_skin", "--ny-skin"), ("ny_core", "--ny-core")):
         value = getattr(args, attr)
         if value is not None and value < 1:
@@ -69,7 +79,7 @@ def solve_from_args(args, beam, edges):
 
     try:
         solution = solve(beam, edges, args.modes, element=element, plane=plane, nx=args.nx,
-                         ny_skin=args.ny_skin, ny_core=args.ny_core)
+                         ny_skin=args.ny_skin, ny_core=args.ny_core, core=core)
     except ValueError as exc:
         raise _error("--modes", str(exc)) from None
     if args.vtu:

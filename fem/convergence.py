@@ -99,7 +99,8 @@ class ModeConvergence:
 
 @dataclass
 class ConvergenceStudy:
-    """The result of :func:`convergence_study`."""
+    """The result of :func:`convergence_study`; ``finest`` is the
+    :class:`fem.solution.FemSolution` of the finest mesh (not serialised)."""
 
     beam: Beam
     edges: tuple[str, str]
@@ -108,11 +109,13 @@ class ConvergenceStudy:
     meshes: list
     h: list
     modes: list = field(default_factory=list)
+    core: str = "plane"
+    finest: object = field(default=None, repr=False)
 
     def to_dict(self) -> dict:
         """JSON-ready."""
         return {"beam": self.beam.name, "bc": list(self.edges), "element": self.element,
-                "plane": self.plane, "meshes": [list(m) for m in self.meshes], "h_m": self.h,
+                "plane": self.plane, "core": self.core, "meshes": [list(m) for m in self.meshes], "h_m": self.h,
                 "safety_factor": SAFETY_FACTOR,
                 "modes": [{k: getattr(m, k) for k in ModeConvergence.__dataclass_fields__}
                           for m in self.modes]}
@@ -131,8 +134,9 @@ class ConvergenceStudy:
 
 
 def convergence_study(beam: Beam, edges: tuple[str, str], n_modes: int, element: str,
-                      meshes, *, plane: str = "strain", min_mac: float = 0.9,
-                      extra_modes: int | None = None) -> ConvergenceStudy:
+                      meshes, *, plane: str = "strain", core: str = "plane",
+                      min_mac: float = 0.9, extra_modes: int | None = None,
+                      finest_modes: int | None = None) -> ConvergenceStudy:
     """Solve a sequence of meshes and estimate the discretization error per mode.
 
     Parameters
@@ -144,12 +148,16 @@ def convergence_study(beam: Beam, edges: tuple[str, str], n_modes: int, element:
     element : str
     meshes : sequence of (nx, ny_skin, ny_core)
         At least three, in any order (sorted coarse to fine by element count).
-    plane : str
+    plane, core : str
+        As :func:`fem.solve`.
     min_mac : float
         A coarse mode matches only with at least this MAC.
     extra_modes : int, optional
         Modes solved beyond ``n_modes`` on the coarser meshes, so that every
         fine mode finds its partner; default ``max(4, n_modes // 2)``.
+    finest_modes : int, optional
+        Modes to solve on the finest mesh (at least ``n_modes``), for a caller
+        that uses :attr:`ConvergenceStudy.finest` beyond the modes followed.
 
     Returns
     -------
@@ -164,8 +172,8 @@ def convergence_study(beam: Beam, edges: tuple[str, str], n_modes: int, element:
     extra = max(4, n_modes // 2) if extra_modes is None else extra_modes
     area = beam.length * beam.depth
     h = [math.sqrt(area / (nx * (2 * ns + nc))) for nx, ns, nc in meshes]
-    finest = solve(beam, edges, n_modes, element=element, plane=plane, nx=meshes[-1][0],
-                   ny_skin=meshes[-1][1], ny_core=meshes[-1][2])
+    finest = solve(beam, edges, max(n_modes, finest_modes or 0), element=element, plane=plane,
+                   nx=meshes[-1][0], ny_skin=meshes[-1][1], ny_core=meshes[-1][2], core=core)
     fine_idx = finest.elastic[:n_modes]
     freq = np.full((len(meshes), n_modes), np.nan)
     eta = np.full((len(meshes), n_modes), np.nan)
@@ -175,7 +183,7 @@ def convergence_study(beam: Beam, edges: tuple[str, str], n_modes: int, element:
     macs[-1] = 1.0
     for k, (nx, ns, nc) in enumerate(meshes[:-1]):
         coarse = solve(beam, edges, n_modes + extra, element=element, plane=plane,
-                       nx=nx, ny_skin=ns, ny_core=nc)
+                       nx=nx, ny_skin=ns, ny_core=nc, core=core)
         for pair in pair_modes(finest, coarse, min_mac=min_mac):
             j = int(np.flatnonzero(fine_idx == pair.i)[0]) if pair.i in fine_idx else None
             if j is None:
@@ -183,7 +191,8 @@ def convergence_study(beam: Beam, edges: tuple[str, str], n_modes: int, element:
             freq[k, j] = coarse.frequency_hz[pair.j]
             eta[k, j] = coarse.loss_factor[pair.j]
             macs[k, j] = pair.mac
-    study = ConvergenceStudy(beam, tuple(edges), element, plane, [list(m) for m in meshes], h)
+    study = ConvergenceStudy(beam, tuple(edges), element, plane, [list(m) for m in meshes], h,
+                             core=core, finest=finest)
     for j, i in enumerate(fine_idx):
         orders = []
         for a in range(len(meshes) - 2):

@@ -5,12 +5,13 @@ the kinetic energy of a layer occupying Omega are
 
     a(u, v) = int_Omega b sigma(u) : eps(v) dA,        m(u, v) = int_Omega b rho u . v dA,
 
-``sigma`` as in :mod:`fem.constitutive`. The B-bar variant evaluates the
+``sigma`` as in :mod:`fem.constitutive` (the plain form with the normal
+stiffness ``C11, C12, C22``, which also covers the antiplane core). The B-bar variant evaluates the
 volumetric part with the element mean of the dilatation,
 ``Pi(tr eps) = int_e tr eps dA / |e|`` (Hughes' B-bar, the treatment of
 Abaqus' fully integrated CPE4), and the deviatoric part with the strain
-itself. The parameters (``lam``, ``mu``, ``G``, ``kappa``, ``d``, ``rho``,
-``b``) come in ``w``, for the B-bar also the quadrature weights ``dx`` of the
+itself. The parameters (``C11``, ``C12``, ``C22``, ``G``; ``kappa``, ``mu``, ``d`` for
+B-bar; ``rho``, ``b``) come in ``w``, for the B-bar also the quadrature weights ``dx`` of the
 basis, through which the element mean is taken.
 """
 
@@ -37,11 +38,10 @@ def element_mean(f, w):
 
 @BilinearForm
 def stiffness(u, v, w):
-    """b [lam tr eps(u) tr eps(v) + 2 mu (eps_xx eps_xx + eps_yy eps_yy) + G gamma gamma]."""
+    """b [C11 exx exx + C12 (exx eyy + eyy exx) + C22 eyy eyy + G gamma gamma]."""
     exu, eyu, gu = strains(u)
     exv, eyv, gv = strains(v)
-    return w.b * (w.lam * (exu + eyu) * (exv + eyv)
-                  + 2.0 * w.mu * (exu * exv + eyu * eyv)
+    return w.b * (w.C11 * exu * exv + w.C12 * (exu * eyv + eyu * exv) + w.C22 * eyu * eyv
                   + w.G * gu * gv)
 
 

@@ -64,7 +64,7 @@ def default_mesh(element: str, n_modes: int) -> tuple[int, int, int]:
 
 def solve(beam: Beam, edges: tuple[str, str] = ("free", "free"), n_modes: int = 10, *,
           element: str = "q9", plane: str = "strain", nx: int | None = None,
-          ny_skin: int | None = None, ny_core: int | None = None,
+          ny_skin: int | None = None, ny_core: int | None = None, core: str = "plane",
           tol: float = 1e-10) -> FemSolution:
     """The lowest ``n_modes`` elastic modes (and every rigid-body mode) of a beam.
 
@@ -82,6 +82,13 @@ def solve(beam: Beam, edges: tuple[str, str] = ("free", "free"), n_modes: int = 
     nx, ny_skin, ny_core : int, optional
         Elements along the span, through each skin and through the core;
         defaults from :func:`default_mesh`.
+    core : str
+        ``plane`` (default): the core is a plane elastic body like the skins;
+        ``antiplane``: HSAPT's core idealisation (no in-plane normal stress,
+        ``sigma_yy = E eps_yy``; :mod:`fem.constitutive`), a diagnostic that
+        shows how much of a difference from HSAPT is the core's in-plane
+        stiffness. Not with q4-bbar; mind its spurious core modes (their
+        frequencies fall like 1/nx: :mod:`fem.constitutive`).
     tol : float
         Relative accuracy of the eigensolver (:func:`fem.eigen.lowest_modes`).
 
@@ -111,7 +118,7 @@ def solve(beam: Beam, edges: tuple[str, str] = ("free", "free"), n_modes: int = 
     dnx, dns, dnc = default_mesh(element, n_modes)
     smesh = SandwichMesh.of(beam, dnx if nx is None else nx, dns if ny_skin is None else ny_skin,
                             dnc if ny_core is None else ny_core)
-    lm = assemble(smesh, element, plane)
+    lm = assemble(smesh, element, plane, core=core)
     K, M = lm.total_stiffness(), lm.total_mass()
 
     held = held_dofs(lm, tuple(edges))
@@ -153,6 +160,7 @@ def _discretization(lm, n_free: int) -> dict:
         "method": "plane finite elements (scikit-fem)",
         "element": lm.spec.name,
         "plane": lm.plane,
+        "core": lm.core,
         "nx": sm.nx,
         "ny_skin": sm.ny_skin,
         "ny_core": sm.ny_core,

@@ -13,7 +13,7 @@ Examples
 >>> beam = load_case(CASES_DIR / "appendix_b.toml").beams["appendix_b"]
 >>> modes = solve(beam, ("clamped", "clamped"), n_modes=1)
 >>> round(float(modes.frequency_hz[0]))
-419
+417
 """
 
 from .assembly import Mesh

@@ -114,6 +114,12 @@ def _dense_condensed(K, M, dd, t, k, n_zero, sigma):
         theta, Z = sla.eig(B, overwrite_a=True, check_finite=False)
         order = np.argsort(-theta.real)[n_zero:n_zero + k]
         theta, Y = theta[order], Z[:, order]
+        # Rayleigh-Ritz in span(Y) with the pencil itself: the eigenvectors of the
+        # non-normal B are M-orthogonal (unconjugated) only to about 1e-10; those of
+        # the small complex symmetric pencil are, to round-off
+        mu, W = sla.eig(Y.T @ Ksh @ Y, Y.T @ Mdd @ Y, check_finite=False)
+        Y = Y @ W
+        theta = 1.0 / mu
     lam = (sigma + 1.0 / theta).astype(complex)
     order = np.argsort(lam.real)
     lam, Y = lam[order], Y[:, order]

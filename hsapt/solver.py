@@ -35,7 +35,7 @@ from .assembly import Mesh
 from .eigen import lowest_modes
 from .section import Section
 
-__all__ = ["HsaptSolution", "solve", "default_mesh", "RIGID_ORDER"]
+__all__ = ["HsaptSolution", "solve", "default_mesh", "shear_lag_length", "RIGID_ORDER"]
 
 #: Rigid motions in the order they are made mass-orthonormal and listed.
 RIGID_ORDER = ("axial", "translation", "rotation")
@@ -77,17 +77,43 @@ class HsaptSolution(ModalSolution):
                           self.field("ut", x), self.field("ub", x))
 
 
-def default_mesh(n_modes: int) -> tuple[int, int]:
+def default_mesh(n_modes: int, beam: Beam | None = None) -> tuple[int, int]:
     """(n_elements, degree) for the lowest ``n_modes`` elastic modes.
 
     Degree 16 deflections (degree 15 axial displacements and shear stress),
-    one element per five modes and at least four. On the Appendix B beam
-    (free, clamped, clamped-skins and simply supported ends, lossy core) this
-    gives the lowest 20 frequencies to better than 5e-7 relative and the lowest
-    40 to better than 1e-9 (``tests/test_hsapt_convergence.py``); the clamped
-    ends, where the core shear stress has a boundary layer, are the slowest.
+    one element per five modes, at least four, and (given the beam) at least
+    one per shear-lag length ``l = sqrt(t_c / (G_c (1/(E_t t_t) + 1/(E_b t_b))))``,
+    over which the skins' relative slip, and so the core shear stress, decays
+    from a clamped end. On the Appendix B beam (free, clamped, clamped-skins
+    and simply supported ends, lossy core; L / l = 3.2) this gives the lowest
+    20 frequencies to better than 5e-7 relative and the lowest 40 to better
+    than 1e-9 (``tests/test_hsapt_convergence.py``); the clamped ends are the
+    slowest. Without the shear-lag rule the asymmetric beam of
+    ``cases/asymmetric_beam.toml`` (L / l = 5.7), clamped, kept 3e-6.
+
+    Examples
+    --------
+    >>> from cases.model import Beam, Layer, Material
+    >>> gc = Material("gc", 36e9, 0.3, 4400.0); pvc = Material("pvc", 50e6, 0.25, 52.06, G=20e6)
+    >>> b = Beam("b", 0.3, 0.02, Layer(gc, 5e-4), Layer(pvc, 0.01905), Layer(gc, 5e-4))
+    >>> round(b.length / shear_lag_length(b), 2), default_mesh(10, b), default_mesh(10, b.__class__(
+    ...     "long", 0.6, 0.02, b.top, b.core, b.bottom))
+    (3.24, (4, 16), (7, 16))
     """
-    return max(4, math.ceil(n_modes / 5)), 16
+    ne = max(4, math.ceil(n_modes / 5))
+    if beam is not None:
+        ne = max(ne, math.ceil(beam.length / shear_lag_length(beam)))
+    return ne, 16
+
+
+def shear_lag_length(beam: Beam) -> float:
+    """The length [m] over which the skins' relative axial slip decays,
+    ``1 / kappa`` with ``kappa^2 = (G_c / t_c) (1 / (E_t t_t) + 1 / (E_b t_b))``
+    (the skins' axial equilibrium with a core in shear)."""
+    t, c, b = beam.top, beam.core, beam.bottom
+    k2 = c.material.G / c.thickness * (1.0 / (t.material.E * t.thickness)
+                                       + 1.0 / (b.material.E * b.thickness))
+    return 1.0 / math.sqrt(k2)
 
 
 def solve(beam: Beam, edges: tuple[str, str] = ("free", "free"), n_modes: int = 10, *,
@@ -118,14 +144,14 @@ def solve(beam: Beam, edges: tuple[str, str] = ("free", "free"), n_modes: int = 
     >>> s.labels[:3]
     ['rigid-axial', 'rigid-translation', 'rigid-rotation']
     >>> round(float(s.frequency_hz[3]))
-    670
+    671
     """
     for e in edges:
         if e not in EDGE_CONDITIONS:
             raise ValueError(f"unknown edge condition {e!r}")
     if n_modes < 1:
         raise ValueError("n_modes must be at least 1")
-    ne_default, p_default = default_mesh(n_modes)
+    ne_default, p_default = default_mesh(n_modes, beam)
     ne = elements or ne_default
     p = degree or p_default
     section = Section.of(beam)

@@ -51,6 +51,22 @@ def test_fem_defaults_and_shapes(capsys):
     assert data["shapes"]["w_t"][0][0] == pytest.approx(0.0, abs=1e-12)  # clamped at x = 0
 
 
+def test_antiplane_core_from_the_command_line(capsys):
+    """``--core antiplane`` (HSAPT's core idealisation) lowers the first free-free
+    frequency towards HSAPT's and says so in the discretization."""
+    args = ["modes", CASE, "--beam", "appendix_b", "--bc", "free", "--modes", "1", "--json"]
+    f = {}
+    for model, extra in (("hsapt", []), ("fem", ["--plane", "stress"]),
+                         ("fem-anti", ["--plane", "stress", "--core", "antiplane"])):
+        code, out, err = run(capsys, *args, "--model", model.split("-")[0], *extra)
+        assert code == 0, err
+        data = json.loads(out)
+        f[model] = data["modes"][-1]["frequency_hz"]
+        if model.startswith("fem"):
+            assert data["discretization"]["core"] == ("antiplane" if "anti" in model else "plane")
+    assert abs(f["fem-anti"] / f["hsapt"] - 1) < 0.2 * abs(f["fem"] / f["hsapt"] - 1)
+
+
 @pytest.mark.parametrize("element, cell", [("q4i", "quad"), ("q9", "quad9")])
 def test_vtu_holds_the_mesh_and_every_mode(capsys, tmp_path, element, cell):
     code, out, err = run(capsys, "modes", CASE, "--beam", "appendix_b_lossy", "--model", "fem",
@@ -91,6 +107,9 @@ def test_vtu_holds_the_mesh_and_every_mode(capsys, tmp_path, element, cell):
     (["--model", "fem", "--elements", "4"], "--elements"),
     (["--model", "hsapt", "--nx", "10"], "--nx"),
     (["--model", "hsapt", "--element", "q4"], "--element"),
+    (["--model", "fem", "--core", "foam"], "--core"),
+    (["--model", "fem", "--element", "q4-bbar", "--core", "antiplane"], "--core"),
+    (["--model", "hsapt", "--core", "antiplane"], "--core"),
     (["--model", "fem", "--nx", "2", "--ny-skin", "1", "--ny-core", "1", "--modes", "200"], "--modes"),
 ])
 def test_bad_fem_options_exit_2(capsys, argv, option):

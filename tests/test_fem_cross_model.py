@@ -15,6 +15,10 @@ asymmetric beam, where fem's loss factor is 5.3 % above HSAPT's. It is
 expected to fail (strict): the exact plane-elasticity solution of the same
 beam simply supported (below) puts fem within 1e-4 of it and HSAPT 6 %
 below, so the disagreement is HSAPT's model, not fem's discretization.
+And it is the core's in-plane stiffness, which HSAPT leaves out: with HSAPT's
+own (antiplane) core idealisation in the plane model, ``core="antiplane"``,
+every loss factor of all four cases agrees within 0.5 % (the first free-free
+mode of the asymmetric beam within 0.03 %).
 """
 
 import numpy as np
@@ -78,7 +82,8 @@ def test_hsapt_and_fem_agree_in_frequency_and_shape(request, solutions, beam_nam
 
 LOSS_CASES = [pytest.param(*c, marks=pytest.mark.xfail(
     strict=True, reason="first free-free mode: fem's loss factor 5.3 % above HSAPT's; the exact "
-                        "plane solution sides with fem"))
+                        "plane solution sides with fem, and fem with HSAPT's antiplane core "
+                        "agrees within 0.03 %: HSAPT omits the core's in-plane stiffness"))
               if c == ("asymmetric_beam", "free") else c for c in CASES]
 
 
@@ -89,6 +94,44 @@ def test_hsapt_and_fem_agree_in_loss_factor(request, solutions, beam_name, bc):
     worst = max(rows, key=lambda r: abs(r[5]))
     print(f"  largest loss factor deviation {100 * worst[5]:+.2f} %")
     assert all(abs(de) < 0.05 for *_, de in rows)
+
+
+@pytest.fixture(scope="module")
+def antiplane(request, solutions):
+    cache = {}
+
+    def get(beam, bc):
+        key = (beam.name, bc)
+        if key not in cache:
+            d = solutions(beam, bc)[1].discretization
+            cache[key] = fem.solve(beam, (bc, bc), 16, plane="stress", core="antiplane",
+                                   nx=d["nx"], ny_skin=d["ny_skin"], ny_core=d["ny_core"])
+        return cache[key]
+    return get
+
+
+@pytest.mark.parametrize("beam_name, bc", CASES)
+def test_with_hsapts_core_idealisation_the_loss_factors_agree(request, solutions, antiplane,
+                                                               beam_name, bc):
+    """The explanation of the miss above: the plane model with an antiplane core
+    (sigma_xx = 0 in the core, sigma_yy = E eps_yy: HSAPT's core), on the same
+    mesh, against HSAPT. The antiplane continuum is not elliptic (a short
+    wave of u_x with a matching u_y strains the core only by O(1/k)), so its FE
+    model has spurious core modes whose frequencies fall like 1/nx (about
+    2.9 kHz on this mesh of the Appendix B beam); the flexural modes that pair
+    with MAC >= 0.99 are compared, at least the first six."""
+    h, f = solutions(request.getfixturevalue(beam_name), bc)
+    fa = antiplane(request.getfixturevalue(beam_name), bc)
+    full = compare(h, f)
+    print("  then the plane model with the antiplane core:")
+    rows = [r for r in compare(h, fa) if r[2] >= 0.99]
+    assert len(rows) >= 6 and rows[0][0] == full[0][0]
+    de_anti = {r[0]: r[5] for r in rows}
+    assert all(abs(r[5]) < 0.005 for r in rows)
+    assert all(abs(r[4]) < 0.03 and r[3] >= 0.999 for r in rows)
+    # what the antiplane core removes is the bulk of the full model's deviation
+    worst = max(full, key=lambda r: abs(r[5]))
+    assert worst[0] in de_anti and abs(de_anti[worst[0]]) < 0.2 * abs(worst[5])
 
 
 @pytest.mark.parametrize("beam_name", ["beam_b_lossy", "asymmetric_beam"])

@@ -5,7 +5,8 @@ MacNeal & Harder's five-element patch of distorted quadrilaterals
 linear field are prescribed on the patch's boundary; the interior unknowns
 solve ``K u = 0``. Every interior unknown must take the linear field's value
 and the strain energy must be that of the constant stress, to round-off.
-q4i passes only with Taylor's correction of the incompatible modes: without
+The antiplane core (HSAPT's idealisation, sigma_xx = 0) is patch-tested too,
+with every element but q4-bbar (which refuses it). q4i passes only with Taylor's correction of the incompatible modes: without
 it the same test fails, which shows that the test can fail.
 """
 
@@ -29,6 +30,7 @@ STRAIN = np.array([2e-3, 3e-3, 2e-3])  # eps_xx, eps_yy, gamma_xy of the field b
 MATERIALS = {
     "isotropic": Material("steel", 200e9, 0.3, 7800.0),
     "orthotropic-shear": Material("foam", 80e6, 0.3, 80.0, G=25e6),
+    "antiplane-core": Material("foam", 80e6, 0.3, 80.0, G=25e6),
 }
 
 
@@ -36,10 +38,11 @@ def linear_field(x, y):
     return 1e-3 * (1.0 + 2.0 * x + y), 1e-3 * (-1.0 + x + 3.0 * y)
 
 
-def patch_solution(element, material, plane, taylor=True):
+def patch_solution(element, material, plane, taylor=True, antiplane=False):
     mesh = MeshQuad1(P, T)
     spec = element_spec(element, taylor=taylor)
-    moduli = LayerModuli.of(material, plane)
+    moduli = (LayerModuli.antiplane_core(material, plane) if antiplane
+              else LayerModuli.of(material, plane))
     K = stiffness_matrix(mesh, spec, moduli, WIDTH)
     basis = Basis(mesh, ElementVector(spec.scalar), intorder=spec.intorder)
     comp = component_of_dofs(basis)
@@ -51,8 +54,11 @@ def patch_solution(element, material, plane, taylor=True):
     u = exact.copy()
     u[interior] = spla.spsolve(K[interior][:, interior].tocsc(),
                                -K[interior][:, boundary] @ exact[boundary])
-    C11, C12 = moduli.lam + 2 * moduli.mu, moduli.lam
-    D = np.array([[C11, C12, 0.0], [C12, C11, 0.0], [0.0, 0.0, moduli.G]])
+    if antiplane:  # sigma_xx = 0, sigma_yy = E eps_yy, tau = G gamma
+        D = np.diag([0.0, material.E, material.G])
+    else:
+        C11, C12 = moduli.lam + 2 * moduli.mu, moduli.lam
+        D = np.array([[C11, C12, 0.0], [C12, C11, 0.0], [0.0, 0.0, moduli.G]])
     area = 0.24 * 0.12
     energy_exact = WIDTH * area * STRAIN @ D @ STRAIN
     return u, exact, interior, float(u @ (K @ u)), energy_exact
@@ -62,7 +68,13 @@ def patch_solution(element, material, plane, taylor=True):
 @pytest.mark.parametrize("plane", ["strain", "stress"])
 @pytest.mark.parametrize("element", ELEMENTS)
 def test_patch_test(element, plane, material):
-    u, exact, interior, energy, energy_exact = patch_solution(element, MATERIALS[material], plane)
+    antiplane = material == "antiplane-core"
+    if antiplane and element == "q4-bbar":
+        with pytest.raises(ValueError, match="antiplane"):
+            patch_solution(element, MATERIALS[material], plane, antiplane=True)
+        return
+    u, exact, interior, energy, energy_exact = patch_solution(element, MATERIALS[material], plane,
+                                                              antiplane=antiplane)
     err = np.max(np.abs(u[interior] - exact[interior])) / np.max(np.abs(exact))
     print(f"\n{element} plane {plane} {material}: interior error {err:.1e}, "
           f"energy {energy:.12e} vs {energy_exact:.12e}")

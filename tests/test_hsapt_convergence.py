@@ -38,12 +38,16 @@ def test_p_convergence_is_exponential(beam_b_lossy):
     assert np.all(ratios > 30)
 
 
+@pytest.mark.parametrize("beam_name", ["beam_b_lossy", "asymmetric_beam"])
 @pytest.mark.parametrize("edges", [("free", "free"), ("clamped", "clamped"),
                                    ("clamped-skins", "free")])
-def test_default_mesh_accuracy(beam_b_lossy, edges):
-    """The default discretization's 20 lowest modes against a much finer mesh."""
-    ref = solve(beam_b_lossy, edges, 20, elements=12, degree=18)
-    sol = solve(beam_b_lossy, edges, 20)
+def test_default_mesh_accuracy(request, beam_name, edges):
+    """The default discretization's 20 lowest modes against a much finer mesh
+    (the asymmetric beam, four elements being less than its span in shear-lag
+    lengths, gets more)."""
+    beam = request.getfixturevalue(beam_name)
+    ref = solve(beam, edges, 20, elements=16, degree=18)
+    sol = solve(beam, edges, 20)
     rel = np.abs(sol.eigenvalues - ref.eigenvalues) / np.maximum(np.abs(ref.eigenvalues), 1.0)
     print(f"\n{edges}: default mesh max relative error {rel.max():.1e}")
     assert rel.max() < 1e-6

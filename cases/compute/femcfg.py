@@ -63,9 +63,10 @@ def read_fem(t: Table, *, default_element: str = "q9", default_plane: str = "str
     return FemConfig(element, plane, mesh, quick)
 
 
-def fem_solve(beam, edges, n_modes: int, element: str, plane: str, mesh: FemMesh):
+def fem_solve(beam, edges, n_modes: int, element: str, plane: str, mesh: FemMesh,
+              core: str = "plane"):
     """The plane FE modes of a beam (imports fem lazily)."""
     import fem
 
     return fem.solve(beam, edges, n_modes, element=element, plane=plane, nx=mesh.nx,
-                     ny_skin=mesh.ny_skin, ny_core=mesh.ny_core)
+                     ny_skin=mesh.ny_skin, ny_core=mesh.ny_core, core=core)

@@ -183,8 +183,9 @@ class Table2(StudyType):
         n_pub = len(p.abaqus)
         meshes = cfg.quick_converged_meshes if ctx.quick else cfg.converged_meshes
         cs = fem.convergence_study(beam, p.edges, n_pub + 2, cfg.converged_element,
-                                   [(m.nx, m.ny_skin, m.ny_core) for m in meshes], plane="strain")
-        fine = fem_solve(beam, p.edges, n_pub + 6, cfg.converged_element, "strain", meshes[-1])
+                                   [(m.nx, m.ny_skin, m.ny_core) for m in meshes], plane="strain",
+                                   finest_modes=n_pub + 6)
+        fine = cs.finest
         modes = cs.modes[:n_pub]
         kinds = [m.kind for m in modes]
         labels = label_modes(kinds)
@@ -516,6 +517,10 @@ class LossFactors(_HsaptVsFem):
         return res
 
 
+#: The antiplane-core diagnostic compares only modes that pair at least this well.
+ANTIPLANE_MIN_MAC = 0.99
+
+
 @dataclass(frozen=True)
 class ReportParams:
     beam: str
@@ -532,6 +537,12 @@ class BeamReport(StudyType):
     HSAPT against the plane FE model (Richardson-extrapolated over three meshes,
     with the grid convergence index), paired by MAC; the HSAPT discretization's
     own refinement check; modal loss factors when a layer is lossy; mode shapes.
+
+    The diagnostic ``*_antiplane`` quantities compare HSAPT with the FE model
+    on the finest mesh with HSAPT's own core idealisation (no in-plane normal
+    stress in the core, :mod:`fem.constitutive`): what remains between them is
+    the skins' modelling and the discretizations, so a difference that vanishes
+    there is the core's in-plane stiffness, which HSAPT leaves out.
 
     Quantities carry the edge condition in their labels (``free/flexural01``),
     so the checks of a case do not depend on the list of edge conditions.
@@ -573,7 +584,9 @@ class BeamReport(StudyType):
         res = StudyResult(spec.id, spec.title, spec.description)
         meshes = p.quick_meshes if ctx.quick else p.meshes
         mesh_text = ", ".join(m.text() for m in meshes)
-        acc = {k: ([], []) for k in ("f_rel", "mac_w", "eta_rel", "gci", "hsapt_refinement", "hsapt_f")}
+        acc = {k: ([], []) for k in ("f_rel", "mac_w", "eta_rel", "gci", "hsapt_refinement", "hsapt_f",
+                                     "f_rel_antiplane", "eta_rel_antiplane")}
+        antiplane = p.element != "q4-bbar"  # (B-bar needs an isotropic core)
 
         def put(key, value, label):
             acc[key][0].append(value)
@@ -588,14 +601,22 @@ class BeamReport(StudyType):
             put("hsapt_refinement", float(np.max(np.abs(hs.eigenvalues[hs.elastic] /
                                                         fine_hs.eigenvalues[fine_hs.elastic] - 1))), bc)
             cs = fem.convergence_study(beam, edges, p.modes + 2, p.element,
-                                       [(m.nx, m.ny_skin, m.ny_core) for m in meshes], plane=p.plane)
-            fe = fem_solve(beam, edges, p.modes + 6, p.element, p.plane, meshes[-1])
+                                       [(m.nx, m.ny_skin, m.ny_core) for m in meshes], plane=p.plane,
+                                       finest_modes=p.modes + 6)
+            fe = cs.finest
             fe_el = [int(i) for i in fe.elastic]
             conv = {fe_el[m.index]: m for m in cs.modes if m.index < len(fe_el)}
             rows = _paired(hs, fe)
+            anti = {}
+            if antiplane:
+                fa = fem_solve(beam, edges, p.modes + 6, p.element, p.plane, meshes[-1],
+                               core="antiplane")
+                # (only good pairs: the antiplane mesh has spurious core modes, fem.constitutive)
+                anti = {r["i"]: r for r in _paired(hs, fa) if r["mac"] >= ANTIPLANE_MIN_MAC}
             table = []
             n_flex = 0
             for r in rows:
+                ra = anti.get(r["i"])
                 m = conv.get(r["j"])
                 f_ext = m.extrapolated_hz if m is not None else np.nan
                 put("hsapt_f", r["f_hsapt"], f"{bc}/mode{r['i'] + 1 - (hs.n_modes - len(hs.elastic)):02d}")
@@ -604,7 +625,9 @@ class BeamReport(StudyType):
                               "FE GCI": m.gci if m is not None else np.nan,
                               "FE/HSAPT - 1 [%]": 100 * (f_ext / r["f_hsapt"] - 1),
                               "MAC w": r["mac_w"], "MAC all": r["mac"],
-                              "HSAPT eta": r["eta_hsapt"], "FE eta": r["eta_fem"]})
+                              "HSAPT eta": r["eta_hsapt"], "FE eta": r["eta_fem"],
+                              "FE antiplane core [Hz]": ra["f_fem"] if ra else np.nan,
+                              "FE antiplane core eta": ra["eta_fem"] if ra else np.nan})
                 if r["kind"] == "flexural":
                     n_flex += 1
                     lab = f"{bc}/flexural{n_flex:02d}"
@@ -613,13 +636,21 @@ class BeamReport(StudyType):
                     put("gci", m.gci if m is not None else np.nan, lab)
                     if beam.is_lossy and r["eta_hsapt"] > 0:
                         put("eta_rel", r["eta_fem"] / r["eta_hsapt"] - 1, lab)
+                    if ra is not None:
+                        put("f_rel_antiplane", ra["f_fem"] / r["f_hsapt"] - 1, lab)
+                        if beam.is_lossy and r["eta_hsapt"] > 0:
+                            put("eta_rel_antiplane", ra["eta_fem"] / r["eta_hsapt"] - 1, lab)
             res.tables.append(ResultTable(
                 f"{bc}: HSAPT against FE ({p.element}, plane {p.plane}), paired by MAC",
                 pd.DataFrame(table), f"{spec.name}_{bc.replace(',', '_')}",
                 note=f"FE: Richardson extrapolation over {mesh_text}, with its grid convergence "
                      f"index. HSAPT: {ne} elements of degree {deg}; refined to {2 * ne} of degree "
                      f"{deg + 2}, its eigenvalues change by at most "
-                     f"{acc['hsapt_refinement'][0][-1]:.1e}."))
+                     f"{acc['hsapt_refinement'][0][-1]:.1e}."
+                     + (f" FE antiplane core: the finest mesh with HSAPT's core idealisation "
+                        f"(sigma_xx = 0 in the core), modes that pair with MAC >= "
+                        f"{ANTIPLANE_MIN_MAC} (that model also has spurious core modes)."
+                        if antiplane else "")))
             if not shapes_done and rows:
                 shapes_done = True
                 x = np.linspace(0.0, beam.length, 201)

@@ -1,0 +1,15 @@
+"""The examples in the docstrings of hsapt and cases run and give what they say."""
+
+import doctest
+import importlib
+
+import pytest
+
+MODULES = ["hsapt", "hsapt.basis", "hsapt.solver", "cases.errors", "cases.loader", "cases.model",
+           "cases.schema", "cases.systems"]
+
+
+@pytest.mark.parametrize("name", MODULES)
+def test_docstring_examples(name):
+    result = doctest.testmod(importlib.import_module(name))
+    assert result.attempted > 0 and result.failed == 0
