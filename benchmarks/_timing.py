@@ -25,6 +25,22 @@ def best_of(fn, repeat: int = 7, warmup: int = 1) -> dict:
     return {"median_s": statistics.median(times), "best_s": min(times)}
 
 
+def alternating(fns: dict, repeat: int = 7, warmup: int = 1) -> dict:
+    """Median and best wall time of each ``fns[name]()`` [s], the functions run
+    in turn (a, b, a, b, ...), so that a slow spell of the machine weighs on all
+    of them alike and their ratio is fair."""
+    for _ in range(warmup):
+        for fn in fns.values():
+            fn()
+    times = {name: [] for name in fns}
+    for _ in range(repeat):
+        for name, fn in fns.items():
+            t = time.perf_counter()
+            fn()
+            times[name].append(time.perf_counter() - t)
+    return {name: {"median_s": statistics.median(v), "best_s": min(v)} for name, v in times.items()}
+
+
 def emit(results: dict) -> None:
     """Print the results as the last line, one JSON object of seconds."""
     print(json.dumps(results, sort_keys=True))

@@ -4,7 +4,8 @@ Targets (issue: fem), on the 2-core reference machine:
 
 * the paper's mesh (150 x 12) with q4, 30 modes, under 0.3 s of solve time;
 * q9 on 300 x 24 in plane strain, 20 modes, under 5 s;
-* a lossy core at most twice the time of the elastic one (both cases above);
+* a lossy core at most twice the time of the elastic one (both cases above;
+  the two solves alternate, and the ratio is that of their medians);
 * against CalculiX 2.20 (``ccx``, ``*FREQUENCY``) on the identical 600 x 48
   plane-strain q4 mesh (CPE4), 30 modes, free-free: the whole
   ``sandwich-vv modes`` process at most a quarter of CalculiX's time, the two
@@ -30,7 +31,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from _timing import best_of, emit  # first: sets OPENBLAS_NUM_THREADS=1 before numpy loads
+from _timing import alternating, emit  # first: sets OPENBLAS_NUM_THREADS=1 before numpy loads
 
 import numpy as np
 
@@ -50,13 +51,15 @@ def solve_times(case, results):
         ("q9_300x24_strain_20modes", dict(element="q9", nx=300, ny_skin=2, ny_core=20), 20, 5.0, 3),
     ]
     for key, kw, n, target, repeat in cases:
-        for beam_name in ("appendix_b", "appendix_b_lossy"):
-            beam = case.beams[beam_name]
-            t = best_of(lambda: fem.solve(beam, ("free", "free"), n, **kw), repeat=repeat)
-            name = f"{key}_{'lossy' if beam.is_lossy else 'elastic'}"
+        beams = {"elastic": case.beams["appendix_b"], "lossy": case.beams["appendix_b_lossy"]}
+        # elastic and lossy solves alternate, so that their ratio is fair
+        times = alternating({k: (lambda b=b: fem.solve(b, ("free", "free"), n, **kw))
+                             for k, b in beams.items()}, repeat=repeat)
+        for kind, t in times.items():
+            name = f"{key}_{kind}"
             results[name] = t["median_s"]
             print(f"{name:<44} {t['median_s']:>9.3f} {t['best_s']:>8.3f} "
-                  f"{'< %g s' % target if not beam.is_lossy else '':>10}")
+                  f"{'< %g s' % target if kind == 'elastic' else '':>10}")
         ratio = results[f"{key}_lossy"] / results[f"{key}_elastic"]
         results[f"{key}_lossy_over_elastic"] = ratio
         print(f"{'  lossy / elastic':<44} {ratio:>9.2f} {'':>8} {'<= 2':>10}")

@@ -131,11 +131,16 @@ def assemble(smesh: SandwichMesh, element: str = "q9", plane: str = "strain", *,
         storage = _from_local(local, basis.element_dofs, basis.N)
         if np.any(eta != 0):
             loss = _from_local(local * eta[:, None, None], basis.element_dofs, basis.N)
+    elif np.any(eta != 0):  # one pass: the element matrices, each also scaled by its eta
+        coo = _stiffness_form(spec, field, width, basis).elemental(basis, **_form_params(
+            spec, field, width, basis))
+        nb, ne = basis.Nbfun, smesh.n_elements
+        data = coo.data.reshape(nb, nb, ne)  # skfem's layout: (i, j, element)
+        K = sp.coo_matrix(((data * (1.0 + 1j * eta)).ravel(), (coo.indices[0], coo.indices[1])),
+                          shape=coo.shape).tocsr()
+        storage, loss = K.real.tocsr(), K.imag.tocsr()
     else:
         storage = stiffness_matrix(smesh.mesh, spec, field, width, basis=basis)
-        if np.any(eta != 0):
-            lossy = {**field, **{k: field[k] * field["eta"] for k in MODULI}}
-            loss = stiffness_matrix(smesh.mesh, spec, lossy, width, basis=basis)
     M = mass_matrix(smesh.mesh, spec, field["rho"], width, basis=basis)
     return FeMatrices(smesh, spec, plane, basis, storage, loss, M, core)
 
@@ -154,16 +159,25 @@ def stiffness_matrix(mesh, spec: ElementSpec, moduli, width: float, cells=None,
         if moduli.antiplane and spec.bbar:
             raise ValueError("the antiplane core has no volumetric-deviatoric split (q4-bbar)")
         moduli = moduli.params()
-    params = {k: moduli[k] for k in (*MODULI, "d")}
-    params["b"] = width
     if basis is None:
         basis = Basis(mesh, ElementVector(spec.scalar), intorder=spec.intorder, elements=cells)
     if spec.enriched is not None:
         local = _condensed_locals(mesh, spec, moduli, width, basis, cells)
         return _from_local(local, basis.element_dofs, basis.N)
+    return _stiffness_form(spec, moduli, width, basis).assemble(
+        basis, **_form_params(spec, moduli, width, basis))
+
+
+def _stiffness_form(spec: ElementSpec, moduli, width, basis):
+    return stiffness_bbar if spec.bbar else stiffness
+
+
+def _form_params(spec: ElementSpec, moduli, width: float, basis) -> dict:
+    params = {k: moduli[k] for k in (*MODULI, "d")}
+    params["b"] = width
     if spec.bbar:
-        return stiffness_bbar.assemble(basis, dx=basis.dx, **params)
-    return stiffness.assemble(basis, **params)
+        params["dx"] = basis.dx
+    return params
 
 
 def _condensed_locals(mesh, spec, moduli, width, basis, cells=None) -> np.ndarray:

@@ -10,26 +10,34 @@ sign convention, is in ``DERIVATION.md`` beside this file.
 Examples
 --------
 >>> from cases.loader import load_case, CASES_DIR
+>>> from pfa import power_flow
 >>> system = load_case(CASES_DIR / "section4_raft.toml").sections["systems"]["section4"]
 >>> r = power_flow(system, [5.0, 50.0], n_modes=10)
 >>> sorted(r.power_w)
 ['P1', 'P2', 'P3', 'P4', 'P5']
 """
 
-from .beams import beam_mobility, beam_modes, modal_mobility, port_modes
+# The light modules (numpy only) load now; the functions ``direct`` and
+# ``progressive`` share their modules' names, and importing them here makes the
+# names mean the functions whatever is imported later.
 from .direct import direct
-from .full import build_full_model, full_response
-from .isolators import isolator_dissipation, isolator_mobility
-from .machines import machine_mobility, rigid_point_mobility
-from .power import METHODS, PowerResult, chain_mobilities, power_flow, stage_mobility
 from .progressive import equivalent_mobilities, progressive
 from .response import ChainResponse
 from .twoport import TwoPort
 
-# The studies and claims (and scipy.signal behind them) load on first use
-# (PEP 562): every ``sandwich-vv`` command imports pfa.cli to build its parser.
-_LAZY = {"STUDIES": "studies", "Studies": "studies", "Study": "studies", "study": "studies",
-         "CLAIMS": "claims", "ClaimResult": "claims", "evaluate_claims": "claims"}
+# The rest loads on first use (PEP 562): every ``sandwich-vv`` command imports
+# pfa.cli to build its parser, and ``modes`` should not pay for hsapt, the
+# beams' mobilities or scipy.signal.
+_LAZY = {
+    **dict.fromkeys(("beam_mobility", "beam_modes", "modal_mobility", "port_modes"), "beams"),
+    **dict.fromkeys(("build_full_model", "full_response"), "full"),
+    **dict.fromkeys(("isolator_dissipation", "isolator_mobility"), "isolators"),
+    **dict.fromkeys(("machine_mobility", "rigid_point_mobility"), "machines"),
+    **dict.fromkeys(("METHODS", "PowerResult", "chain_mobilities", "power_flow",
+                     "stage_mobility"), "power"),
+    **dict.fromkeys(("STUDIES", "Studies", "Study", "study"), "studies"),
+    **dict.fromkeys(("CLAIMS", "ClaimResult", "evaluate_claims"), "claims"),
+}
 
 
 def __getattr__(name):
