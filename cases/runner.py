@@ -66,6 +66,10 @@ def _run_study(case_path: str, study_name: str, quick: bool, figure_dir: str) ->
     ctx = RunContext(quick=quick, figure_dir=figure_dir)
     try:
         res = STUDY_TYPES[spec.type].run(case, spec, ctx)
+        extra = set(res.quantities) - STUDY_TYPES[spec.type].quantities(spec.params)
+        if extra:  # the load-time check of the case's quantity names would be wrong
+            raise RuntimeError(f"the {spec.type} study produced undeclared quantities "
+                               f"{', '.join(sorted(extra))} (StudyType.quantities)")
     except Exception as exc:  # a failing study is a failed check, not a crash of the run
         res = StudyResult(spec.id, spec.title, spec.description,
                           error=f"{type(exc).__name__}: {exc}")

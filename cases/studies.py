@@ -133,11 +133,26 @@ def read_studies(t: Table, case: Case) -> dict[str, StudySpec]:
                 raise CaseError(st.source, f"{c.key_path}.because",
                                 f"names {c.because!r}, which is not a check of this study")
         params = STUDY_TYPES[stype].read_params(st, case)
+        known = STUDY_TYPES[stype].quantities(params)
+        for c in checks:
+            for key, qname in (("quantity", c.quantity), ("reference", c.reference)):
+                if (key == "quantity" or isinstance(qname, str)) and qname not in known:
+                    raise CaseError(st.source, f"{c.key_path}.{key}",
+                                    _unknown_quantity(stype, qname, known))
         st.finish()
         out[name] = StudySpec(case=case.name, name=name, type=stype, title=title,
                               description=description, params=params, checks=checks,
                               key_path=st.path)
     return out
+
+
+def _unknown_quantity(stype: str, name: str, known: frozenset[str]) -> str:
+    import difflib
+
+    close = difflib.get_close_matches(name, sorted(known), n=3, cutoff=0.6)
+    hint = f" (did you mean {' or '.join(repr(c) for c in close)}?)" if close else ""
+    return (f"the {stype} study gives no quantity {name!r}{hint}; it gives "
+            f"{', '.join(sorted(known))}")
 
 
 def _check(t: Table, study: str) -> CheckSpec:

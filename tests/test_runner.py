@@ -7,7 +7,7 @@ import xml.etree.ElementTree as ET
 import pytest
 
 from cases.cli import main
-from cases.loader import CASES_DIR
+from cases.loader import CASES_DIR, load_case
 
 BASE = (CASES_DIR / "appendix_b.toml").read_text()
 
@@ -205,3 +205,41 @@ def test_bad_check_declarations(tmp_path, capsys, key, replacement):
     case = one_study_case(tmp_path, text)
     code, _, err = run(capsys, "run", case, "--out", tmp_path / "rep")
     assert code == 2 and key in err and not (tmp_path / "rep").exists()
+
+
+@pytest.mark.parametrize("key, old, new, hint", [
+    ("quantity", 'quantity = "hsapt_rigid_core.f"', 'quantity = "hsapt_rigid_cor.f"',
+     "did you mean 'hsapt_rigid_core.f'?"),
+    ("reference", 'reference = "published.hsapt"', 'reference = "published.hsap"',
+     "did you mean 'published.hsapt'"),
+    ("quantity", 'quantity = "hsapt_rigid_core.f"', 'quantity = "fem_converged.f"',
+     "it gives closed_form.axial_f"),  # a quantity of the study only with an FE part
+])
+def test_a_check_naming_no_quantity_of_its_study_is_bad_input(tmp_path, capsys, key, old, new,
+                                                               hint):
+    """Caught when the case is read (exit 2, nothing written), not when the study has run."""
+    case = one_study_case(tmp_path, STIFF.replace(old, new))
+    for argv in (["run", case, "--out", tmp_path / "rep"],
+                 ["modes", case, "--beam", "appendix_b", "--modes", "1"]):
+        code, out, err = run(capsys, *argv)
+        assert code == 2 and out == "" and not (tmp_path / "rep").exists()
+        assert f"mini.toml: studies.table2_clamped.checks[0].{key}" in err and hint in err
+
+
+def test_a_study_is_held_to_the_quantities_it_declares(tmp_path, monkeypatch):
+    """The load-time check above relies on StudyType.quantities: a study produces
+    exactly those (here the HSAPT-only table2), and the runner refuses one that
+    produces a quantity it did not declare. (Every shipped study runs through the
+    runner in tests/test_runner_cases.py.)"""
+    from cases.compute import STUDY_TYPES
+    from cases.runner import _run_study
+
+    case = one_study_case(tmp_path, STIFF)
+    table2 = STUDY_TYPES["table2"]
+    res = _run_study(str(case), "table2_clamped", True, str(tmp_path))
+    assert res.error is None
+    declared = table2.quantities(load_case(case).sections["studies"]["table2_clamped"].params)
+    assert set(res.quantities) == declared
+    monkeypatch.setattr(type(table2), "quantities", lambda self, p: declared - {"hsapt.f"})
+    res = _run_study(str(case), "table2_clamped", True, str(tmp_path))
+    assert "undeclared quantities hsapt.f" in res.error

@@ -26,6 +26,11 @@ class StudyType:
     def run(self, case: Case, spec, ctx: RunContext) -> StudyResult:  # pragma: no cover
         raise NotImplementedError
 
+    def quantities(self, params) -> frozenset[str]:  # pragma: no cover - interface
+        """The names of every quantity ``run`` can produce with these parameters,
+        so that a check naming another is refused when the case file is read."""
+        raise NotImplementedError
+
 
 def read_beam(t: Table, case: Case, key: str = "beam") -> str:
     name = t.string(key)

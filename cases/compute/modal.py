@@ -110,6 +110,19 @@ class Table2(StudyType):
             ft.finish()
         return Table2Params(beam, edges, source, tuple(abaqus), hsapt, kinds, n, factor, fem)
 
+    def quantities(self, p: Table2Params) -> frozenset[str]:
+        q = {"published.abaqus"}
+        if p.hsapt is not None:
+            q |= {"published.hsapt", "hsapt.f", "hsapt_rigid_core.f", "closed_form.axial_f",
+                  "hsapt.axial_f"}
+        if p.fem is not None:
+            q |= {"published.abaqus_paired", "fem_converged.f", "fem_converged.gci",
+                  "fem_stress.f", "hsapt_vs_fem_stress.f_rel", "hsapt_vs_fem_stress.mac_w"}
+            q |= {f"fem_paper_{e.replace('-', '_')}.f" for e in p.fem.paper_elements}
+            if p.fem.peer is not None and "q4" in p.fem.paper_elements:
+                q |= {"peer.f", "fem_q4_paper_mesh_by_index.f"}
+        return frozenset(q)
+
     def run(self, case: Case, spec, ctx: RunContext) -> StudyResult:
         import hsapt
 
@@ -426,6 +439,9 @@ class ModeShapes(_HsaptVsFem):
 
     name = "mode_shapes"
 
+    def quantities(self, p) -> frozenset[str]:
+        return frozenset({"mac.w", "mac.u", "mac.all", "mac.w_flexural", "f_ratio"})
+
     def run(self, case: Case, spec, ctx: RunContext) -> StudyResult:
         from reports.figures import shapes_plot
 
@@ -483,6 +499,10 @@ class LossFactors(_HsaptVsFem):
 
     name = "loss_factors"
     lossy_only = True
+
+    def quantities(self, p) -> frozenset[str]:
+        return frozenset({"hsapt.eta", "fem.eta", "max_layer_eta"}
+                         | {f"{m}.eta_{k}" for m in ("hsapt", "fem") for k in ("flexural", "axial")})
 
     def run(self, case: Case, spec, ctx: RunContext) -> StudyResult:
         from reports.figures import bars_plot
@@ -550,6 +570,10 @@ class BeamReport(StudyType):
 
     name = "beam_report"
 
+    def quantities(self, p) -> frozenset[str]:
+        return frozenset({"f_rel", "mac_w", "eta_rel", "gci", "hsapt_refinement", "hsapt_f",
+                          "f_rel_antiplane", "eta_rel_antiplane"})
+
     def read_params(self, t: Table, case: Case) -> ReportParams:
         from cases.model import parse_edges
 
@@ -584,8 +608,7 @@ class BeamReport(StudyType):
         res = StudyResult(spec.id, spec.title, spec.description)
         meshes = p.quick_meshes if ctx.quick else p.meshes
         mesh_text = ", ".join(m.text() for m in meshes)
-        acc = {k: ([], []) for k in ("f_rel", "mac_w", "eta_rel", "gci", "hsapt_refinement", "hsapt_f",
-                                     "f_rel_antiplane", "eta_rel_antiplane")}
+        acc = {k: ([], []) for k in sorted(self.quantities(p))}
         antiplane = p.element != "q4-bbar"  # (B-bar needs an isotropic core)
 
         def put(key, value, label):

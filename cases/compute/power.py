@@ -74,6 +74,11 @@ class PowerSpectra(StudyType):
         return SpectraParams(name, _read_grid(t, "frequencies", system, 400),
                              _read_grid(t, "full_model_frequencies", system, 100))
 
+    def quantities(self, p) -> frozenset[str]:
+        return frozenset({"progressive_vs_direct.max_rel", "power_balance.max_rel",
+                          "full_vs_progressive.P1_band_rel", "full_vs_progressive.P5_band_rel",
+                          "band_power", "truncation.pointwise_ratio"})
+
     def run(self, case: Case, spec, ctx: RunContext) -> StudyResult:
         import pfa
         from pfa.beams import beam_modes
@@ -201,6 +206,11 @@ class PowerClaims(StudyType):
             bands[claim] = tuple(band)
         bt.finish()
         return ClaimsParams(name, grid, bands)
+
+    def quantities(self, p) -> frozenset[str]:
+        from pfa.claims import CLAIMS
+
+        return frozenset({f"claim.{name}" for name in CLAIMS} | {"claims.values"})
 
     def run(self, case: Case, spec, ctx: RunContext) -> StudyResult:
         from pfa.claims import CLAIMS
