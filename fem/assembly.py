@@ -28,7 +28,7 @@ from skfem.assembly import CellBasis
 
 from cases.model import Beam
 
-from .constitutive import CORE_MODELS, LayerModuli
+from .constitutive import CORE_MODELS, LayerModuli, check_antiplane_element
 from .elements import ElementSpec, element_spec
 from .forms import mass, stiffness, stiffness_bbar
 from .mesh import LAYERS, SandwichMesh
@@ -96,8 +96,8 @@ def assemble(smesh: SandwichMesh, element: str = "q9", plane: str = "strain", *,
         ``"strain"`` or ``"stress"``.
     core : str
         ``"plane"`` (plane elasticity, default) or ``"antiplane"`` (HSAPT's
-        core: no in-plane normal stress; see :mod:`fem.constitutive`). Not
-        with q4-bbar, whose volumetric split needs an isotropic layer.
+        core: no in-plane normal stress; see :mod:`fem.constitutive`). Only
+        with q4 and q9 (:data:`fem.constitutive.ANTIPLANE_REFUSED`).
     taylor : bool
         q4i only: apply Taylor's correction (leave it on; off only to show
         that the patch test fails without it).
@@ -109,9 +109,8 @@ def assemble(smesh: SandwichMesh, element: str = "q9", plane: str = "strain", *,
     spec = element_spec(element, taylor=taylor)
     if core not in CORE_MODELS:
         raise ValueError(f"unknown core model {core!r}; choose from {', '.join(CORE_MODELS)}")
-    if core == "antiplane" and spec.bbar:
-        raise ValueError("the antiplane core has no volumetric-deviatoric split: use q4, q4i "
-                         "or q9, not q4-bbar")
+    if core == "antiplane":
+        check_antiplane_element(element)
     basis = Basis(smesh.mesh, ElementVector(spec.scalar), intorder=spec.intorder)
     nq = basis.X.shape[1]
     per_element = {k: np.zeros(smesh.n_elements) for k in (*MODULI, "d", "rho", "eta")}
@@ -156,8 +155,8 @@ def stiffness_matrix(mesh, spec: ElementSpec, moduli, width: float, cells=None,
     already built (on ``cells``).
     """
     if isinstance(moduli, LayerModuli):
-        if moduli.antiplane and spec.bbar:
-            raise ValueError("the antiplane core has no volumetric-deviatoric split (q4-bbar)")
+        if moduli.antiplane:
+            check_antiplane_element(spec.name)
         moduli = moduli.params()
     if basis is None:
         basis = Basis(mesh, ElementVector(spec.scalar), intorder=spec.intorder, elements=cells)

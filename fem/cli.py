@@ -55,7 +55,7 @@ def check_model_options(args) -> None:
 
 def solve_from_args(args, beam, edges):
     """Validate the fem options, solve, and write ``--vtu`` if asked."""
-    from .constitutive import CORE_MODELS, PLANES
+    from .constitutive import CORE_MODELS, PLANES, check_antiplane_element
     from .elements import ELEMENTS
 
     check_model_options(args)
@@ -68,9 +68,11 @@ def solve_from_args(args, beam, edges):
     core = args.core or "plane"
     if core not in CORE_MODELS:
         raise _error("--core", f"unknown core model {core!r}; choose from {', '.join(CORE_MODELS)}")
-    if core == "antiplane" and element == "q4-bbar":
-        raise _error("--core", "the antiplane core needs q4, q4i or q9 (B-bar splits an "
-                               "isotropic volumetric strain)")
+    if core == "antiplane":
+        try:
+            check_antiplane_element(element)
+        except ValueError as exc:
+            raise _error("--core", str(exc)) from None
     for attr, option in (("nx", "--nx"), ("ny_skin", "--ny-skin"), ("ny_core", "--ny-core")):
         value = getattr(args, attr)
         if value is not None and value < 1:

@@ -51,13 +51,27 @@ from dataclasses import dataclass
 
 from cases.model import Material
 
-__all__ = ["LayerModuli", "PLANES", "CORE_MODELS"]
+__all__ = ["LayerModuli", "PLANES", "CORE_MODELS", "ANTIPLANE_REFUSED", "check_antiplane_element"]
 
 #: Plane idealisations.
 PLANES = ("strain", "stress")
 
 #: Idealisations of the core: full plane elasticity, or antiplane (HSAPT's core).
 CORE_MODELS = ("plane", "antiplane")
+
+#: The elements that cannot take the antiplane core, and why.
+ANTIPLANE_REFUSED = {
+    "q4-bbar": "its volumetric-deviatoric split needs an isotropic layer",
+    "q4i": "its incompatible mode u_x (1 - xi^2) strains only eps_xx, which the antiplane "
+           "core does not resist (a zero-energy internal mode)",
+}
+
+
+def check_antiplane_element(element: str) -> None:
+    """Raise ValueError when ``element`` cannot take the antiplane core."""
+    if element in ANTIPLANE_REFUSED:
+        raise ValueError(f"the antiplane core needs q4 or q9, not {element}: "
+                         f"{ANTIPLANE_REFUSED[element]}")
 
 
 @dataclass(frozen=True)

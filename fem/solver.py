@@ -87,7 +87,7 @@ def solve(beam: Beam, edges: tuple[str, str] = ("free", "free"), n_modes: int = 
         ``antiplane``: HSAPT's core idealisation (no in-plane normal stress,
         ``sigma_yy = E eps_yy``; :mod:`fem.constitutive`), a diagnostic that
         shows how much of a difference from HSAPT is the core's in-plane
-        stiffness. Not with q4-bbar; mind its spurious core modes (their
+        stiffness. Only with q4 and q9; mind its spurious core modes (their
         frequencies fall like 1/nx: :mod:`fem.constitutive`).
     tol : float
         Relative accuracy of the eigensolver (:func:`fem.eigen.lowest_modes`).

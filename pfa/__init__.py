@@ -40,6 +40,10 @@ _LAZY = {
 }
 
 
+def __dir__():
+    return sorted(set(globals()) | set(__all__))
+
+
 def __getattr__(name):
     if name not in _LAZY:
         raise AttributeError(f"module 'pfa' has no attribute {name!r}")

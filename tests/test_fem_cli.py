@@ -109,6 +109,7 @@ def test_vtu_holds_the_mesh_and_every_mode(capsys, tmp_path, element, cell):
     (["--model", "hsapt", "--element", "q4"], "--element"),
     (["--model", "fem", "--core", "foam"], "--core"),
     (["--model", "fem", "--element", "q4-bbar", "--core", "antiplane"], "--core"),
+    (["--model", "fem", "--element", "q4i", "--core", "antiplane"], "--core"),
     (["--model", "hsapt", "--core", "antiplane"], "--core"),
     (["--model", "fem", "--nx", "2", "--ny-skin", "1", "--ny-core", "1", "--modes", "200"], "--modes"),
 ])

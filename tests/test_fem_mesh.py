@@ -80,3 +80,49 @@ def test_clamped_skins_hold_only_the_skin_end_faces(beam_b):
     d_b, c = beam_b.bottom.thickness, beam_b.core.thickness
     inside_core = (y[skins] > d_b + 1e-12) & (y[skins] < d_b + c - 1e-12)
     assert not inside_core.any()
+
+
+@pytest.mark.parametrize("core", ["plane", "antiplane"])
+@pytest.mark.parametrize("plane", ["strain", "stress"])
+@pytest.mark.parametrize("element", ELEMENTS)
+def test_lossy_stiffness_is_the_sum_of_the_layers(asymmetric_beam, element, plane, core):
+    """The one-pass complex assembly (element matrices once, scaled by each
+    element's loss factor) against each layer assembled on its own cells:
+    storage = sum K_l, loss = sum eta_l K_l, to round-off."""
+    from fem.assembly import stiffness_matrix
+    from fem.constitutive import ANTIPLANE_REFUSED, LayerModuli
+    from fem.elements import element_spec
+    from skfem import Basis, ElementVector
+
+    m = SandwichMesh.of(asymmetric_beam, 6, 2, 3)
+    if core == "antiplane" and element in ANTIPLANE_REFUSED:
+        with pytest.raises(ValueError, match="antiplane"):
+            assemble(m, element, plane, core=core)
+        return
+    lm = assemble(m, element, plane, core=core)
+    spec = element_spec(element)
+    storage = 0.0
+    loss = 0.0
+    for layer in ("bottom", "core", "top"):
+        material = getattr(asymmetric_beam, layer).material
+        moduli = (LayerModuli.antiplane_core(material, plane) if layer == "core" and core == "antiplane"
+                  else LayerModuli.of(material, plane))
+        cells = m.layer_elements(layer)
+        basis = Basis(m.mesh, ElementVector(spec.scalar), intorder=spec.intorder, elements=cells)
+        K = stiffness_matrix(m.mesh, spec, moduli, asymmetric_beam.width, cells=cells, basis=basis)
+        storage = storage + K
+        loss = loss + material.eta * K
+    scale = abs(storage).max()
+    assert abs(lm.storage - storage).max() < 1e-13 * scale
+    assert abs(lm.loss - loss).max() < 1e-13 * scale
+    assert abs(lm.loss).max() > 1e-3 * scale  # the core (eta 0.08) is in it
+
+
+def test_the_light_copies_of_element_names_agree():
+    """cases.compute.femcfg keeps the element names (and those that refuse the
+    antiplane core) so that reading a case does not import fem."""
+    from cases.compute import femcfg
+    from fem.constitutive import ANTIPLANE_REFUSED
+
+    assert femcfg.ELEMENTS == ELEMENTS
+    assert set(femcfg.ANTIPLANE_REFUSED) == set(ANTIPLANE_REFUSED)

@@ -6,7 +6,8 @@ linear field are prescribed on the patch's boundary; the interior unknowns
 solve ``K u = 0``. Every interior unknown must take the linear field's value
 and the strain energy must be that of the constant stress, to round-off.
 The antiplane core (HSAPT's idealisation, sigma_xx = 0) is patch-tested too,
-with every element but q4-bbar (which refuses it). q4i passes only with Taylor's correction of the incompatible modes: without
+with q4 and q9 (q4-bbar and q4i refuse it: the B-bar split needs an isotropic
+layer, and q4i's incompatible mode u_x (1 - xi^2) would carry no energy). q4i passes only with Taylor's correction of the incompatible modes: without
 it the same test fails, which shows that the test can fail.
 """
 
@@ -17,7 +18,7 @@ from skfem import Basis, ElementVector, MeshQuad1
 
 from cases.model import Material
 from fem.assembly import stiffness_matrix
-from fem.constitutive import LayerModuli
+from fem.constitutive import ANTIPLANE_REFUSED, LayerModuli
 from fem.edges import component_of_dofs
 from fem.elements import ELEMENTS, element_spec
 
@@ -69,7 +70,7 @@ def patch_solution(element, material, plane, taylor=True, antiplane=False):
 @pytest.mark.parametrize("element", ELEMENTS)
 def test_patch_test(element, plane, material):
     antiplane = material == "antiplane-core"
-    if antiplane and element == "q4-bbar":
+    if antiplane and element in ANTIPLANE_REFUSED:  # q4-bbar, q4i
         with pytest.raises(ValueError, match="antiplane"):
             patch_solution(element, MATERIALS[material], plane, antiplane=True)
         return

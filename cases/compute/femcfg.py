@@ -10,6 +10,9 @@ __all__ = ["FemMesh", "FemConfig", "read_mesh", "read_meshes", "read_fem", "fem_
 
 ELEMENTS = ("q4", "q4-bbar", "q4i", "q9")
 PLANES = ("strain", "stress")
+#: The elements that cannot take the antiplane core (as fem.constitutive.ANTIPLANE_REFUSED,
+#: kept here so that reading a case file does not import fem).
+ANTIPLANE_REFUSED = ("q4-bbar", "q4i")
 
 
 @dataclass(frozen=True)

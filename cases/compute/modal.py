@@ -541,6 +541,13 @@ class LossFactors(_HsaptVsFem):
 ANTIPLANE_MIN_MAC = 0.99
 
 
+def _takes_antiplane(element: str) -> bool:
+    """Whether the FE element can take the antiplane core (q4 and q9 can)."""
+    from .femcfg import ANTIPLANE_REFUSED
+
+    return element not in ANTIPLANE_REFUSED
+
+
 @dataclass(frozen=True)
 class ReportParams:
     beam: str
@@ -571,8 +578,10 @@ class BeamReport(StudyType):
     name = "beam_report"
 
     def quantities(self, p) -> frozenset[str]:
-        return frozenset({"f_rel", "mac_w", "eta_rel", "gci", "hsapt_refinement", "hsapt_f",
-                          "f_rel_antiplane", "eta_rel_antiplane"})
+        q = {"f_rel", "mac_w", "eta_rel", "gci", "hsapt_refinement", "hsapt_f"}
+        if _takes_antiplane(p.element):
+            q |= {"f_rel_antiplane", "eta_rel_antiplane"}
+        return frozenset(q)
 
     def read_params(self, t: Table, case: Case) -> ReportParams:
         from cases.model import parse_edges
@@ -609,7 +618,7 @@ class BeamReport(StudyType):
         meshes = p.quick_meshes if ctx.quick else p.meshes
         mesh_text = ", ".join(m.text() for m in meshes)
         acc = {k: ([], []) for k in sorted(self.quantities(p))}
-        antiplane = p.element != "q4-bbar"  # (B-bar needs an isotropic core)
+        antiplane = _takes_antiplane(p.element)
 
         def put(key, value, label):
             acc[key][0].append(value)
