@@ -10,7 +10,9 @@ modes (:mod:`fem.eigen`). Around it: mesh convergence studies
 (:mod:`fem.convergence`), VTU output (:mod:`fem.vtu`) and the command line
 options (:mod:`fem.cli`). It shares no physics code with :mod:`hsapt`, so
 that each can judge the other through :mod:`cases.modal` (kinds, MAC,
-pairing).
+pairing). As a diagnostic, the core can be given HSAPT's own idealisation
+(``solve(..., core="antiplane")``: no in-plane normal stress), which shows how
+much of a difference from HSAPT is the core's in-plane stiffness.
 
 The public names load on first use, so that ``import fem.cli`` (done by
 every ``sandwich-vv`` call) does not import scikit-fem.
@@ -32,7 +34,8 @@ _EXPORTS = {
     "FemSolution": "solution",
     "SandwichMesh": "mesh", "LAYERS": "mesh", "PAPER_MESH": "mesh",
     "assemble": "assembly", "FeMatrices": "assembly",
-    "LayerModuli": "constitutive", "PLANES": "constitutive",
+    "LayerModuli": "constitutive", "PLANES": "constitutive", "CORE_MODELS": "constitutive",
+    "ANTIPLANE_REFUSED": "constitutive",
     "ELEMENTS": "elements", "ElementQuad1Incompatible": "elements",
     "convergence_study": "convergence", "ConvergenceStudy": "convergence",
     "write_vtu": "vtu",
