@@ -6,7 +6,8 @@ elasticity separates exactly (Pagano's approach, here for free vibration):
 
     u_x = U(y) cos(k x),   u_y = V(y) sin(k x),   k = n pi / L,  n = 0, 1, 2, ...
 
-In each layer, with ``C11 = lam + 2 mu``, ``C12 = lam`` (:mod:`fem.constitutive`),
+In each layer, with ``C11 = C22 = lam + 2 mu``, ``C12 = lam`` (:mod:`fem.constitutive`;
+for the antiplane core ``C11 = C12 = 0``, ``C22 = E``),
 shear modulus G and the stress amplitudes ``T`` (of tau_xy, times cos) and
 ``S`` (of sigma_yy, times sin), equilibrium and the constitutive law give the
 first-order system ``s' = A s`` for ``s = (U, V, T, S)``:
@@ -62,12 +63,14 @@ class ExactMode:
         return lam.imag / lam.real if lam.real > 0 else 0.0
 
 
-def _layers(beam: Beam, plane: str, complex_moduli: bool):
+def _layers(beam: Beam, plane: str, complex_moduli: bool, core: str = "plane"):
     out = []
-    for layer in (beam.bottom, beam.core, beam.top):  # bottom face upwards
-        m = LayerModuli.of(layer.material, plane)
+    for name in ("bottom", "core", "top"):  # bottom face upwards
+        layer = getattr(beam, name)
+        m = (LayerModuli.antiplane_core(layer.material, plane) if name == "core" and core == "antiplane"
+             else LayerModuli.of(layer.material, plane))
         f = (1 + 1j * layer.material.eta) if complex_moduli else 1.0
-        out.append((m.lam * f, m.mu * f, m.G * f, m.rho, layer.thickness))
+        out.append((m.C11 * f, m.C12 * f, m.C22 * f, m.G * f, m.rho, layer.thickness))
     return out
 
 
@@ -79,8 +82,7 @@ def _characteristic(layers, k: float, omega2, scale: float):
     dtype = complex if (np.iscomplexobj(w) or any(np.iscomplexobj(l[0]) for l in layers)) \
         else float
     Phi = np.broadcast_to(np.eye(4, dtype=dtype), (w.size, 4, 4))
-    for lam, mu, G, rho, d in layers:
-        C11, C12, C22 = lam + 2 * mu, lam, lam + 2 * mu
+    for C11, C12, C22, G, rho, d in layers:
         A = np.zeros((w.size, 4, 4), dtype=dtype)
         A[:, 0, 1] = -k
         A[:, 0, 2] = scale / G
@@ -99,7 +101,8 @@ def _characteristic(layers, k: float, omega2, scale: float):
 
 
 def simply_supported_modes(beam: Beam, f_max: float, *, plane: str = "strain",
-                           n_grid: int = 2000) -> list[ExactMode]:
+                           n_grid: int = 2000, core: str = "plane",
+                           n_max: int | None = None) -> list[ExactMode]:
     """Every exact mode below ``f_max`` [Hz] of the simply supported beam.
 
     Parameters
@@ -111,6 +114,13 @@ def simply_supported_modes(beam: Beam, f_max: float, *, plane: str = "strain",
         ``strain`` or ``stress``.
     n_grid : int
         Points of the frequency grid on which roots are bracketed, per wave number.
+    core : str
+        ``plane`` or ``antiplane`` (HSAPT's core idealisation,
+        :mod:`fem.constitutive`). The antiplane continuum has core modes below
+        any frequency at large enough wave numbers, so it needs ``n_max``.
+    n_max : int, optional
+        Highest wave number index n; default: until a wave number has no
+        mode below ``f_max``.
 
     Returns
     -------
@@ -128,14 +138,17 @@ def simply_supported_modes(beam: Beam, f_max: float, *, plane: str = "strain",
     >>> round(float(m.frequency_hz / (np.sqrt(200e9 / 7800.0) / 2)), 6)
     1.0
     """
-    elastic = _layers(beam, plane, False)
-    lossy = _layers(beam, plane, True) if beam.is_lossy else None
-    scale = max(l[1] for l in elastic)
+    if core == "antiplane" and n_max is None:
+        raise ValueError("the antiplane core has modes below any f_max at large wave "
+                         "numbers: give n_max")
+    elastic = _layers(beam, plane, False, core)
+    lossy = _layers(beam, plane, True, core) if beam.is_lossy else None
+    scale = max(max(l[0], l[2]) for l in elastic)
     grid = (2 * np.pi * np.linspace(0.0, f_max, n_grid)) ** 2
     grid[0] = (2 * np.pi * f_max * 1e-6) ** 2  # skip the rigid axial root at 0
     out = []
     n = 0
-    while True:
+    while n_max is None or n <= n_max:
         k = n * np.pi / beam.length
         vals = _characteristic(elastic, k, grid, scale)
         roots = []

@@ -155,3 +155,37 @@ def test_loss_factors_against_the_exact_plane_solution(request, beam_name):
               f"{h.loss_factor[i]:>9.6f} {100 * dev_h[-1]:>+7.2f}%")
     assert np.max(np.abs(dev_f)) < 1e-4
     assert abs(dev_h[0]) > 10 * abs(dev_f[0])  # the disagreement is HSAPT's
+
+
+@pytest.mark.parametrize("beam_name", ["beam_b_lossy", "asymmetric_beam"])
+def test_hsapt_is_exact_plane_elasticity_with_its_own_core(request, beam_name):
+    """Closed form, simply supported, plane stress: the exact solution of plane
+    elasticity with the antiplane core (fem.exact, core="antiplane") is matched
+    by the FE model with that core (its implementation, to 1e-4) and by HSAPT in
+    loss factor to 5e-4: what HSAPT leaves out of a plane body is the core's
+    in-plane stiffness, and nothing else that matters for damping."""
+    beam = request.getfixturevalue(beam_name)
+    edges = ("simply-supported", "simply-supported")
+    anti = [m for m in simply_supported_modes(beam, 5000.0, plane="stress", core="antiplane",
+                                              n_max=5) if m.branch == 0 and m.n > 0]
+    full = [m for m in simply_supported_modes(beam, 5000.0, plane="stress")
+            if m.branch == 0 and m.n > 0][:5]
+    h = hsapt.solve(beam, edges, 8)
+    f = fem.solve(beam, edges, 8, plane="stress", core="antiplane")
+    flex_h = [i for i in h.elastic if h.kinds[i] == "flexural"][:5]
+    flex_f = [i for i in f.elastic if f.kinds[i] == "flexural"][:5]
+    print(f"\n{beam.name}, simply supported, plane stress: exact with the antiplane core")
+    print(f"  {'n':>2} {'exact Hz':>9} {'exact eta':>9} {'fem rel':>9} {'hsapt rel':>9} "
+          f"{'hsapt vs plane core':>19}")
+    dev_f, dev_h, dev_plane = [], [], []
+    for m, mp, j, i in zip(anti, full, flex_f, flex_h):
+        dev_f.append(max(abs(f.frequency_hz[j] / m.frequency_hz - 1),
+                         abs(f.loss_factor[j] / m.loss_factor - 1)))
+        dev_h.append(h.loss_factor[i] / m.loss_factor - 1)
+        dev_plane.append(h.loss_factor[i] / mp.loss_factor - 1)
+        print(f"  {m.n:>2} {m.frequency_hz:>9.2f} {m.loss_factor:>9.6f} {dev_f[-1]:>9.1e} "
+              f"{dev_h[-1]:>+9.1e} {dev_plane[-1]:>+19.2e}")
+    assert len(dev_h) == 5
+    assert max(dev_f) < 1e-4
+    assert np.max(np.abs(dev_h)) < 5e-4
+    assert abs(dev_plane[0]) > 10 * abs(dev_h[0])

@@ -72,3 +72,13 @@ def test_simply_supported_sandwich_against_exact_plane_elasticity(request, beam_
     assert len(exact) == 14
     assert np.max(np.abs(dev_f)) < 1e-4
     assert np.max(np.abs(dev_eta)) < 2e-4
+
+
+def test_the_antiplane_core_needs_a_highest_wave_number(asymmetric_beam):
+    """Its core modes fall below any frequency at large wave numbers."""
+    from fem.exact import simply_supported_modes
+
+    with pytest.raises(ValueError, match="n_max"):
+        simply_supported_modes(asymmetric_beam, 1000.0, core="antiplane")
+    modes = simply_supported_modes(asymmetric_beam, 1000.0, core="antiplane", n_max=3)
+    assert {m.n for m in modes} <= {0, 1, 2, 3}
