@@ -7,9 +7,12 @@ result crosses process boundaries (``--jobs``) and renders without recomputing.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
-import pandas as pd
+
+if TYPE_CHECKING:  # pandas loads when a study runs, not when a case file is read
+    import pandas as pd
 
 __all__ = ["Quantity", "ResultTable", "ResultFigure", "StudyResult", "RunContext"]
 

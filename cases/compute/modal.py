@@ -8,7 +8,6 @@ import time
 from dataclasses import dataclass
 
 import numpy as np
-import pandas as pd
 
 from ..loader import Case
 from ..results import ResultFigure, ResultTable, RunContext, StudyResult
@@ -140,6 +139,7 @@ class Table2(StudyType):
         return res
 
     def _hsapt_columns(self, res, spec, ctx, p, beam, sol):
+        import pandas as pd  # (loaded when a study runs, not when a case is read)
         import hsapt
 
         n_pub = len(p.hsapt)
@@ -187,6 +187,7 @@ class Table2(StudyType):
         """The paper's ABAQUS column against our plane-strain FE: converged (Richardson
         and GCI over three meshes), on the paper's own mesh with each element, and the
         plane-stress diagnosis; HSAPT against plane-stress FE (cross-model)."""
+        import pandas as pd  # (loaded when a study runs, not when a case is read)
         import fem
         from cases.modal import mac_matrix, pair_modes
 
@@ -443,6 +444,7 @@ class ModeShapes(_HsaptVsFem):
         return frozenset({"mac.w", "mac.u", "mac.all", "mac.w_flexural", "f_ratio"})
 
     def run(self, case: Case, spec, ctx: RunContext) -> StudyResult:
+        import pandas as pd  # (loaded when a study runs, not when a case is read)
         from reports.figures import shapes_plot
 
         p: PairParams = spec.params
@@ -505,6 +507,7 @@ class LossFactors(_HsaptVsFem):
                          | {f"{m}.eta_{k}" for m in ("hsapt", "fem") for k in ("flexural", "axial")})
 
     def run(self, case: Case, spec, ctx: RunContext) -> StudyResult:
+        import pandas as pd  # (loaded when a study runs, not when a case is read)
         from reports.figures import bars_plot
 
         p: PairParams = spec.params
@@ -606,6 +609,7 @@ class BeamReport(StudyType):
         return ReportParams(beam, tuple(bcs), modes, element, plane, meshes, quick)
 
     def run(self, case: Case, spec, ctx: RunContext) -> StudyResult:
+        import pandas as pd  # (loaded when a study runs, not when a case is read)
         import fem
         import hsapt
         from reports.figures import bars_plot, shapes_plot

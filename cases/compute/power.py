@@ -6,7 +6,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-import pandas as pd
 
 from ..loader import Case
 from ..results import ResultFigure, ResultTable, RunContext, StudyResult
@@ -80,6 +79,7 @@ class PowerSpectra(StudyType):
                           "band_power", "truncation.pointwise_ratio"})
 
     def run(self, case: Case, spec, ctx: RunContext) -> StudyResult:
+        import pandas as pd  # (loaded when a study runs, not when a case is read)
         import pfa
         from pfa.beams import beam_modes
         from pfa.metrics import band_power
@@ -213,6 +213,7 @@ class PowerClaims(StudyType):
         return frozenset({f"claim.{name}" for name in CLAIMS} | {"claims.values"})
 
     def run(self, case: Case, spec, ctx: RunContext) -> StudyResult:
+        import pandas as pd  # (loaded when a study runs, not when a case is read)
         from pfa.claims import CLAIMS
         from pfa.studies import STUDIES, Studies
         from reports.figures import spectra_plot
