@@ -28,7 +28,7 @@ from skfem.assembly import CellBasis
 
 from cases.model import Beam
 
-from .constitutive import CORE_MODELS, LayerModuli, check_antiplane_element
+from .constitutive import LayerModuli, check_core, layer_moduli
 from .elements import ElementSpec, element_spec
 from .forms import mass, stiffness, stiffness_bbar
 from .mesh import LAYERS, SandwichMesh
@@ -107,18 +107,13 @@ def assemble(smesh: SandwichMesh, element: str = "q9", plane: str = "strain", *,
     FeMatrices
     """
     spec = element_spec(element, taylor=taylor)
-    if core not in CORE_MODELS:
-        raise ValueError(f"unknown core model {core!r}; choose from {', '.join(CORE_MODELS)}")
-    if core == "antiplane":
-        check_antiplane_element(element)
+    check_core(core, element)
     basis = Basis(smesh.mesh, ElementVector(spec.scalar), intorder=spec.intorder)
     nq = basis.X.shape[1]
     per_element = {k: np.zeros(smesh.n_elements) for k in (*MODULI, "d", "rho", "eta")}
     for layer in LAYERS:
-        material = getattr(smesh.beam, layer).material
-        moduli = (LayerModuli.antiplane_core(material, plane) if layer == "core" and core == "antiplane"
-                  else LayerModuli.of(material, plane))
-        params = {**moduli.params(), "eta": material.eta}
+        params = {**layer_moduli(smesh.beam, layer, plane, core).params(),
+                  "eta": getattr(smesh.beam, layer).material.eta}
         for k, v in params.items():
             per_element[k][smesh.layer_elements(layer)] = v
     field = {k: np.repeat(v[:, None], nq, axis=1) for k, v in per_element.items()}
@@ -131,8 +126,7 @@ def assemble(smesh: SandwichMesh, element: str = "q9", plane: str = "strain", *,
         if np.any(eta != 0):
             loss = _from_local(local * eta[:, None, None], basis.element_dofs, basis.N)
     elif np.any(eta != 0):  # one pass: the element matrices, each also scaled by its eta
-        coo = _stiffness_form(spec, field, width, basis).elemental(basis, **_form_params(
-            spec, field, width, basis))
+        coo = _stiffness_form(spec).elemental(basis, **_form_params(spec, field, width, basis))
         nb, ne = basis.Nbfun, smesh.n_elements
         data = coo.data.reshape(nb, nb, ne)  # skfem's layout: (i, j, element)
         K = sp.coo_matrix(((data * (1.0 + 1j * eta)).ravel(), (coo.indices[0], coo.indices[1])),
@@ -156,18 +150,17 @@ def stiffness_matrix(mesh, spec: ElementSpec, moduli, width: float, cells=None,
     """
     if isinstance(moduli, LayerModuli):
         if moduli.antiplane:
-            check_antiplane_element(spec.name)
+            check_core("antiplane", spec.name)
         moduli = moduli.params()
     if basis is None:
         basis = Basis(mesh, ElementVector(spec.scalar), intorder=spec.intorder, elements=cells)
     if spec.enriched is not None:
         local = _condensed_locals(mesh, spec, moduli, width, basis, cells)
         return _from_local(local, basis.element_dofs, basis.N)
-    return _stiffness_form(spec, moduli, width, basis).assemble(
-        basis, **_form_params(spec, moduli, width, basis))
+    return _stiffness_form(spec).assemble(basis, **_form_params(spec, moduli, width, basis))
 
 
-def _stiffness_form(spec: ElementSpec, moduli, width, basis):
+def _stiffness_form(spec: ElementSpec):
     return stiffness_bbar if spec.bbar else stiffness
 
 

@@ -55,7 +55,7 @@ def check_model_options(args) -> None:
 
 def solve_from_args(args, beam, edges):
     """Validate the fem options, solve, and write ``--vtu`` if asked."""
-    from .constitutive import CORE_MODELS, PLANES, check_antiplane_element
+    from .constitutive import PLANES, check_core
     from .elements import ELEMENTS
 
     check_model_options(args)
@@ -66,13 +66,10 @@ def solve_from_args(args, beam, edges):
     if plane not in PLANES:
         raise _error("--plane", f"unknown plane {plane!r}; choose from {', '.join(PLANES)}")
     core = args.core or "plane"
-    if core not in CORE_MODELS:
-        raise _error("--core", f"unknown core model {core!r}; choose from {', '.join(CORE_MODELS)}")
-    if core == "antiplane":
-        try:
-            check_antiplane_element(element)
-        except ValueError as exc:
-            raise _error("--core", str(exc)) from None
+    try:
+        check_core(core, element)
+    except ValueError as exc:
+        raise _error("--core", str(exc)) from None
     for attr, option in (("nx", "--nx"), ("ny_skin", "--ny-skin"), ("ny_core", "--ny-core")):
         value = getattr(args, attr)
         if value is not None and value < 1:

@@ -49,9 +49,10 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from cases.model import Material
+from cases.model import Beam, Material
 
-__all__ = ["LayerModuli", "PLANES", "CORE_MODELS", "ANTIPLANE_REFUSED", "check_antiplane_element"]
+__all__ = ["LayerModuli", "PLANES", "CORE_MODELS", "ANTIPLANE_REFUSED", "check_core",
+           "layer_moduli"]
 
 #: Plane idealisations.
 PLANES = ("strain", "stress")
@@ -67,20 +68,31 @@ ANTIPLANE_REFUSED = {
 }
 
 
-def check_antiplane_element(element: str) -> None:
-    """Raise ValueError when ``element`` cannot take the antiplane core."""
-    if element in ANTIPLANE_REFUSED:
+def check_core(core: str, element: str) -> None:
+    """Raise ValueError for an unknown core model, or an element that cannot take it."""
+    if core not in CORE_MODELS:
+        raise ValueError(f"unknown core model {core!r}; choose from {', '.join(CORE_MODELS)}")
+    if core == "antiplane" and element in ANTIPLANE_REFUSED:
         raise ValueError(f"the antiplane core needs q4 or q9, not {element}: "
                          f"{ANTIPLANE_REFUSED[element]}")
+
+
+def layer_moduli(beam: Beam, layer: str, plane: str, core: str = "plane") -> "LayerModuli":
+    """The moduli of one layer of a beam (``bottom``, ``core`` or ``top``): the
+    core's antiplane idealisation when ``core == "antiplane"``."""
+    material = getattr(beam, layer).material
+    if layer == "core" and core == "antiplane":
+        return LayerModuli.antiplane_core(material, plane)
+    return LayerModuli.of(material, plane)
 
 
 @dataclass(frozen=True)
 class LayerModuli:
     """The real (storage) moduli of one layer [Pa] and its density [kg/m^3].
 
-    ``lam`` and ``mu`` are those of an isotropic layer (the B-bar split and
-    :mod:`fem.exact` use them); ``C11, C12, C22`` give the normal stiffness
-    the plain forms use; ``antiplane`` marks HSAPT's core idealisation, for
+    ``lam`` and ``mu`` are those of an isotropic layer (the B-bar split uses
+    them); ``C11, C12, C22`` give the normal stiffness the plain forms and
+    :mod:`fem.exact` use; ``antiplane`` marks HSAPT's core idealisation, for
     which ``lam`` and ``mu`` have no meaning.
 
     Examples

@@ -40,7 +40,7 @@ from scipy.optimize import brentq
 
 from cases.model import Beam
 
-from .constitutive import LayerModuli
+from .constitutive import layer_moduli
 
 __all__ = ["simply_supported_modes", "ExactMode"]
 
@@ -67,8 +67,7 @@ def _layers(beam: Beam, plane: str, complex_moduli: bool, core: str = "plane"):
     out = []
     for name in ("bottom", "core", "top"):  # bottom face upwards
         layer = getattr(beam, name)
-        m = (LayerModuli.antiplane_core(layer.material, plane) if name == "core" and core == "antiplane"
-             else LayerModuli.of(layer.material, plane))
+        m = layer_moduli(beam, name, plane, core)
         f = (1 + 1j * layer.material.eta) if complex_moduli else 1.0
         out.append((m.C11 * f, m.C12 * f, m.C22 * f, m.G * f, m.rho, layer.thickness))
     return out

@@ -96,8 +96,8 @@ def default_mesh(n_modes: int, beam: Beam | None = None) -> tuple[int, int]:
     >>> from cases.model import Beam, Layer, Material
     >>> gc = Material("gc", 36e9, 0.3, 4400.0); pvc = Material("pvc", 50e6, 0.25, 52.06, G=20e6)
     >>> b = Beam("b", 0.3, 0.02, Layer(gc, 5e-4), Layer(pvc, 0.01905), Layer(gc, 5e-4))
-    >>> round(b.length / shear_lag_length(b), 2), default_mesh(10, b), default_mesh(10, b.__class__(
-    ...     "long", 0.6, 0.02, b.top, b.core, b.bottom))
+    >>> long = Beam("long", 0.6, 0.02, b.top, b.core, b.bottom)
+    >>> round(b.length / shear_lag_length(b), 2), default_mesh(10, b), default_mesh(10, long)
     (3.24, (4, 16), (7, 16))
     """
     ne = max(4, math.ceil(n_modes / 5))

@@ -13,6 +13,7 @@ from ..loader import Case
 from ..results import ResultFigure, ResultTable, RunContext, StudyResult
 from ..schema import Table
 from .base import StudyType, edges_text, label_modes, nan_if_none, pair_by_kind, read_beam, read_edges
+from .femcfg import ANTIPLANE_REFUSED
 
 __all__ = ["Table2", "ModeShapes", "LossFactors", "BeamReport"]
 
@@ -546,8 +547,6 @@ ANTIPLANE_MIN_MAC = 0.99
 
 def _takes_antiplane(element: str) -> bool:
     """Whether the FE element can take the antiplane core (q4 and q9 can)."""
-    from .femcfg import ANTIPLANE_REFUSED
-
     return element not in ANTIPLANE_REFUSED
 
 
