@@ -24,7 +24,8 @@ import numpy as np
 from .model import Beam
 
 __all__ = ["SkinShapes", "ModalSolution", "classify", "KINDS", "KIND_THRESHOLD",
-           "mac_matrix", "pair_modes", "classify_fractions", "skin_lever", "orientation_signs", "ModePair", "frequency_hz", "loss_factor"]
+           "mac_matrix", "pair_modes", "classify_fractions", "skin_lever", "orientation_signs", "ModePair", "frequency_hz", "loss_factor",
+           "negative_loss_warnings"]
 
 #: Mode kinds, with their definitions (see :func:`classify`).
 KINDS = ("flexural", "axial", "thickness", "sliding", "rigid", "mixed")
@@ -91,6 +92,11 @@ class ModalSolution(ABC):
         modes, else the kind.
     discretization : dict
         What the model was discretized with (JSON-ready).
+    completeness : sandwich.spectrum.Completeness or None
+        How the list was shown to hold the lowest modes with none missing.
+    warnings : list of str
+        What the user must know about these numbers (a mesh that cannot
+        resolve the modes asked, a negative loss factor); empty when none.
     """
 
     model: str
@@ -99,6 +105,8 @@ class ModalSolution(ABC):
     eigenvalues: np.ndarray
     labels: list[str]
     discretization: dict
+    completeness = None
+    warnings: list = []
 
     @abstractmethod
     def skin_shapes(self, x: np.ndarray) -> SkinShapes:
@@ -153,8 +161,30 @@ class ModalSolution(ABC):
             "beam": self.beam.name,
             "bc": list(self.edges),
             "discretization": self.discretization,
+            "completeness": None if self.completeness is None else self.completeness.to_dict(),
+            "warnings": list(self.warnings),
             "modes": modes,
         }
+
+
+def negative_loss_warnings(solution: "ModalSolution") -> list[str]:
+    """A warning for every elastic mode with a negative loss factor.
+
+    With every layer's loss modulus non-negative, ``Im K`` is positive
+    semi-definite and every eigenvalue of the discrete pencil has
+    ``Im lambda >= 0``: a negative loss factor is an error of the computation
+    (round-off of a mode that barely shears a lossy layer, or a mesh that
+    cannot carry the mode), never physics.
+    """
+    eta = solution.loss_factor
+    out = []
+    for i in np.flatnonzero(eta < 0.0):
+        if solution.labels and solution.labels[i].startswith("rigid"):
+            continue
+        out.append(f"mode {i + 1} ({solution.frequency_hz[i]:.6g} Hz) has a negative loss factor "
+                   f"{eta[i]:.3g}: with non-negative layer loss factors this is a numerical "
+                   "error, not damping (at round-off size, read it as 0)")
+    return out
 
 
 # ---------------------------------------------------------------- kinds

@@ -34,6 +34,9 @@ import scipy.linalg as sla
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
+from sandwich.spectrum import (Completeness, argument_count, check_eigenpairs, lowest_complete,
+                               negative_count)
+
 __all__ = ["lowest_modes", "factorize", "BandedCholesky", "BandedLU", "bandwidth"]
 
 #: Largest ``n kd^2`` for a banded Cholesky (real) and a banded LU (complex, about
@@ -150,8 +153,17 @@ def factorize(A: sp.spmatrix, order: np.ndarray | None = None):
 
 def lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int, *, sigma: float,
                  deflate: np.ndarray | None = None, order: np.ndarray | None = None,
-                 tol: float = 1e-10) -> tuple[np.ndarray, np.ndarray]:
-    """The ``k`` lowest eigenpairs of ``K x = lambda M x`` outside span(deflate).
+                 tol: float = 1e-10, eta_max: float = 0.0, prove: bool = True
+                 ) -> tuple[np.ndarray, np.ndarray, Completeness]:
+    """The ``k`` lowest eigenpairs of ``K x = lambda M x`` outside span(deflate), shown complete.
+
+    "Lowest" is by ``Re lambda`` (frequency), whatever the loss factors.
+    ARPACK is asked for candidates past the k-th, and for more, until
+    :func:`sandwich.spectrum.lowest_complete` closes the count at a cut above
+    the k-th: by a Sturm count of ``Re K - mu M`` (elastic), by the
+    continuation from the elastic pencil (lossy; ``Re K`` is the elastic
+    stiffness, ``Im K <= eta_max Re K``), or, with loss factors too large for
+    the gaps of the spectrum, by the argument principle.
 
     Parameters
     ----------
@@ -165,6 +177,12 @@ def lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int, *, sigma: float,
         A band-narrowing permutation of the unknowns (see :func:`factorize`).
     tol : float
         ARPACK's relative tolerance on the Ritz values of OP.
+    eta_max : float
+        The largest loss factor of a layer.
+    prove : bool
+        False only for a diagnostic model whose discrete spectrum accumulates
+        (the antiplane core): the k nearest the shift, by ``Re lambda``, with
+        completeness ``none``.
 
     Returns
     -------
@@ -172,13 +190,14 @@ def lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int, *, sigma: float,
         Ascending real part.
     X : ndarray (n, k)
         Eigenvectors (not normalised), real when K is real.
+    completeness : sandwich.spectrum.Completeness
 
     Examples
     --------
     >>> K = sp.diags(np.arange(1.0, 101.0) ** 2).tocsr()
-    >>> lam, X = lowest_modes(K, sp.identity(100, format="csr"), 3, sigma=-0.5)
-    >>> np.round(lam.real, 10)
-    array([1., 4., 9.])
+    >>> lam, X, c = lowest_modes(K, sp.identity(100, format="csr"), 3, sigma=-0.5)
+    >>> np.round(lam.real, 10), c.method, c.count
+    (array([1., 4., 9.]), 'sturm', 3)
     """
     n = K.shape[0]
     if not sigma < 0:
@@ -198,16 +217,33 @@ def lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int, *, sigma: float,
 
     # a start vector free of rigid motion, smooth: one shift-invert step
     v0 = deflated(F.solve((M @ np.ones(n)).astype(K.dtype)))
-    ncv = min(n - n_rigid - 1, max(2 * k + 1, 20))
-    if is_complex:
-        op = spla.LinearOperator((n, n), matvec=lambda v: deflated(F.solve(M @ v)),
-                                 dtype=complex)
-        theta, X = spla.eigs(op, k=k, which="LM", tol=tol, v0=v0, ncv=ncv)
-        lam = np.einsum("ij,ij->j", X, K @ X) / np.einsum("ij,ij->j", X, M @ X)
-    else:
-        opinv = spla.LinearOperator((n, n), matvec=lambda v: deflated(F.solve(v)), dtype=float)
-        _, X = spla.eigsh(K, k=k, M=M, sigma=sigma, OPinv=opinv, which="LM", tol=tol,
-                          v0=v0, ncv=ncv)
-        lam = (np.einsum("ij,ij->j", X, K @ X) / np.einsum("ij,ij->j", X, M @ X)).astype(complex)
-    idx = np.argsort(lam.real)
-    return lam[idx], X[:, idx]
+
+    def solve(m):
+        ncv = min(n - n_rigid - 1, max(2 * m + 1, 20))
+        if is_complex:
+            op = spla.LinearOperator((n, n), matvec=lambda v: deflated(F.solve(M @ v)),
+                                     dtype=complex)
+            _, X = spla.eigs(op, k=m, which="LM", tol=tol, v0=v0, ncv=ncv)
+            lam = np.einsum("ij,ij->j", X, K @ X) / np.einsum("ij,ij->j", X, M @ X)
+        else:
+            opinv = spla.LinearOperator((n, n), matvec=lambda v: deflated(F.solve(v)), dtype=float)
+            _, X = spla.eigsh(K, k=m, M=M, sigma=sigma, OPinv=opinv, which="LM", tol=tol,
+                              v0=v0, ncv=ncv)
+            lam = (np.einsum("ij,ij->j", X, K @ X) / np.einsum("ij,ij->j", X, M @ X)).astype(complex)
+        idx = np.argsort(lam.real)
+        lam, X = lam[idx], X[:, idx]
+        check_eigenpairs(K, M, lam, X)
+        return lam, X
+
+    if not prove:
+        lam, X = solve(min(k + 2, n - n_rigid - 2))
+        return lam[:k], X[:, :k], Completeness("none", float(lam.real[k - 1]), 0, k + n_rigid,
+                                               k + n_rigid)
+    K_elastic = K.real if is_complex else K
+
+    def count_below(mu):
+        return negative_count((K_elastic - mu * M).tocsr(), order)
+
+    fallback = (lambda mu, c: argument_count(K, M, mu, eta_max, clearance=c)) if is_complex else None
+    return lowest_complete(solve, k, count_below=count_below, eta_max=eta_max if is_complex else 0.0,
+                           n_rigid=n_rigid, available=n - n_rigid - 2, fallback=fallback)

@@ -20,7 +20,7 @@ import math
 
 import numpy as np
 
-from cases.modal import classify, orientation_signs, skin_lever
+from cases.modal import classify, negative_loss_warnings, orientation_signs, skin_lever
 from cases.model import EDGE_CONDITIONS, Beam
 
 from .assembly import assemble
@@ -131,8 +131,10 @@ def solve(beam: Beam, edges: tuple[str, str] = ("free", "free"), n_modes: int = 
     loc = lm.basis.doflocs[:, free]
     band_order = np.lexsort((loc[1], loc[0]))  # along the span: a narrow band
     sigma = -0.01 * _first_bending_estimate(beam)
-    lam, vec = lowest_modes(K[free][:, free], M[free][:, free], n_modes, sigma=sigma,
-                            deflate=rigid[free], order=band_order, tol=tol)
+    eta_max = max(l.material.eta for l in beam.layers)
+    lam, vec, completeness = lowest_modes(K[free][:, free], M[free][:, free], n_modes, sigma=sigma,
+                                          deflate=rigid[free], order=band_order, tol=tol,
+                                          eta_max=eta_max, prove=core != "antiplane")
     if abs(lam[0]) < 1e-8 * abs(lam[-1]):
         raise RuntimeError("a zero-frequency mode that the edge conditions do not admit")
 
@@ -146,6 +148,12 @@ def solve(beam: Beam, edges: tuple[str, str] = ("free", "free"), n_modes: int = 
         beam=beam, edges=tuple(edges),
         eigenvalues=np.concatenate([np.zeros(n_rigid), lam]).astype(complex),
         labels=[], discretization=_discretization(lm, free.size), matrices=lm, vectors=vectors)
+    sol.completeness = completeness
+    sol.warnings = negative_loss_warnings(sol)
+    if core == "antiplane":
+        sol.warnings.append("antiplane core: a diagnostic whose discrete spectrum accumulates "
+                            "(spurious core modes); completeness is not established, pair its "
+                            "modes by MAC")
     shapes = sol.skin_shapes(sol.sample_points())
     sol.vectors = sol.vectors * orientation_signs(shapes)
     lever = skin_lever(beam)  # (the kinds do not depend on the signs)

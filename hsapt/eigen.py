@@ -39,6 +39,9 @@ import scipy.linalg as sla
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
+from sandwich.spectrum import (Completeness, IncompleteSpectrum, argument_count, check_eigenpairs,
+                               lowest_complete, negative_count)
+
 __all__ = ["lowest_modes", "DENSE_LIMIT"]
 
 #: Largest condensed size solved densely: (real K, complex K).
@@ -46,9 +49,17 @@ DENSE_LIMIT = (2000, 700)
 
 
 def lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int, massless: np.ndarray, *,
-                 sigma: float, n_zero: int = 0, deflate: np.ndarray | None = None
-                 ) -> tuple[np.ndarray, np.ndarray]:
-    """The ``k`` lowest eigenpairs above the ``n_zero`` rigid-body modes.
+                 sigma: float, n_zero: int = 0, deflate: np.ndarray | None = None,
+                 K_elastic: sp.spmatrix | None = None, eta_max: float = 0.0
+                 ) -> tuple[np.ndarray, np.ndarray, Completeness]:
+    """The ``k`` lowest eigenpairs above the ``n_zero`` rigid-body modes, shown complete.
+
+    "Lowest" is by ``Re lambda`` (frequency): the k elastic modes of smallest
+    ``Re lambda``, whatever their loss factors. The list is shown complete by
+    :mod:`sandwich.spectrum`: a Sturm count of the elastic pencil at a cut
+    above the k-th mode (real K), the whole spectrum (dense complex K), or the
+    continuation from the elastic pencil (sparse complex K, with the argument
+    principle as the last resort).
 
     Parameters
     ----------
@@ -58,39 +69,66 @@ def lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int, massless: np.ndarray, *
     k : int
         Number of elastic modes wanted.
     massless : ndarray of int
-        Indices of the unknowns with no mass (condensed out).
+        Indices of the unknowns with no mass (condensed out). Their block of
+        the elastic K is negative definite.
     sigma : float
         A negative shift, about a hundredth of the first elastic eigenvalue.
     n_zero : int
         Number of zero eigenvalues (rigid-body modes) to skip.
     deflate : ndarray (n, n_zero), optional
         The rigid-body modes, M-orthonormal; used by the sparse path.
+    K_elastic : sparse (n, n), optional
+        The stiffness with every loss factor set to zero (needed when K is
+        complex: the Sturm counts are of the elastic pencil).
+    eta_max : float
+        The largest loss factor of a layer (``Im K <= eta_max Re K`` in the
+        sense of :mod:`sandwich.spectrum`).
 
     Returns
     -------
-    lam : ndarray (<= k,) complex, ascending real part
-    X : ndarray (n, <= k), eigenvectors over all n unknowns (not normalised)
+    lam : ndarray (k,) complex, ascending real part
+    X : ndarray (n, k), eigenvectors over all n unknowns (not normalised)
+    completeness : sandwich.spectrum.Completeness
     """
     if not sigma < 0:
         raise ValueError("the shift must be negative")
     n = K.shape[0]
     is_complex = np.iscomplexobj(K.data)
+    if is_complex and K_elastic is None:
+        raise ValueError("a complex K needs its elastic counterpart for the Sturm counts")
     d = 1.0 / np.sqrt(np.abs(K.diagonal()) + abs(sigma) * np.abs(M.diagonal()))
     D = sp.diags(d)
     Ks = (D @ K @ D).tocsr()
     Ms = (D @ M @ D).tocsr()
+    Ke = Ks if not is_complex else (D @ K_elastic @ D).tocsr()
     t = np.asarray(massless, dtype=int)
     dd = np.setdiff1d(np.arange(n), t)
+    available = dd.size - n_zero
+    k = min(k, available)
     limit = DENSE_LIMIT[1] if is_complex else DENSE_LIMIT[0]
     if dd.size <= limit:
-        lam, X = _dense_condensed(Ks, Ms, dd, t, k, n_zero, sigma)
+        lam, X, cert = _dense_condensed(Ks, Ms, Ke, dd, t, k, n_zero, sigma, eta_max)
     else:
         R = None if deflate is None or deflate.shape[1] == 0 else deflate / d[:, None]
-        lam, X = _sparse(Ks, Ms, k, sigma, R)
-    return lam, X * d[:, None]
+
+        def count_below(mu):  # the massless block adds t.size negative pivots
+            return negative_count((Ke - mu * Ms).tocsc()) - t.size
+
+        arpack = _Sparse(Ks, Ms, sigma, R)
+
+        def solve(m):
+            lam, X = arpack(m)
+            check_eigenpairs(Ks, Ms, lam, X)
+            return lam, X
+
+        fallback = None if not is_complex else (lambda mu, c: argument_count(Ks, Ms, mu, eta_max, clearance=c))
+        lam, X, cert = lowest_complete(solve, k, count_below=count_below, eta_max=eta_max,
+                                       n_rigid=n_zero, available=available, fallback=fallback)
+    return lam, X * d[:, None], cert
 
 
-def _dense_condensed(K, M, dd, t, k, n_zero, sigma):
+def _condense(K, M, dd, t):
+    """(K_c, M_dd, S) with ``K_c = K_dd - K_dt K_tt^-1 K_td`` and ``tau = -S x_d``."""
     Kdd = K[dd][:, dd].toarray()
     Mdd = M[dd][:, dd].toarray()
     if t.size:
@@ -100,59 +138,89 @@ def _dense_condensed(K, M, dd, t, k, n_zero, sigma):
     else:
         S = np.zeros((0, dd.size))
         Kc = Kdd
-    Kc = 0.5 * (Kc + Kc.T)  # symmetric to round-off
+    return 0.5 * (Kc + Kc.T), Mdd, S  # symmetric to round-off
+
+
+def _dense_condensed(K, M, Ke, dd, t, k, n_zero, sigma, eta_max):
+    Kc, Mdd, S = _condense(K, M, dd, t)
     n = dd.size
-    k = min(k, n - n_zero)
     Ksh = Kc - sigma * Mdd
-    # wanted: the largest theta = 1/(lambda - sigma) after the n_zero rigid
-    # ones (theta = -1/sigma, by far the largest)
     if not np.iscomplexobj(Kc):
-        theta, Y = sla.eigh(Mdd, Ksh, subset_by_index=[n - n_zero - k, n - n_zero - 1],
-                            driver="gvx" if k < n // 2 else "gv")
+        # the wanted: the largest theta = 1/(lambda - sigma) after the n_zero rigid
+        # ones (theta = -1/sigma, by far the largest); theta decreases with lambda
+        def solve(m):
+            theta, Y = sla.eigh(Mdd, Ksh, subset_by_index=[n - n_zero - m, n - n_zero - 1],
+                                driver="gvx" if m < n // 2 else "gv")
+            lam = (sigma + 1.0 / theta).astype(complex)
+            order = np.argsort(lam.real)
+            return lam[order], Y[:, order]
+
+        def count_below(mu):
+            return negative_count(Kc - mu * Mdd)
+
+        lam, Y, cert = lowest_complete(solve, k, count_below=count_below, eta_max=0.0,
+                                       n_rigid=n_zero, available=n - n_zero)
     else:
         B = sla.solve(Ksh, Mdd, assume_a="sym", check_finite=False)
         theta, Z = sla.eig(B, overwrite_a=True, check_finite=False)
-        order = np.argsort(-theta.real)[n_zero:n_zero + k]
-        theta, Y = theta[order], Z[:, order]
+        lam_all = sigma + 1.0 / theta
+        # every eigenvalue of the pencil is here: the rigid ones (zero) first,
+        # then the k of smallest real part (not of largest theta: with loss,
+        # |lambda - sigma| does not order the modes by frequency)
+        order = np.argsort(lam_all.real)
+        rigid, wanted = order[:n_zero], order[n_zero:n_zero + k]
+        scale = abs(lam_all[wanted[0]]) if wanted.size else 1.0
+        if n_zero and np.max(np.abs(lam_all[rigid])) > 1e-6 * scale:
+            raise IncompleteSpectrum("the rigid-body modes are not the lowest eigenvalues")
+        Y = Z[:, wanted]
         # Rayleigh-Ritz in span(Y) with the pencil itself: the eigenvectors of the
         # non-normal B are M-orthogonal (unconjugated) only to about 1e-10; those of
         # the small complex symmetric pencil are, to round-off
         mu, W = sla.eig(Y.T @ Ksh @ Y, Y.T @ Mdd @ Y, check_finite=False)
         Y = Y @ W
-        theta = 1.0 / mu
-    lam = (sigma + 1.0 / theta).astype(complex)
-    order = np.argsort(lam.real)
-    lam, Y = lam[order], Y[:, order]
+        lam = (sigma + mu).astype(complex)
+        order = np.argsort(lam.real)
+        lam, Y = lam[order], Y[:, order]
+        cert = Completeness("dense-all", float(np.max(lam_all.real)), n, n, k + n_zero, 1,
+                            {"eigenvalues_computed": n})
     X = np.zeros((n + t.size, Y.shape[1]), dtype=Y.dtype)
     X[dd] = Y
     if t.size:
         X[t] = -(S @ Y)
-    return lam, X
+    return lam, X, cert
 
 
-def _sparse(K, M, k, sigma, R):
-    """ARPACK shift-invert on the mixed pencil, rigid modes deflated."""
-    n = K.shape[0]
-    is_complex = np.iscomplexobj(K.data)
-    dtype = complex if is_complex else float
-    lu = spla.splu((K - sigma * M).tocsc())
-    MR = M @ R if R is not None else None
+class _Sparse:
+    """ARPACK shift-invert on the mixed pencil, rigid modes deflated; the
+    factorization of ``K - sigma M`` is kept for further calls."""
 
-    def deflated(y):
-        return y if R is None else y - R @ (MR.T @ y)
+    def __init__(self, K, M, sigma, R):
+        self.K, self.M, self.sigma, self.R = K, M, sigma, R
+        self.is_complex = np.iscomplexobj(K.data)
+        self.lu = spla.splu((K - sigma * M).tocsc())
+        self.MR = M @ R if R is not None else None
 
-    v0 = deflated(lu.solve(M @ np.ones(n, dtype=dtype)))
-    kk = k + 2
-    ncv = min(n - 1, 2 * kk + 20)
-    if is_complex:
-        op = spla.LinearOperator((n, n), matvec=lambda v: deflated(lu.solve(M @ v)),
-                                 dtype=complex)
-        nu, X = spla.eigs(op, k=kk, which="LM", tol=1e-13, v0=v0, ncv=ncv)
-        lam = sigma + 1.0 / nu
-    else:
-        opinv = spla.LinearOperator((n, n), matvec=lambda v: deflated(lu.solve(v)), dtype=float)
-        lam, X = spla.eigsh(K, k=kk, M=M, sigma=sigma, OPinv=opinv, which="LM", tol=1e-13,
-                            v0=v0, ncv=ncv)
-        lam = lam.astype(complex)
-    order = np.argsort(lam.real)[:k]
-    return lam[order], X[:, order]
+    def _deflated(self, y):
+        return y if self.R is None else y - self.R @ (self.MR.T @ y)
+
+    def __call__(self, m):
+        """m + 2 candidates, ascending real part."""
+        K, M, sigma, lu = self.K, self.M, self.sigma, self.lu
+        n = K.shape[0]
+        dtype = complex if self.is_complex else float
+        v0 = self._deflated(lu.solve(M @ np.ones(n, dtype=dtype)))
+        kk = min(m + 2, n - 2)
+        ncv = min(n - 1, 2 * kk + 20)
+        if self.is_complex:
+            op = spla.LinearOperator((n, n), matvec=lambda v: self._deflated(lu.solve(M @ v)),
+                                     dtype=complex)
+            nu, X = spla.eigs(op, k=kk, which="LM", tol=1e-13, v0=v0, ncv=ncv)
+            lam = sigma + 1.0 / nu
+        else:
+            opinv = spla.LinearOperator((n, n), matvec=lambda v: self._deflated(lu.solve(v)),
+                                        dtype=float)
+            lam, X = spla.eigsh(K, k=kk, M=M, sigma=sigma, OPinv=opinv, which="LM", tol=1e-13,
+                                v0=v0, ncv=ncv)
+            lam = lam.astype(complex)
+        order = np.argsort(lam.real)
+        return lam[order], X[:, order]

@@ -21,6 +21,7 @@ skin displacement sample reaching half the mode's largest is positive).
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 
@@ -28,7 +29,8 @@ import numpy as np
 import scipy.linalg as sla
 import scipy.sparse as sp
 
-from cases.modal import ModalSolution, SkinShapes, classify, orientation_signs, skin_lever
+from cases.modal import (ModalSolution, SkinShapes, classify, negative_loss_warnings,
+                         orientation_signs, skin_lever)
 from cases.model import EDGE_CONDITIONS, Beam
 
 from .assembly import Mesh
@@ -165,10 +167,16 @@ def solve(beam: Beam, edges: tuple[str, str] = ("free", "free"), n_modes: int = 
 
     Kf = K[free][:, free].tocsc()
     Mf = M[free][:, free].tocsc()
+    eta_max = max(l.material.eta for l in beam.layers)
+    Kf_elastic = None
+    if beam.is_lossy:
+        K_el, _ = mesh.assemble(Section.of(_elastic_twin(beam)))
+        Kf_elastic = K_el[free][:, free].tocsc()
     sigma = -0.01 * _first_bending_estimate(section)
     massless = np.flatnonzero(np.isin(free, mesh.field_dofs("tau")))
-    lam, vec = lowest_modes(Kf, Mf, n_modes, massless, sigma=sigma, n_zero=n_rigid,
-                            deflate=rigid_vectors[free])
+    lam, vec, completeness = lowest_modes(Kf, Mf, n_modes, massless, sigma=sigma, n_zero=n_rigid,
+                                          deflate=rigid_vectors[free], K_elastic=Kf_elastic,
+                                          eta_max=eta_max)
     if lam.size < n_modes:
         raise ValueError(f"the mesh ({ne} elements of degree {p}) has only {lam.size} "
                          f"elastic modes; ask for fewer or refine it")
@@ -188,6 +196,8 @@ def solve(beam: Beam, edges: tuple[str, str] = ("free", "free"), n_modes: int = 
         discretization={"method": "hierarchical p-elements", "elements": ne,
                         "degree_w": p, "degree_u_tau": p - 1, "dofs": int(free.size)},
         mesh=mesh, section=section, vectors=vectors)
+    sol.completeness = completeness
+    sol.warnings = negative_loss_warnings(sol)
     shapes = sol.skin_shapes(sol.sample_points())
     sol.vectors = sol.vectors * orientation_signs(shapes)
     lever = skin_lever(beam)
@@ -197,6 +207,14 @@ def solve(beam: Beam, edges: tuple[str, str] = ("free", "free"), n_modes: int = 
 
 
 # ---------------------------------------------------------------- helpers
+def _elastic_twin(beam: Beam) -> Beam:
+    """The same beam with every loss factor zero (the pencil the Sturm counts are of)."""
+    for which in ("top", "core", "bottom"):
+        layer = getattr(beam, which)
+        beam = beam.with_layer(which, material=dataclasses.replace(layer.material, eta=0.0))
+    return beam
+
+
 def _first_bending_estimate(s: Section) -> float:
     """omega^2 of the first bending mode of a simply supported sandwich with a
     rigid-in-shear core (an order of magnitude for the shift)."""
