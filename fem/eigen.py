@@ -34,8 +34,8 @@ import scipy.linalg as sla
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-from sandwich.spectrum import (Completeness, argument_count, check_eigenpairs, lowest_complete,
-                               negative_count)
+from sandwich.spectrum import (Completeness, check_eigenpairs, lowest_complete, negative_count,
+                               projection_count)
 
 __all__ = ["lowest_modes", "factorize", "BandedCholesky", "BandedLU", "bandwidth"]
 
@@ -244,6 +244,15 @@ def lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int, *, sigma: float,
     def count_below(mu):
         return negative_count((K_elastic - mu * M).tocsr(), order)
 
-    fallback = (lambda mu, c: argument_count(K, M, mu, eta_max, clearance=c)) if is_complex else None
+    def projection(mu):
+        """The projection count at mu (:func:`sandwich.spectrum.projection_count`)."""
+        cut = 2.0 * mu
+        n1 = count_below(cut) - n_rigid
+        lam_e, Phi, _ = lowest_modes(K_elastic, M, n1, sigma=sigma, deflate=deflate, order=order,
+                                     tol=tol)
+        Phi = Phi / np.sqrt(np.einsum("ij,ij->j", Phi, M @ Phi))
+        return projection_count(Phi.T @ (K @ Phi), lam_e.real, mu, eta_max, cut, n_rigid)
+
+    fallback = projection if is_complex else None
     return lowest_complete(solve, k, count_below=count_below, eta_max=eta_max if is_complex else 0.0,
                            n_rigid=n_rigid, available=n - n_rigid - 2, fallback=fallback)

@@ -39,8 +39,8 @@ import scipy.linalg as sla
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-from sandwich.spectrum import (Completeness, IncompleteSpectrum, argument_count, check_eigenpairs,
-                               lowest_complete, negative_count)
+from sandwich.spectrum import (Completeness, IncompleteSpectrum, check_eigenpairs, lowest_complete,
+                               negative_count, projection_count)
 
 __all__ = ["lowest_modes", "DENSE_LIMIT"]
 
@@ -121,7 +121,21 @@ def lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int, massless: np.ndarray, *
             check_eigenpairs(Ks, Ms, lam, X)
             return lam, X
 
-        fallback = None if not is_complex else (lambda mu, c: argument_count(Ks, Ms, mu, eta_max, clearance=c))
+        def projection(mu):
+            """The projection count at mu (:func:`sandwich.spectrum.projection_count`) on the
+            elastic modes, with the shear stress condensed with the lossy moduli."""
+            cut = 2.0 * mu
+            n1 = count_below(cut) - n_zero
+            elastic = _Sparse(Ke, Ms, sigma, R)
+            lam_e, Phi, _ = lowest_complete(elastic, n1, count_below=count_below, eta_max=0.0,
+                                            n_rigid=n_zero, available=available)
+            Phi = Phi.real / np.sqrt(np.einsum("ij,ij->j", Phi.real, Ms @ Phi.real))
+            Y = Phi.astype(complex)
+            if t.size:
+                Y[t] = -spla.splu(Ks[t][:, t].tocsc()).solve(Ks[t][:, dd] @ Phi[dd])
+            return projection_count(Y.T @ (Ks @ Y), lam_e.real, mu, eta_max, cut, n_zero)
+
+        fallback = projection if is_complex else None
         lam, X, cert = lowest_complete(solve, k, count_below=count_below, eta_max=eta_max,
                                        n_rigid=n_zero, available=available, fallback=fallback)
     return lam, X * d[:, None], cert

@@ -54,13 +54,12 @@ Fallbacks
 ---------
 * Dense solvers that compute every eigenvalue of the pencil are complete by
   construction (``dense-all``).
-* Where no gap is wide enough (a very lossy layer, a dense spectrum), the
-  number of eigenvalues inside the rectangle
-  ``[-mu/4, mu] x [-mu/4, (eta_max + 1/4) mu]`` (which holds, by the sector,
-  exactly those with ``Re lambda < mu``) is counted by the argument principle,
-  the winding of ``det(K - z M)`` along its boundary, from sparse LU
-  factorizations (:func:`argument_count`). It costs a factorization per
-  contour point, so it is the last resort.
+* Where no gap is wide enough (high modes, whose relative spacing falls
+  below ``eta_max / 2``; a very lossy layer), the lossy stiffness is
+  projected on every elastic mode below a higher Sturm-counted cut, the
+  small projected pencil is counted densely, and the coupling to the modes
+  left out is bounded; it enters at second order in the loss factor
+  (:func:`projection_count`). It costs an elastic solve, so it comes second.
 
 Every solver records how its list was shown complete in a
 :class:`Completeness`, which the command line and the reports print.
@@ -77,7 +76,7 @@ import scipy.linalg as sla
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-__all__ = ["Completeness", "negative_count", "crossing_bound", "certify", "argument_count",
+__all__ = ["Completeness", "negative_count", "crossing_bound", "certify", "projection_count",
            "IncompleteSpectrum", "METHODS", "lowest_complete", "check_eigenpairs"]
 
 #: How a list of modes can be shown complete.
@@ -86,9 +85,13 @@ METHODS = {
     "continuation": "Sturm counts of the elastic pencil on an interval around the cut, "
                     "carried to the lossy pencil by the crossing bound (sandwich.spectrum)",
     "dense-all": "dense solve of the whole discrete pencil: every eigenvalue computed",
-    "argument-principle": "winding number of det(K - z M) around the cut's rectangle",
+    "projection": "the lossy stiffness projected on every elastic mode below a Sturm-counted "
+                  "cut, counted densely, with a bound on the coupling to the modes left out",
     "none": "not established (a diagnostic model whose discrete spectrum has no gaps to cut in)",
 }
+
+#: The sampled projection bound must stay below this (:func:`projection_count`).
+PROJECTION_LIMIT = 0.8
 
 #: Two computed eigenvalues closer than this (relative) are taken as one
 #: cluster: a cut is never placed between them.
@@ -123,7 +126,7 @@ class Completeness:
         asked for until the count closed).
     detail : dict
         Method-specific numbers (the interval and bound of a continuation, the
-        contour points of an argument count).
+        modes and bound of a projection).
     """
 
     method: str
@@ -356,96 +359,70 @@ def check_eigenpairs(K, M, lam: np.ndarray, X: np.ndarray, *, residual: float = 
                                  f"(smallest Gram eigenvalue {g:.1e})")
 
 
-# ------------------------------------------------------- argument principle
-def _det_phase(A: sp.spmatrix) -> float:
-    """arg det(A) of a sparse complex matrix, from its LU factors."""
-    lu = spla.splu(sp.csc_matrix(A), permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0,
-                   options={"SymmetricMode": True})
-    phase = float(np.sum(np.angle(lu.U.diagonal())))
-    for p in (lu.perm_r, lu.perm_c):
-        if _parity(p):
-            phase += math.pi
-    return phase
+# ------------------------------------------------------------- projection
+def projection_count(P11: np.ndarray, lam_elastic: np.ndarray, mu: float, eta_max: float,
+                     lam_next: float, n_rigid: int = 0) -> tuple[int, dict]:
+    """Eigenvalues of the lossy pencil below ``mu``, from its projection on the elastic modes.
 
+    Let ``Phi_1`` be *every* elastic mode below ``lam_next`` (M-orthonormal,
+    rigid-body modes excluded; Sturm-counted), ``P11 = Phi_1^T K Phi_1`` the
+    lossy stiffness projected on them (complex, small), and ``Lambda_1`` their
+    elastic eigenvalues. In the complete elastic basis the lossy pencil is
+    ``[[P11, i C12], [i C21, Lambda_2 + i C22]]``; the continuation
+    ``t: 0 -> 1`` on the coupling ``C12`` starts from a block-diagonal pencil
+    whose count below ``mu`` is that of ``P11`` (dense) plus none of the second
+    block (its real parts are at least ``lam_next > mu``), and keeps the
+    sector bound on the way. No eigenvalue crosses ``Re z = mu`` while, for
+    every ``z = mu + i s``,
 
-def _parity(p: np.ndarray) -> int:
-    """1 for an odd permutation, 0 for an even one."""
-    p = np.asarray(p)
-    seen = np.zeros(p.size, bool)
-    odd = 0
-    for i in range(p.size):
-        if not seen[i]:
-            j, length = i, 0
-            while not seen[j]:
-                seen[j] = True
-                j = p[j]
-                length += 1
-            odd ^= (length - 1) & 1
-    return odd
+        g(z) (eta_max / 2)^2 lam_next / (lam_next - mu) < 1,
+        g(z) = || Lambda_1^(1/2) (P11 - z)^-1 Lambda_1^(1/2) ||_2
 
-
-def argument_count(K: sp.spmatrix, M: sp.spmatrix, mu: float, eta_max: float, *,
-                   clearance: float | None = None, max_points: int = 600) -> tuple[int, int]:
-    """Eigenvalues of ``(K, M)`` with ``Re lambda < mu``, by the argument principle.
-
-    The contour is the rectangle ``[-mu/4, mu] x [-mu/4, (eta_max + 1/4) mu]``;
-    by the sector bound it holds exactly the eigenvalues with real part below
-    ``mu`` (rigid-body modes included). The phase of ``det(K - z M)`` is
-    followed along it, bisecting wherever it turns by more than 0.4 rad
-    between two points. The right edge passes nearest the spectrum; it starts
-    with points ``clearance / 4`` apart (``clearance``: the distance from the
-    cut to the nearest computed real part), so that a cluster of eigenvalues
-    near it cannot turn the phase by a whole turn between two points unseen.
+    (the off-diagonal block of ``Lambda^-1/2 C Lambda^-1/2`` has norm at most
+    ``eta_max / 2``; the second block's scaled resolvent at most
+    ``lam_next / (lam_next - mu)``; ``s`` runs over ``[0, eta_max mu]`` by the
+    sector bound). The coupling to the modes left out enters at second order
+    in the loss factor: a cut needs a relative clearance of about
+    ``eta_max^2 / 4`` from the spectrum, where the plain continuation
+    (:func:`crossing_bound`) needs ``eta_max / 2``. ``g`` is bounded above by
+    ``sqrt(||G||_1 ||G||_inf)`` at points of the segment half the distance from
+    the cut to the spectrum of ``P11`` apart and at the imaginary parts of that
+    spectrum (where it peaks), and that sampled bound must stay below
+    :data:`PROJECTION_LIMIT`, a margin for the sampling.
 
     Returns
     -------
-    (count, points) : the winding number and the factorizations it took.
+    (count, detail)
+        Eigenvalues below ``mu``, rigid-body modes included.
 
     Raises
     ------
     IncompleteSpectrum
-        When the winding is not an integer to 0.05, or the contour needs more
-        than ``max_points`` points (an eigenvalue on or very near it).
+        When the bound is not below 1.
     """
-    K = sp.csc_matrix(K, dtype=complex)
-    M = sp.csc_matrix(M, dtype=complex)
-    lo, top = -0.25 * mu, (eta_max + 0.25) * mu
-    corners = [complex(lo, lo), complex(mu, lo), complex(mu, top), complex(lo, top), complex(lo, lo)]
-    cache: dict[complex, float] = {}
-    n_points = 0
-
-    def phase(z):
-        nonlocal n_points
-        if z not in cache:
-            n_points += 1
-            if n_points > max_points:
-                raise IncompleteSpectrum("the argument-principle contour needs too many points")
-            cache[z] = _det_phase(K - z * M)
-        return cache[z]
-
-    total = 0.0
-    for edge, (z0, z1) in enumerate(zip(corners[:-1], corners[1:])):
-        pieces = 16
-        if edge == 1 and clearance:
-            pieces = max(16, int(math.ceil(abs(z1 - z0) / (0.25 * clearance))))
-            if pieces > max_points:
-                raise IncompleteSpectrum("the cut is too close to the spectrum for an "
-                                         "argument-principle count")
-        stack = [(z0 + (z1 - z0) * i / pieces, z0 + (z1 - z0) * (i + 1) / pieces)
-                 for i in range(pieces)][::-1]
-        while stack:
-            za, zb = stack.pop()
-            d = (phase(zb) - phase(za) + math.pi) % (2 * math.pi) - math.pi
-            if abs(d) > 0.4 and abs(zb - za) > 1e-12 * mu:
-                zm = 0.5 * (za + zb)
-                stack.append((zm, zb))
-                stack.append((za, zm))
-            else:
-                total += d
-    w = total / (2 * math.pi)
-    if abs(w - round(w)) > 0.05:
-        raise IncompleteSpectrum(f"the winding number {w:.3f} is not an integer")
-    return int(round(w)), n_points
+    lam1 = np.asarray(lam_elastic, dtype=float)
+    d, V = np.linalg.eig(P11)
+    count = int(np.count_nonzero(d.real < mu)) + n_rigid
+    root = np.sqrt(lam1)
+    left = V * root[:, None]
+    right = np.linalg.inv(V) * root[None, :]
+    dist = float(np.min(np.abs(d.real - mu))) if d.size else mu
+    n = max(8, int(math.ceil(eta_max * mu / (0.5 * dist))) + 1) if eta_max > 0 else 1
+    if n > 4000:
+        raise IncompleteSpectrum("the cut is too close to the spectrum for the projection count")
+    s_grid = np.unique(np.concatenate([np.linspace(0.0, eta_max * mu, n),
+                                       np.clip(d.imag, 0.0, eta_max * mu)]))
+    g = 0.0
+    for s in s_grid:
+        G = np.abs((left / (d - (mu + 1j * s))[None, :]) @ right)
+        g = max(g, math.sqrt(float(G.sum(axis=0).max() * G.sum(axis=1).max())))
+    bound = g * (0.5 * eta_max) ** 2 * lam_next / (lam_next - mu)
+    if not bound < PROJECTION_LIMIT:
+        raise IncompleteSpectrum(f"the projection bound is {bound:.3g} (>= {PROJECTION_LIMIT}) "
+                                 "at the cut")
+    return count, {"projected_modes": int(lam1.size),
+                   "projection_hz": math.sqrt(lam_next) / (2 * math.pi),
+                   "projection_bound": bound, "eta_max": eta_max}
 
 
 # ---------------------------------------------------------------- driver
@@ -458,7 +435,7 @@ def lowest_complete(solve: Callable[[int], tuple[np.ndarray, np.ndarray]], k: in
 
     Asks ``solve(m)`` for m > k candidates (ascending real part), and for more
     until :func:`certify` closes the count at a cut above the k-th; with
-    ``fallback(mu)`` (an argument count) when the loss factors are too large
+    ``fallback(mu)`` (a projection count) when the loss factors are too large
     for any gap found.
 
     Parameters
@@ -472,16 +449,16 @@ def lowest_complete(solve: Callable[[int], tuple[np.ndarray, np.ndarray]], k: in
         Elastic eigenvalues the pencil has (m is capped there).
     first_extra : int, optional
         Candidates past the k-th in the first solve (default: 2 for an elastic
-        pencil, ``max(3, k // 4)`` for a lossy one).
+        pencil, ``3 + k // 10`` for a lossy one).
     fallback : callable, optional
-        ``fallback(mu, clearance) -> (count, points)`` for lossy pencils
-        without a gap (:func:`argument_count`).
+        ``fallback(mu) -> (count, detail)`` for lossy pencils without a gap
+        wide enough for the continuation (:func:`projection_count`).
 
     Returns
     -------
     lam : ndarray (k,), X : ndarray (n, k), Completeness
     """
-    extra = first_extra if first_extra is not None else (2 if eta_max == 0.0 else max(3, k // 4))
+    extra = first_extra if first_extra is not None else (2 if eta_max == 0.0 else 3 + k // 10)
     m = min(k + extra, available)
     missed: IncompleteSpectrum | None = None
     for solves in range(1, max_solves + 1):
@@ -496,8 +473,8 @@ def lowest_complete(solve: Callable[[int], tuple[np.ndarray, np.ndarray]], k: in
             return lam[:k], X[:, :k], _with_solves(cert, solves)
         if m >= available:
             break
-        if missed is None and fallback is not None and m >= 2 * k + 8:
-            break  # no gap wide enough for the loss factors: count on a contour instead
+        if missed is None and fallback is not None and lam.size > k:
+            break  # no gap wide enough for the loss factors: the projection count instead
         m = min(available, max(m + 4, int(math.ceil(1.6 * m))))
     if lam.size >= available and lam.size >= k:
         # every eigenvalue of the pencil is in the list
@@ -506,17 +483,21 @@ def lowest_complete(solve: Callable[[int], tuple[np.ndarray, np.ndarray]], k: in
                                                k + n_rigid, solves, {"eigenvalues_computed": n})
     if missed is None and fallback is not None and lam.size > k:
         r = lam.real
-        j = next((j for j in range(k, r.size) if r[j] - r[j - 1] > CLUSTER_RTOL * abs(r[j])), None)
+        gaps = (r[k:] - r[k - 1:-1]) / np.abs(r[k:])  # the widest gap past the k-th
+        j = k + int(np.argmax(gaps)) if gaps.size and gaps.max() > CLUSTER_RTOL else None
         if j is not None:
             mu = 0.5 * (r[j - 1] + r[j])
-            count, points = fallback(mu, 0.5 * (r[j] - r[j - 1]))
-            if count == j + n_rigid:
-                return lam[:k], X[:, :k], Completeness(
-                    "argument-principle", mu, count, count, k + n_rigid, solves,
-                    {"contour_points": points, "eta_max": eta_max})
-            missed = IncompleteSpectrum(
-                f"the argument principle counts {count} eigenvalues below "
-                f"{math.sqrt(mu) / (2 * math.pi):.6g} Hz and the eigensolver found {j + n_rigid}")
+            try:
+                count, detail = fallback(mu)
+            except IncompleteSpectrum as exc:
+                missed = exc
+            else:
+                if count == j + n_rigid:
+                    return lam[:k], X[:, :k], Completeness("projection", mu, count, count,
+                                                           k + n_rigid, solves, detail)
+                missed = IncompleteSpectrum(
+                    f"the projection counts {count} eigenvalues below "
+                    f"{math.sqrt(mu) / (2 * math.pi):.6g} Hz and the eigensolver found {j + n_rigid}")
     raise IncompleteSpectrum(
         f"could not show that the {k} lowest modes are complete after {solves} solves "
         f"({m} candidates)" + (f": {missed}" if missed else ""))
