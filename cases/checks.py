@@ -29,6 +29,7 @@ import math
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
+from .errors import CaseError
 from .results import Quantity, StudyResult
 from .studies import CheckSpec, StudySpec
 
@@ -70,13 +71,38 @@ class GoldFile:
 
     ``{"full": {check_id: value}, "quick": {check_id: value}}`` — quick runs use
     other meshes, so they have their own gold values.
+
+    Parameters
+    ----------
+    path : Path
+        The gold file (it need not exist yet).
+    case_file : str, optional
+        The case file as the user named it, for the hint of a missing value.
+
+    Raises
+    ------
+    CaseError
+        When the file exists but is not a gold file.
     """
 
-    def __init__(self, path: Path):
+    def __init__(self, path: Path, case_file: str | None = None):
         self.path = Path(path)
+        self.case_file = case_file or "CASE.toml"
         self.data = {"full": {}, "quick": {}}
         if self.path.exists():
-            self.data.update(json.loads(self.path.read_text()))
+            try:
+                data = json.loads(self.path.read_text())
+            except (OSError, ValueError) as exc:
+                raise CaseError(str(self.path), "", f"not a gold file: {exc}") from None
+            if not isinstance(data, dict) or not all(isinstance(v, dict) for v in data.values()):
+                raise CaseError(str(self.path), "", "not a gold file: expected "
+                                                    '{"full": {...}, "quick": {...}}')
+            self.data.update(data)
+
+    def hint(self, mode: str) -> str:
+        """The command that writes the missing gold values of this case."""
+        return (f"`sandwich-vv run {self.case_file} --regen-gold"
+                f"{' --quick' if mode == 'quick' else ''}`")
 
     def get(self, mode: str, key: str) -> float | None:
         return self.data.get(mode, {}).get(key)
@@ -85,10 +111,14 @@ class GoldFile:
         self.data.setdefault(mode, {})[key] = value
 
     def write(self) -> None:
+        """Write the file atomically (a reader, or an interruption, never sees half of it)."""
+        from .outputs import atomic_file
+
         self.path.parent.mkdir(parents=True, exist_ok=True)
         for mode in self.data:
             self.data[mode] = dict(sorted(self.data[mode].items()))
-        self.path.write_text(json.dumps(self.data, indent=1) + "\n")
+        with atomic_file(self.path) as tmp:
+            tmp.write_text(json.dumps(self.data, indent=1) + "\n")
 
 
 def _row_key(study: StudySpec, check: CheckSpec, label: str, n: int) -> str:
@@ -187,9 +217,8 @@ def _references(check: CheckSpec, q: Quantity, result: StudyResult, study: Study
     if check.reference_kind == "non-regression":
         vals = [gold.get(mode, _row_key(study, check, q.labels[i], n)) for i in range(n)]
         missing = sum(v is None for v in vals)
-        msg = (f"no gold value for this {mode} run; regenerate on purpose with "
-               f"`sandwich-vv run --regen-gold{' --quick' if mode == 'quick' else ''}`"
-               if missing else "")
+        msg = (f"no gold value for this {mode} run; write it on purpose with "
+               f"{gold.hint(mode)}" if missing else "")
         return vals, msg
     if isinstance(ref, str):
         other = result.quantities.get(ref)

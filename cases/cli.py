@@ -12,8 +12,18 @@ scripts rely on them):
     into one report directory. Exit 0 when every check passes, 1 when any
     fails.
 
-Exit status: 0 on success, 2 for bad input (a case file, a key or an option),
-with a one-line message naming the file, the key and the problem.
+Exit status (one line on stderr for every non-zero one, never a traceback):
+
+* 0 success;
+* 1 a check failed, no check ran, or a computation failed;
+* 2 bad input: a case file, a key, an option, an output path that cannot be
+  written, or a request estimated to need more than ``--max-memory``
+  (:mod:`cases.limits`); the message names the file, the key and the problem,
+  and nothing is written;
+* 130 / 143 interrupted by SIGINT / SIGTERM: temporary files removed, earlier
+  outputs (a previous report, say) left as they were (:mod:`cases.interrupt`).
+
+Set ``SANDWICH_VV_TRACEBACK=1`` to see the traceback of a failed computation.
 """
 
 from __future__ import annotations
@@ -31,7 +41,9 @@ from pathlib import Path  # noqa: E402
 
 from fem import cli as fem_cli  # noqa: E402
 
-from .errors import CaseError  # noqa: E402
+from .errors import CaseError, option_error  # noqa: E402
+from .interrupt import Terminated, exit_status, signal_name, signals_as_exceptions  # noqa: E402
+from .limits import add_max_memory_option, admit, hsapt_estimate, max_memory  # noqa: E402
 from .model import EDGE_CONDITIONS, parse_edges  # noqa: E402
 
 __all__ = ["main", "build_parser"]
@@ -61,9 +73,10 @@ def build_parser() -> argparse.ArgumentParser:
     m.add_argument("--modes", type=int, default=10, metavar="N",
                    help="number of elastic modes (rigid-body modes are listed in addition)")
     m.add_argument("--json", action="store_true", help="print one JSON object")
-    m.add_argument("--shapes", type=int, default=0, metavar="N",
-                   help="with --json, add the skin mode shapes w_t, w_b, u_t, u_b sampled at N "
-                        "points (real parts of complex modes)")
+    m.add_argument("--shapes", type=int, metavar="N",
+                   help="with --json, add the skin mode shapes w_t, w_b, u_t, u_b sampled at "
+                        "N >= 2 points (real parts of complex modes)")
+    add_max_memory_option(m)
     h = m.add_argument_group("hsapt discretization")
     h.add_argument("--elements", type=int, help="number of p-elements (default: from --modes)")
     h.add_argument("--degree", type=int, help="degree of the deflections, >= 3 (default 16)")
@@ -80,28 +93,49 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("cases", nargs="*", type=Path, metavar="CASE.toml",
                    help="case files (default: every case shipped under cases/)")
     r.add_argument("--out", type=Path, default=Path("report"),
-                   help="report directory, replaced whole (default: ./report)")
+                   help="report directory (default: ./report): a new or empty folder, or a "
+                        "previous report, which is replaced whole")
     r.add_argument("--quick", action="store_true",
                    help="CI-sized meshes and frequency grids (checks marked quick = false skip)")
     r.add_argument("--jobs", type=int, default=1, metavar="N",
                    help="run independent studies in N parallel processes")
     r.add_argument("--regen-gold", action="store_true",
-                   help="rewrite the non-regression gold values from this run, on purpose")
+                   help="rewrite the non-regression gold values of the cases named, from this "
+                        "run, on purpose")
     r.add_argument("--no-progress", action="store_true", help="no progress lines on stderr")
+    add_max_memory_option(r)
     r.set_defaults(func=cmd_run)
     return parser
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = build_parser()
-    args = parser.parse_args(argv)
-    try:
-        return args.func(args)
-    except CaseError as exc:
-        print(f"sandwich-vv: error: {exc}", file=sys.stderr)
-        return 2
-    except BrokenPipeError:  # pragma: no cover - e.g. piped into head
-        return 0
+    """Run one subcommand; returns the exit status (see the module docstring)."""
+    with signals_as_exceptions():
+        try:
+            args = build_parser().parse_args(None if argv is None else [str(a) for a in argv])
+            return args.func(args)
+        except SystemExit as exc:  # argparse: --help (0) or a usage error (2)
+            return exc.code if isinstance(exc.code, int) else 2
+        except CaseError as exc:
+            return _fail(f"error: {exc}", 2)
+        except (KeyboardInterrupt, Terminated) as exc:
+            return _fail(f"interrupted ({signal_name(exc)}); temporary files removed, earlier "
+                         f"outputs kept", exit_status(exc))
+        except BrokenPipeError:  # pragma: no cover - e.g. piped into head
+            return 0
+        except MemoryError:
+            return _fail("error: out of memory; ask for smaller sizes or a lower --max-memory", 2)
+        except Exception as exc:
+            if os.environ.get("SANDWICH_VV_TRACEBACK"):
+                raise
+            return _fail(f"error: the computation failed: {type(exc).__name__}: {exc} "
+                         f"(SANDWICH_VV_TRACEBACK=1 shows where)", 1)
+
+
+def _fail(message: str, status: int) -> int:
+    """Print one line on stderr and return ``status``."""
+    print(f"sandwich-vv: {' '.join(message.split())}", file=sys.stderr, flush=True)
+    return status
 
 
 # ---------------------------------------------------------------- run
@@ -109,38 +143,43 @@ def cmd_run(args) -> int:
     from .runner import run
 
     if args.jobs < 1:
-        raise _option_error("--jobs", f"must be at least 1, got {args.jobs}")
+        raise option_error("--jobs", f"must be at least 1, got {args.jobs}")
+    if args.regen_gold and not args.cases:
+        raise option_error("--regen-gold", "rewrites the gold values of the cases named on "
+                                           "the command line only; name them, e.g. "
+                                           "`sandwich-vv run my_case.toml --regen-gold`")
     argv = sys.argv[1:] if sys.argv and "sandwich-vv" in Path(sys.argv[0]).name else None
     from reports.provenance import collect
 
     outcome = run(args.cases, args.out, quick=args.quick, jobs=args.jobs,
                   regen_gold=args.regen_gold, provenance=collect(argv),
-                  progress=not args.no_progress)
+                  progress=not args.no_progress, max_memory=max_memory(args))
     s = outcome.summary
     print(f"{s['checks']} checks: {s['pass']} pass, {s['fail']} fail, {s['known']} known "
           f"disagreements, {s['skip']} skipped; report in {outcome.out}/")
     for r in outcome.rows:
         if r.status == "FAIL":
             print(f"  FAIL {r.id}: {r.message}")
+    if outcome.evaluated == 0:
+        return _fail("no checks ran: the cases declare none, or every one is skipped", 1)
     return 1 if outcome.failed else 0
 
 
 # ---------------------------------------------------------------- modes
-def _option_error(option: str, problem: str) -> CaseError:
-    return CaseError("command line", option, problem)
-
-
 def cmd_modes(args) -> int:
     from .loader import load_case
 
     try:
         edges = parse_edges(args.bc)
     except ValueError as exc:
-        raise _option_error("--bc", str(exc)) from None
+        raise option_error("--bc", str(exc)) from None
     if args.modes < 1:
-        raise _option_error("--modes", f"must be at least 1, got {args.modes}")
-    if args.shapes < 0 or args.shapes == 1:
-        raise _option_error("--shapes", f"must be 0 or at least 2, got {args.shapes}")
+        raise option_error("--modes", f"must be at least 1, got {args.modes}")
+    if args.shapes is not None:
+        if not args.json:
+            raise option_error("--shapes", "needs --json (the table shows no shapes)")
+        if args.shapes < 2:
+            raise option_error("--shapes", f"must be at least 2 points, got {args.shapes}")
     case = load_case(args.case)
     beam = case.beam(args.beam)
     solution = solve_modes(args, beam, edges)
@@ -164,17 +203,29 @@ def solve_modes(args, beam, edges):
         from hsapt import solve
 
         if args.degree is not None and args.degree < 3:
-            raise _option_error("--degree", f"must be at least 3, got {args.degree}")
+            raise option_error("--degree", f"must be at least 3, got {args.degree}")
         if args.elements is not None and args.elements < 1:
-            raise _option_error("--elements", f"must be at least 1, got {args.elements}")
+            raise option_error("--elements", f"must be at least 1, got {args.elements}")
         if args.modes > MAX_HSAPT_MODES:
-            raise _option_error("--modes", f"at most {MAX_HSAPT_MODES} for --model hsapt, "
+            raise option_error("--modes", f"at most {MAX_HSAPT_MODES} for --model hsapt, "
                                            f"got {args.modes}")
+        _admit_hsapt(args, beam)
         try:
             return solve(beam, edges, args.modes, elements=args.elements, degree=args.degree)
         except ValueError as exc:
-            raise _option_error("--modes", str(exc)) from None
-    raise _option_error("--model", f"unknown model {args.model!r}")  # pragma: no cover
+            raise option_error("--modes", str(exc)) from None
+    raise option_error("--model", f"unknown model {args.model!r}")  # pragma: no cover
+
+
+def _admit_hsapt(args, beam) -> None:
+    """Refuse an HSAPT mesh that cannot fit in ``--max-memory``."""
+    from hsapt.solver import default_mesh
+
+    ne, p = default_mesh(args.modes, beam)
+    ne, p = args.elements or ne, args.degree or p
+    key = "--elements" if args.elements else "--degree" if args.degree else "--modes"
+    admit(hsapt_estimate(ne, p, args.modes, beam.is_lossy), max_memory(args),
+          f"an HSAPT mesh of {ne} elements of degree {p} for {args.modes} modes", key=key)
 
 
 def _shapes_dict(solution, n_points: int) -> dict:

@@ -7,7 +7,10 @@ traceback.
 
 from __future__ import annotations
 
-__all__ = ["CaseError"]
+__all__ = ["CaseError", "option_error", "COMMAND_LINE"]
+
+#: The ``source`` of an error in a command-line option.
+COMMAND_LINE = "command line"
 
 
 class CaseError(Exception):
@@ -45,3 +48,26 @@ class CaseError(Exception):
 
     def __str__(self) -> str:  # pragma: no cover - trivial
         return self.message
+
+
+def option_error(option: str, problem: str) -> CaseError:
+    """The error for a bad command-line option (the one helper every CLI module uses).
+
+    Parameters
+    ----------
+    option : str
+        The option as typed, e.g. ``"--modes"``.
+    problem : str
+        What is wrong with its value.
+
+    Returns
+    -------
+    CaseError
+        To be raised by the caller.
+
+    Examples
+    --------
+    >>> str(option_error("--modes", "must be at least 1, got 0"))
+    'command line: --modes: must be at least 1, got 0'
+    """
+    return CaseError(COMMAND_LINE, option, problem)

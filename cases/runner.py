@@ -5,12 +5,21 @@ with :class:`~cases.errors.CaseError` before anything is written), runs the
 studies (in parallel processes with ``jobs > 1``), evaluates their checks,
 and writes the report into a staging folder beside ``out`` that is renamed
 into place at the end: the report directory appears whole or not at all.
+
+Before any computation ``run`` refuses an ``out`` that is not a new or empty
+folder or a previous report (:func:`cases.outputs.check_report_dir`), and a
+study whose FE meshes or power-flow grids cannot fit in ``max_memory``
+(:mod:`cases.limits`). An interruption (SIGINT, SIGTERM: :mod:`cases.interrupt`)
+removes the staging folder, terminates the worker processes of ``jobs > 1``
+and leaves a previous report as it was.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import os
 import shutil
+import signal
 import sys
 import tempfile
 import time
@@ -21,7 +30,10 @@ from pathlib import Path
 
 from .checks import CheckRow, GoldFile, evaluate, summarize
 from .errors import CaseError
+from .interrupt import worker_init
+from .limits import Estimate, admit, default_max_memory, fem_estimate, power_estimate
 from .loader import Case, load_case, shipped_cases
+from .outputs import check_report_dir, staging_dir
 from .results import RunContext, StudyResult
 
 __all__ = ["run", "RunOutcome", "CaseInfo", "gold_path"]
@@ -47,8 +59,14 @@ class RunOutcome:
     out: Path | None = None
 
     @property
+    def evaluated(self) -> int:
+        """Checks evaluated (every row but the skipped ones)."""
+        return self.summary["checks"] - self.summary["skip"]
+
+    @property
     def failed(self) -> bool:
-        return self.summary["fail"] > 0
+        """Any check failed, or none was evaluated."""
+        return self.summary["fail"] > 0 or self.evaluated == 0
 
 
 def gold_path(case: Case) -> Path:
@@ -96,8 +114,38 @@ class _Progress:
 
 def run(paths: list[str | Path] | None = None, out: str | Path = "report", *, quick: bool = False,
         jobs: int = 1, regen_gold: bool = False, provenance: dict | None = None,
-        progress: bool = True) -> RunOutcome:
-    """Run the studies of the given case files (default: every shipped case)."""
+        progress: bool = True, max_memory: int | None = None) -> RunOutcome:
+    """Run the studies of the given case files (default: every shipped case).
+
+    Parameters
+    ----------
+    paths : list of path, optional
+        Case files; default :func:`~cases.loader.shipped_cases`.
+    out : path
+        The report folder: new, empty, or a previous report (replaced whole).
+    quick : bool
+        CI-sized meshes and grids.
+    jobs : int
+        Studies run in this many processes.
+    regen_gold : bool
+        Rewrite the gold values of these cases (each gold file atomically).
+    provenance : dict, optional
+        Default :func:`reports.provenance.collect`.
+    progress : bool
+        Progress lines on stderr.
+    max_memory : int, optional
+        Bytes one study may take (times ``jobs``); default
+        :func:`cases.limits.default_max_memory`.
+
+    Returns
+    -------
+    RunOutcome
+
+    Raises
+    ------
+    CaseError
+        Bad input, before any computation and before anything is written.
+    """
     t0 = time.perf_counter()
     paths = [Path(p) for p in (paths or shipped_cases())]
     cases = [load_case(p) for p in paths]  # every case validated before anything is written
@@ -105,41 +153,21 @@ def run(paths: list[str | Path] | None = None, out: str | Path = "report", *, qu
     for n in set(names):
         if names.count(n) > 1:
             raise CaseError("command line", "CASE", f"two case files are named {n!r}")
-    out = Path(out)
-    if out.exists() and not out.is_dir():
-        raise CaseError("command line", "--out", f"{out} exists and is not a directory")
+    out = check_report_dir(out)
     jobs = max(1, int(jobs))
-
     work = [(c, name) for c in cases for name in c.sections.get("studies", {})]
-    out.parent.mkdir(parents=True, exist_ok=True)
-    staging = Path(tempfile.mkdtemp(prefix=f".{out.name}.tmp-", dir=out.parent))
+    _admit_studies(cases, quick, min(jobs, max(1, len(work))),
+                   default_max_memory() if max_memory is None else max_memory)
+
+    staging = staging_dir(out)
     try:
         fig_dir = staging / "figures"
         fig_dir.mkdir()
-        prog = _Progress(len(work)) if progress else None
-        if prog:
-            prog.start([f"{c.name}.{n}" for c, n in work])
-        results: dict[tuple[str, str], StudyResult] = {}
-        if jobs == 1 or len(work) <= 1:
-            for c, name in work:
-                res = _run_study(str(c.path), name, quick, str(fig_dir))
-                results[(c.name, name)] = res
-                if prog:
-                    prog.finished(res)
-        else:
-            with ProcessPoolExecutor(max_workers=jobs) as pool:
-                futs = {pool.submit(_run_study, str(c.path), name, quick, str(fig_dir)): (c.name, name)
-                        for c, name in work}
-                for fut in as_completed(futs):
-                    res = fut.result()
-                    results[futs[fut]] = res
-                    if prog:
-                        prog.finished(res)
-
+        results = _run_all(work, quick, jobs, str(fig_dir), progress)
         rows: list[CheckRow] = []
         ordered: list[StudyResult] = []
         for c in cases:
-            gold = GoldFile(gold_path(c))
+            gold = GoldFile(gold_path(c), case_file=_display(c.path))
             for name, spec in c.sections.get("studies", {}).items():
                 res = results[(c.name, name)]
                 ordered.append(res)
@@ -165,6 +193,90 @@ def run(paths: list[str | Path] | None = None, out: str | Path = "report", *, qu
     return outcome
 
 
+def _run_all(work, quick: bool, jobs: int, fig_dir: str, progress: bool
+             ) -> dict[tuple[str, str], StudyResult]:
+    """Every study of ``work``, in this process or in ``jobs`` worker processes."""
+    prog = _Progress(len(work)) if progress else None
+    if prog:
+        prog.start([f"{c.name}.{n}" for c, n in work])
+    results: dict[tuple[str, str], StudyResult] = {}
+
+    def done(key, res):
+        results[key] = res
+        if prog:
+            prog.finished(res)
+
+    if jobs == 1 or len(work) <= 1:
+        for c, name in work:
+            done((c.name, name), _run_study(str(c.path), name, quick, fig_dir))
+        return results
+    pool = ProcessPoolExecutor(max_workers=jobs, initializer=worker_init)
+    try:
+        futs = {pool.submit(_run_study, str(c.path), name, quick, fig_dir): (c.name, name)
+                for c, name in work}
+        for fut in as_completed(futs):
+            done(futs[fut], fut.result())
+    except BaseException:
+        _terminate(pool)
+        raise
+    pool.shutdown()
+    return results
+
+
+def _terminate(pool: ProcessPoolExecutor) -> None:
+    """Stop the worker processes now (SIGTERM) and wait for them to be gone."""
+    procs = list((getattr(pool, "_processes", None) or {}).values())
+    for p in procs:
+        p.terminate()
+    pool.shutdown(wait=False, cancel_futures=True)
+    for p in procs:
+        p.join(10)
+
+
+def _objects(obj, kind, depth: int = 0):
+    """Every instance of ``kind`` inside dataclasses, dicts, lists and tuples of ``obj``."""
+    if isinstance(obj, kind):
+        yield obj
+    elif depth > 6:
+        return
+    elif dataclasses.is_dataclass(obj) and not isinstance(obj, type):
+        for f in dataclasses.fields(obj):
+            yield from _objects(getattr(obj, f.name), kind, depth + 1)
+    elif isinstance(obj, dict):
+        for v in obj.values():
+            yield from _objects(v, kind, depth + 1)
+    elif isinstance(obj, (list, tuple)):
+        for v in obj:
+            yield from _objects(v, kind, depth + 1)
+
+
+def study_estimate(case: Case, spec) -> Estimate:
+    """The largest FE mesh (as q9, lossy, 30 modes) or power-flow grid of a study."""
+    from .compute.femcfg import FemMesh
+    from .compute.power import Grid
+
+    worst = Estimate(0.0, 0.0)
+    for m in _objects(spec.params, FemMesh):
+        e = fem_estimate("q9", m.nx, m.ny_skin, m.ny_core, 30, True)
+        worst = max(worst, e, key=lambda x: x.bytes)
+    points = max([g.points for g in _objects(spec.params, Grid)] or [0])
+    for system in case.sections.get("systems", {}).values():
+        if points or spec.type.startswith("power"):
+            e = power_estimate(system, max(points, system.frequency.points), None, "direct")
+            worst = max(worst, e, key=lambda x: x.bytes)
+    return worst
+
+
+def _admit_studies(cases: list[Case], quick: bool, parallel: int, max_memory: int) -> None:
+    """Refuse a study that cannot fit (``parallel`` of them at once) in ``max_memory``."""
+    for c in cases:
+        for name, spec in c.sections.get("studies", {}).items():
+            e = study_estimate(c, spec)
+            admit(Estimate(e.bytes * parallel, e.seconds), max_memory,
+                  f"the study {name!r}" + (f" ({parallel} at once, --jobs)" if parallel > 1 else ""),
+                  key=spec.key_path, source=str(c.path), announce=False)
+
+
 def _display(path: Path) -> str:
     try:
         return str(path.resolve().relative_to(Path.cwd()))
@@ -173,12 +285,22 @@ def _display(path: Path) -> str:
 
 
 def _replace_dir(staging: Path, out: Path) -> None:
-    """Put ``staging`` at ``out``, replacing an older report in one rename."""
-    if out.exists():
-        old = Path(tempfile.mkdtemp(prefix=f".{out.name}.old-", dir=out.parent))
-        os.rmdir(old)
-        os.rename(out, old)
-        os.rename(staging, out)
-        shutil.rmtree(old, ignore_errors=True)
-    else:
-        os.rename(staging, out)
+    """Put ``staging`` at ``out``, replacing an older report in one rename.
+
+    SIGINT and SIGTERM are held back meanwhile, so that an interruption never
+    leaves ``out`` missing between the two renames (a held signal is delivered
+    afterwards, with the new report in place).
+    """
+    held = {signal.SIGINT, signal.SIGTERM}
+    old_mask = signal.pthread_sigmask(signal.SIG_BLOCK, held)
+    try:
+        if out.exists():
+            old = Path(tempfile.mkdtemp(prefix=f".{out.name}.old-", dir=out.parent))
+            os.rmdir(old)
+            os.rename(out, old)
+            os.rename(staging, out)
+            shutil.rmtree(old, ignore_errors=True)
+        else:
+            os.rename(staging, out)
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, old_mask)

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import argparse
 
-from cases.errors import CaseError
+from cases.errors import option_error
 
 __all__ = ["add_arguments", "solve_from_args", "check_model_options", "FEM_OPTIONS"]
 
@@ -40,17 +40,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                    "DIR/*.vtu (ParaView)")
 
 
-def _error(option: str, problem: str) -> CaseError:
-    return CaseError("command line", option, problem)
-
-
 def check_model_options(args) -> None:
     """Refuse an option that belongs to the other model."""
     own, other = ((_HSAPT_OPTIONS, FEM_OPTIONS) if args.model == "hsapt"
                   else (FEM_OPTIONS, _HSAPT_OPTIONS))
     for attr, option in other:
         if getattr(args, attr, None) is not None:
-            raise _error(option, f"is not an option of --model {args.model}")
+            raise option_error(option, f"is not an option of --model {args.model}")
 
 
 def solve_from_args(args, beam, edges):
@@ -62,30 +58,48 @@ def solve_from_args(args, beam, edges):
     element = args.element or "q9"
     plane = args.plane or "strain"
     if element not in ELEMENTS:
-        raise _error("--element", f"unknown element {element!r}; choose from {', '.join(ELEMENTS)}")
+        raise option_error("--element", f"unknown element {element!r}; choose from {', '.join(ELEMENTS)}")
     if plane not in PLANES:
-        raise _error("--plane", f"unknown plane {plane!r}; choose from {', '.join(PLANES)}")
+        raise option_error("--plane", f"unknown plane {plane!r}; choose from {', '.join(PLANES)}")
     core = args.core or "plane"
     try:
         check_core(core, element)
     except ValueError as exc:
-        raise _error("--core", str(exc)) from None
+        raise option_error("--core", str(exc)) from None
     for attr, option in (("nx", "--nx"), ("ny_skin", "--ny-skin"), ("ny_core", "--ny-core")):
         value = getattr(args, attr)
         if value is not None and value < 1:
-            raise _error(option, f"must be at least 1, got {value}")
-    from .solver import solve
+            raise option_error(option, f"must be at least 1, got {value}")
+    if args.vtu:
+        from cases.outputs import check_output_dir
 
+        check_output_dir(args.vtu, "--vtu")
+    from .solver import default_mesh, solve
+
+    _admit(args, beam, element, default_mesh(element, args.modes))
     try:
         solution = solve(beam, edges, args.modes, element=element, plane=plane, nx=args.nx,
                          ny_skin=args.ny_skin, ny_core=args.ny_core, core=core)
     except ValueError as exc:
-        raise _error("--modes", str(exc)) from None
+        raise option_error("--modes", str(exc)) from None
     if args.vtu:
         from .vtu import write_vtu
 
         try:
             write_vtu(solution, args.vtu)
         except OSError as exc:
-            raise _error("--vtu", f"cannot write to {args.vtu}: {exc.strerror or exc}") from None
+            raise option_error("--vtu", f"cannot write to {args.vtu}: {exc.strerror or exc}") from None
     return solution
+
+
+def _admit(args, beam, element: str, defaults: tuple[int, int, int]) -> None:
+    """Refuse a mesh that cannot fit in ``--max-memory`` (:func:`cases.limits.fem_estimate`)."""
+    from cases.limits import admit, fem_estimate, max_memory
+
+    given = (args.nx, args.ny_skin, args.ny_core)
+    nx, ns, nc = (d if g is None else g for g, d in zip(given, defaults))
+    key = next((opt for g, opt in zip(given, ("--nx", "--ny-skin", "--ny-core")) if g is not None),
+               "--modes")
+    admit(fem_estimate(element, nx, ns, nc, args.modes, beam.is_lossy), max_memory(args),
+          f"a {element} mesh of {nx} x ({ns}+{nc}+{ns}) elements for {args.modes} modes",
+          key=key)

@@ -16,6 +16,8 @@ from pathlib import Path
 
 import numpy as np
 
+from cases.outputs import atomic_file
+
 from .mesh import LAYERS
 from .solution import FemSolution
 
@@ -53,7 +55,8 @@ def write_vtu(solution: FemSolution, directory: str | Path, name: str | None = N
     ----------
     solution : FemSolution
     directory : path
-        Created if missing.
+        Created if missing (its parent must exist); removed again if the
+        writing fails or is interrupted and it was created here.
     name : str, optional
         File stem; default ``BEAM_LEFT-RIGHT_ELEMENT_PLANE``.
 
@@ -65,7 +68,6 @@ def write_vtu(solution: FemSolution, directory: str | Path, name: str | None = N
     import meshio
 
     directory = Path(directory)
-    directory.mkdir(parents=True, exist_ok=True)
     d = solution.discretization
     stem = name or f"{solution.beam.name}_{'-'.join(solution.edges)}_{d['element']}_{d['plane']}"
     points, cell_type, cells, loc_dofs = vtu_mesh(solution)
@@ -85,5 +87,13 @@ def write_vtu(solution: FemSolution, directory: str | Path, name: str | None = N
     mesh = meshio.Mesh(points, [(cell_type, cells)], point_data=point_data,
                        cell_data={"layer": [layer]})
     path = directory / f"{stem}.vtu"
-    meshio.write(path, mesh)
+    created = not directory.exists()
+    directory.mkdir(exist_ok=True)
+    try:
+        with atomic_file(path) as tmp:  # never half a file, even when interrupted
+            meshio.write(tmp, mesh, file_format="vtu")
+    except BaseException:
+        if created and not any(directory.iterdir()):
+            directory.rmdir()
+        raise
     return path

@@ -15,7 +15,9 @@ import json
 import sys
 from pathlib import Path
 
-from cases.errors import CaseError
+from cases.errors import CaseError, option_error
+from cases.limits import add_max_memory_option, admit, max_memory, power_estimate
+from cases.outputs import atomic_file, check_output_file, plot_formats
 
 __all__ = ["add_power_parser", "cmd_power", "select_system", "format_power_table", "write_csv"]
 
@@ -47,13 +49,11 @@ def add_power_parser(sub) -> argparse.ArgumentParser:
                    help="degree of the deflections, >= 3 (default 10)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.add_argument("--csv", type=Path, metavar="FILE", help="write the spectra as CSV")
-    p.add_argument("--plot", type=Path, metavar="FILE.png", help="plot the spectra to a PNG")
+    p.add_argument("--plot", type=Path, metavar="FILE.png",
+                   help="plot the spectra to a PNG (or any format matplotlib writes: .pdf, .svg ...)")
+    add_max_memory_option(p)
     p.set_defaults(func=cmd_power)
     return p
-
-
-def _option_error(option: str, problem: str) -> CaseError:
-    return CaseError("command line", option, problem)
 
 
 def select_system(case, name: str | None):
@@ -73,7 +73,8 @@ def select_system(case, name: str | None):
     return systems[name]
 
 
-def _frequencies(args, system):
+def _frequencies(args, system) -> tuple[float, float, int]:
+    """(fmin, fmax, points) of the request, checked (allocated later: points may be huge)."""
     import numpy as np
 
     g = system.frequency
@@ -82,31 +83,39 @@ def _frequencies(args, system):
     points = g.points if args.points is None else args.points
     for opt, v in (("--fmin", fmin), ("--fmax", fmax)):
         if not (v > 0 and np.isfinite(v)):
-            raise _option_error(opt, f"must be a positive frequency in Hz, got {v:g}")
+            raise option_error(opt, f"must be a positive frequency in Hz, got {v:g}")
     if not fmax > fmin:
-        raise _option_error("--fmax", f"must exceed the lowest frequency ({fmin:g} Hz), "
+        raise option_error("--fmax", f"must exceed the lowest frequency ({fmin:g} Hz), "
                                       f"got {fmax:g}")
     if points < 2:
-        raise _option_error("--points", f"must be at least 2, got {points}")
-    return np.geomspace(fmin, fmax, points)
+        raise option_error("--points", f"must be at least 2, got {points}")
+    return fmin, fmax, points
 
 
 def cmd_power(args) -> int:
+    import numpy as np
+
     from cases.loader import load_case
     from pfa.power import power_flow
 
     if args.modes is not None and args.modes < 1:
-        raise _option_error("--modes", f"must be at least 1, got {args.modes}")
+        raise option_error("--modes", f"must be at least 1, got {args.modes}")
     if args.elements is not None and args.elements < 1:
-        raise _option_error("--elements", f"must be at least 1, got {args.elements}")
+        raise option_error("--elements", f"must be at least 1, got {args.elements}")
     if args.degree is not None and args.degree < 3:
-        raise _option_error("--degree", f"must be at least 3, got {args.degree}")
+        raise option_error("--degree", f"must be at least 3, got {args.degree}")
     if args.method != "full" and (args.elements or args.degree):
-        raise _option_error("--elements" if args.elements else "--degree",
+        raise option_error("--elements" if args.elements else "--degree",
                             "applies to --method full only")
+    if args.csv:
+        check_output_file(args.csv, "--csv")
+    if args.plot:
+        check_output_file(args.plot, "--plot", formats=plot_formats())
     case = load_case(args.case)
     system = select_system(case, args.system)
-    f = _frequencies(args, system)
+    fmin, fmax, points = _frequencies(args, system)
+    _admit(args, system, points)
+    f = np.geomspace(fmin, fmax, points)
     options = {}
     if args.elements:
         options["elements"] = args.elements
@@ -115,20 +124,33 @@ def cmd_power(args) -> int:
     try:
         result = power_flow(system, f, method=args.method, n_modes=args.modes, **options)
     except ValueError as exc:   # e.g. more modes than a beam's mesh has
-        raise _option_error("--modes" if args.modes else "--method", str(exc)) from None
+        raise option_error("--modes" if args.modes else "--method", str(exc)) from None
     if args.csv:
         write_csv(result, args.csv)
     if args.plot:
         from pfa.plot import plot_power
 
-        plot_power({args.method: result}, args.plot,
-                   title=f"{system.title or system.name} ({args.method})")
+        with atomic_file(args.plot) as tmp:
+            plot_power({args.method: result}, tmp,
+                       title=f"{system.title or system.name} ({args.method})")
     if args.json:
         json.dump({"case": str(args.case), **result.to_dict()}, sys.stdout)
         sys.stdout.write("\n")
     else:
         print(format_power_table(result, case_name=str(args.case)))
     return 0
+
+
+def _admit(args, system, n_points: int) -> None:
+    """Refuse a request that cannot fit in ``--max-memory`` (:func:`cases.limits.power_estimate`)."""
+    est = power_estimate(system, n_points, args.modes, args.method, elements=args.elements,
+                         degree=args.degree)
+    key = ("--points" if args.points else "--modes" if args.modes else
+           "--elements" if args.elements else "--degree" if args.degree else "--method")
+    modes = args.modes or system.n_modes
+    what = (f"{args.method} power flow at {n_points} frequencies"
+            + ("" if args.method == "full" else f" with {modes} modes per beam"))
+    admit(est, max_memory(args), what, key=key)
 
 
 def write_csv(result, path: Path) -> None:
@@ -141,9 +163,11 @@ def write_csv(result, path: Path) -> None:
     data = np.column_stack([result.frequency_hz, *(result.power_w[k] for k in keys),
                             *(result.dissipated_w[k] for k in dkeys)])
     try:
-        np.savetxt(path, data, delimiter=",", header=",".join(header), comments="", fmt="%.10e")
+        with atomic_file(path) as tmp:
+            np.savetxt(tmp, data, delimiter=",", header=",".join(header), comments="",
+                       fmt="%.10e")
     except OSError as exc:
-        raise _option_error("--csv", f"cannot write {path}: {exc.strerror or exc}") from None
+        raise option_error("--csv", f"cannot write {path}: {exc.strerror or exc}") from None
 
 
 def format_power_table(result, case_name: str = "") -> str:

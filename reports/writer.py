@@ -20,7 +20,11 @@ _STATUS_MARK = {"PASS": "PASS", "FAIL": "FAIL", "KNOWN": "KNOWN", "SKIP": "SKIP"
 
 
 def write_report(outcome, directory: str | Path) -> None:
-    """All report files into ``directory`` (which already holds ``figures/``)."""
+    """All report files into ``directory`` (which already holds ``figures/``), and last the
+    manifest that marks it as a report (:data:`cases.outputs.MANIFEST`: only a folder
+    carrying it is ever replaced by a later run)."""
+    from cases.outputs import write_manifest
+
     d = Path(directory)
     d.mkdir(parents=True, exist_ok=True)
     (d / "tables").mkdir(exist_ok=True)
@@ -33,6 +37,7 @@ def write_report(outcome, directory: str | Path) -> None:
     (d / "junit.xml").write_text(render_junit(outcome))
     (d / "report.md").write_text(render_markdown(outcome))
     (d / "index.html").write_text(render_html(outcome, d))
+    write_manifest(d)
 
 
 def summary_dict(outcome) -> dict:

@@ -8,6 +8,7 @@ import pytest
 
 from cases.cli import main
 from cases.loader import CASES_DIR, load_case
+from cases.outputs import write_manifest
 
 BASE = (CASES_DIR / "appendix_b.toml").read_text()
 
@@ -187,6 +188,7 @@ def test_report_directory_is_replaced_whole(tmp_path, capsys):
     out = tmp_path / "rep"
     out.mkdir()
     (out / "stale.txt").write_text("from an older run")
+    write_manifest(out)  # an older report of this program, with a file the new one lacks
     code, _, _ = run(capsys, "run", case, "--out", out, "--no-progress", "--jobs", "2")
     assert code == 0
     assert not (out / "stale.txt").exists() and (out / "summary.json").exists()
