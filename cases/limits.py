@@ -23,7 +23,7 @@ as many complex).
 
 HSAPT (:func:`hsapt_estimate`), ``n`` unknowns of a mesh of elements of
 degree p, ``n_l = 5 p + 2`` local unknowns: the condensed pencil of
-``n_c`` unknowns solved densely when small (``6 b n_c^2``), else
+``n_c`` unknowns solved densely when small (``6 b n_c^2``; time ``2 n_c^3``), else
 ``48 ne n_l^2 + 4 b n n_l + 2 b n ncv``.
 
 power flow (:func:`power_estimate`), ``F`` frequencies, ``m`` modes per beam
@@ -175,7 +175,7 @@ def hsapt_estimate(elements: int, degree: int, n_modes: int, lossy: bool) -> Est
     assembly = 48.0 * elements * nl * nl + 8.0 * elements * nl * degree * 4
     if nc <= DENSE_LIMIT[1 if lossy else 0]:
         return Estimate(assembly + 6.0 * b * nc * nc,
-                        (elements * nl * nl * 20.0 + 10.0 * nc ** 3 * (4 if lossy else 1)) * _FLOP)
+                        (elements * nl * nl * 20.0 + 2.0 * nc ** 3 * (4 if lossy else 1)) * _FLOP)
     ncv = max(2 * n_modes + 1, 20)
     memory = assembly + 4.0 * b * n * nl + 2.0 * b * n * ncv
     flops = (elements * nl * nl * 20.0 + n * nl * nl

@@ -146,12 +146,36 @@ def load_case(path: str | Path) -> Case:
     return case
 
 
+#: The ranges of values the solvers can carry in double precision, and beyond
+#: which a value is surely a mistake (SI units). A layer's moduli may span
+#: ``MAX_STIFFNESS_RATIO`` between the stiffest and the softest layer (HSAPT's
+#: and the FE model's matrices mix them; beyond it the factorisations lose every
+#: digit), its thicknesses ``MAX_ASPECT`` against each other and the span.
+MODULUS_RANGE = (1e2, 1e13)      # Pa: soft gels to diamond
+DENSITY_RANGE = (1e-2, 1e5)      # kg/m^3: aerogels to beyond osmium
+LENGTH_RANGE = (1e-6, 1e4)       # m: coatings to very long beams
+MAX_LOSS_FACTOR = 10.0
+MAX_STIFFNESS_RATIO = 1e10
+MAX_ASPECT = 1e4
+
+
+def _in_range(t: Table, key: str, value: float, bounds: tuple[float, float], unit: str) -> float:
+    lo, hi = bounds
+    if not lo <= value <= hi:
+        raise t.error(key, f"{value:g} {unit} is outside the range this program computes "
+                           f"with, [{lo:g}, {hi:g}] {unit}")
+    return value
+
+
 def _material(name: str, t: Table) -> Material:
-    E = t.number("E", positive=True)
+    E = _in_range(t, "E", t.number("E", positive=True), MODULUS_RANGE, "Pa")
     nu = t.number("nu", open_range=(-1.0, 0.5))
-    rho = t.number("rho", positive=True)
-    G = t.number("G", default=None, positive=True) if t.has("G") else None
+    rho = _in_range(t, "rho", t.number("rho", positive=True), DENSITY_RANGE, "kg/m^3")
+    G = (_in_range(t, "G", t.number("G", positive=True), MODULUS_RANGE, "Pa")
+         if t.has("G") else None)
     eta = t.number("eta", default=0.0, nonnegative=True)
+    if eta > MAX_LOSS_FACTOR:
+        raise t.error("eta", f"must be at most {MAX_LOSS_FACTOR:g}, got {eta!r}")
     t.finish()
     return Material(name=name, E=E, nu=nu, rho=rho, G=G, eta=eta)
 
@@ -161,17 +185,39 @@ def _layer(t: Table, materials: dict[str, Material]) -> Layer:
     if mat_name not in materials:
         raise t.error("material", f"undefined material {mat_name!r}; defined are "
                                   f"{', '.join(materials)}")
-    thickness = t.number("thickness", positive=True)
+    thickness = _in_range(t, "thickness", t.number("thickness", positive=True), LENGTH_RANGE, "m")
     t.finish()
     return Layer(materials[mat_name], thickness)
 
 
 def _beam(name: str, t: Table, materials: dict[str, Material]) -> Beam:
-    length = t.number("length", positive=True)
-    width = t.number("width", positive=True)
-    layers = {k: _layer(t.table(k), materials) for k in ("top", "core", "bottom")}
+    length = _in_range(t, "length", t.number("length", positive=True), LENGTH_RANGE, "m")
+    width = _in_range(t, "width", t.number("width", positive=True), LENGTH_RANGE, "m")
+    tables = {k: t.table(k) for k in ("top", "core", "bottom")}
+    layers = {k: _layer(lt, materials) for k, lt in tables.items()}
     t.finish()
+    _check_proportions(t, tables, layers, length)
     return Beam(name=name, length=length, width=width, **layers)
+
+
+def _check_proportions(t: Table, tables: dict[str, Table], layers: dict[str, Layer],
+                       length: float) -> None:
+    """Refuse layers whose moduli or thicknesses double precision cannot resolve together."""
+    moduli = {(k, m): getattr(l.material, m) for k, l in layers.items() for m in ("E", "G")}
+    (k_hi, m_hi), hi = max(moduli.items(), key=lambda kv: kv[1])
+    (k_lo, m_lo), lo = min(moduli.items(), key=lambda kv: kv[1])
+    if hi > MAX_STIFFNESS_RATIO * lo:
+        raise tables[k_lo].error("material", f"its {m_lo} = {lo:g} Pa is {hi / lo:.2g} times "
+                                 f"softer than the {k_hi} layer's {m_hi} = {hi:g} Pa; the "
+                                 f"solvers resolve at most {MAX_STIFFNESS_RATIO:g}")
+    for k, l in layers.items():
+        if not l.thickness * MAX_ASPECT >= max(length, *(x.thickness for x in layers.values())):
+            raise tables[k].error("thickness", f"{l.thickness:g} m is thinner than a "
+                                  f"{MAX_ASPECT:g}th of the span or of another layer; the "
+                                  f"solvers cannot resolve it")
+        if l.thickness > MAX_ASPECT * length:
+            raise t.error("length", f"{length:g} m is shorter than a {MAX_ASPECT:g}th of the "
+                                    f"{k} layer's thickness")
 
 
 def shipped_cases() -> list[Path]:

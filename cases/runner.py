@@ -31,7 +31,8 @@ from pathlib import Path
 from .checks import CheckRow, GoldFile, evaluate, summarize
 from .errors import CaseError
 from .interrupt import worker_init
-from .limits import Estimate, admit, default_max_memory, fem_estimate, power_estimate
+from .limits import (Estimate, admit, default_max_memory, fem_estimate, hsapt_estimate,
+                     power_estimate)
 from .loader import Case, load_case, shipped_cases
 from .outputs import check_report_dir, staging_dir
 from .results import RunContext, StudyResult
@@ -251,11 +252,21 @@ def _objects(obj, kind, depth: int = 0):
 
 
 def study_estimate(case: Case, spec) -> Estimate:
-    """The largest FE mesh (as q9, lossy, 30 modes) or power-flow grid of a study."""
+    """The largest FE mesh (as q9, lossy, 30 modes), HSAPT solve (the study's ``*modes``
+    parameters, lossy) or power-flow grid of a study."""
+    from hsapt.solver import default_mesh
+
     from .compute.femcfg import FemMesh
     from .compute.power import Grid
 
     worst = Estimate(0.0, 0.0)
+    params = spec.params
+    if dataclasses.is_dataclass(params):
+        for f in dataclasses.fields(params):
+            m = getattr(params, f.name)
+            if f.name.endswith("modes") and isinstance(m, int) and not isinstance(m, bool):
+                ne, p = default_mesh(m)
+                worst = max(worst, hsapt_estimate(ne, p, m, True), key=lambda x: x.bytes)
     for m in _objects(spec.params, FemMesh):
         e = fem_estimate("q9", m.nx, m.ny_skin, m.ny_core, 30, True)
         worst = max(worst, e, key=lambda x: x.bytes)

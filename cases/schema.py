@@ -21,7 +21,14 @@ from typing import Any, Callable
 
 from .errors import CaseError
 
-__all__ = ["Table", "MISSING"]
+__all__ = ["Table", "MISSING", "MAGNITUDE", "MAX_COUNT"]
+
+#: Every number of a case file lies in this range of magnitudes (or is 0): a
+#: value beyond it (a thickness of 1e-300 m, E = 1e300 Pa) would overflow or
+#: underflow in the products the solvers form, whatever its unit.
+MAGNITUDE = (1e-30, 1e30)
+#: The largest count (modes, frequencies, elements) a case file may ask for.
+MAX_COUNT = 1_000_000
 
 
 class _Missing:
@@ -89,6 +96,7 @@ class Table:
             value = float(value)
         if not math.isfinite(value):
             raise self.error(key, f"must be finite, got {value!r}")
+        _check_magnitude(self, key, value)
         if positive and not value > 0:
             raise self.error(key, f"must be positive, got {value!r}")
         if nonnegative and value < 0:
@@ -103,12 +111,16 @@ class Table:
                 raise self.error(key, f"must lie in [{lo:g}, {hi:g}], got {value!r}")
         return value
 
-    def integer(self, key: str, default: Any = MISSING, *, minimum: int | None = None) -> int:
+    def integer(self, key: str, default: Any = MISSING, *, minimum: int | None = None,
+                maximum: int = MAX_COUNT) -> int:
+        """A whole number in [``minimum``, ``maximum``] (a count: modes, points, elements)."""
         value = self.number(key, default, integer=True)
         if value is default:
             return value
         if minimum is not None and value < minimum:
             raise self.error(key, f"must be at least {minimum}, got {value!r}")
+        if value > maximum:
+            raise self.error(key, f"must be at most {maximum:,}, got {value!r}")
         return int(value)
 
     def string(self, key: str, default: Any = MISSING, *,
@@ -147,6 +159,7 @@ class Table:
         for i, v in enumerate(value):
             if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
                 raise self.error(f"{key}[{i}]", f"must be a finite number, got {_describe(v)}")
+            _check_magnitude(self, f"{key}[{i}]", v)
             if positive and not v > 0:
                 raise self.error(f"{key}[{i}]", f"must be positive, got {v!r}")
             if nonnegative and v < 0:
@@ -187,10 +200,16 @@ class Table:
         self._used.update(keys)
 
     def finish(self) -> None:
-        """Raise on the first key that no reader asked for."""
+        """Raise on the first key that no reader asked for, with the nearest key
+        that was asked for and is absent (a typo: ``titel`` for ``title``)."""
+        import difflib
+
         for key in self.data:
             if key not in self._used:
-                raise self.error(key, "unknown key")
+                absent = sorted(k for k in self._used if k not in self.data)
+                near = difflib.get_close_matches(key, absent, n=1, cutoff=0.6)
+                hint = f" (did you mean {near[0]!r}?)" if near else ""
+                raise self.error(key, f"unknown key{hint}")
 
     def check(self, key: str, ok: bool, problem: str) -> None:
         if not ok:
@@ -203,6 +222,13 @@ class Table:
             return fn(value)
         except ValueError as exc:
             raise self.error(key, str(exc)) from None
+
+
+def _check_magnitude(t: "Table", key: str, value: float) -> None:
+    lo, hi = MAGNITUDE
+    if value != 0 and not lo <= abs(value) <= hi:
+        raise t.error(key, f"{value!r} is beyond the magnitudes this program computes with "
+                           f"({lo:g} to {hi:g}, SI units)")
 
 
 def _describe(value: Any) -> str:

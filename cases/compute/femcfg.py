@@ -4,12 +4,17 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from ..schema import Table
+from ..errors import CaseError
+from ..schema import MAX_COUNT, Table
 
 __all__ = ["FemMesh", "FemConfig", "read_mesh", "read_meshes", "read_fem", "fem_solve"]
 
 ELEMENTS = ("q4", "q4-bbar", "q4i", "q9")
 PLANES = ("strain", "stress")
+#: The most elements in one direction a case file may ask for (the memory
+#: estimate of :mod:`cases.limits` bounds the whole mesh).
+MAX_MESH = MAX_COUNT
+
 #: The elements that cannot take the antiplane core (as fem.constitutive.ANTIPLANE_REFUSED,
 #: kept here so that reading a case file does not import fem).
 ANTIPLANE_REFUSED = ("q4-bbar", "q4i")
@@ -36,26 +41,29 @@ class FemConfig:
         return self.quick_mesh if quick else self.mesh
 
 
-def read_mesh(t: Table, key: str) -> FemMesh:
-    vals = t.raw(key)
+def _mesh(vals, t: Table, key_path: str) -> FemMesh:
     ok = (isinstance(vals, list) and len(vals) == 3
-          and all(isinstance(v, int) and not isinstance(v, bool) and v >= 1 for v in vals))
+          and all(isinstance(v, int) and not isinstance(v, bool) and 1 <= v <= MAX_MESH for v in vals))
     if not ok:
-        raise t.error(key, "must be [nx, ny_skin, ny_core], three whole numbers >= 1")
+        raise CaseError(t.source, key_path, f"must be [nx, ny_skin, ny_core], three whole "
+                                            f"numbers from 1 to {MAX_MESH:,}")
     return FemMesh(*vals)
 
 
+def read_mesh(t: Table, key: str) -> FemMesh:
+    """The mesh ``[nx, ny_skin, ny_core]`` at ``key``."""
+    return _mesh(t.raw(key), t, t.key_path(key))
+
+
 def read_meshes(t: Table, key: str, n: int | None = None) -> tuple[FemMesh, ...]:
+    """A list of meshes at ``key`` (``n`` of them when given); errors name ``key[i]``."""
     vals = t.raw(key)
     if not isinstance(vals, list) or not vals:
         raise t.error(key, "must be a list of [nx, ny_skin, ny_core] meshes")
-    out = []
-    for i, v in enumerate(vals):
-        sub = Table({"m": v}, t.source, f"{t.key_path(key)}[{i}]")
-        out.append(read_mesh(sub, "m"))
+    out = tuple(_mesh(v, t, f"{t.key_path(key)}[{i}]") for i, v in enumerate(vals))
     if n is not None and len(out) != n:
         raise t.error(key, f"needs {n} meshes, got {len(out)}")
-    return tuple(out)
+    return out
 
 
 def read_fem(t: Table, *, default_element: str = "q9", default_plane: str = "strain") -> FemConfig:
