@@ -1,10 +1,21 @@
-"""Shared fixtures: the shipped Appendix B beams and an asymmetric beam of our own."""
+"""Shared fixtures: the shipped Appendix B beams and an asymmetric beam of our own;
+the Hypothesis profiles (``HYPOTHESIS_PROFILE=nightly`` for many more examples)."""
 
 import os
 
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 import pytest  # noqa: E402
+from hypothesis import HealthCheck, settings  # noqa: E402
+
+# default: a quick property test in every CI run; nightly: a thorough one
+settings.register_profile("default", max_examples=25, deadline=None, derandomize=True,
+                          suppress_health_check=[HealthCheck.too_slow,
+                                                 HealthCheck.function_scoped_fixture])
+settings.register_profile("nightly", max_examples=600, deadline=None,
+                          suppress_health_check=[HealthCheck.too_slow,
+                                                 HealthCheck.function_scoped_fixture])
+settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "default"))
 
 from cases.loader import CASES_DIR, load_case  # noqa: E402
 from cases.model import Beam, Layer, Material  # noqa: E402

@@ -1,53 +1,14 @@
 """The case runner: check statuses, exit codes, the report directory and its files."""
 
 import json
-from pathlib import Path
 import xml.etree.ElementTree as ET
 
 import pytest
 
-from cases.cli import main
-from cases.loader import CASES_DIR, load_case
+from cases.loader import load_case
 from cases.outputs import write_manifest
 
-BASE = (CASES_DIR / "appendix_b.toml").read_text()
-
-
-def one_study_case(tmp_path, checks: str, name="mini") -> Path:
-    """A case with the Appendix B beam and one HSAPT-only table2 study (fast)."""
-    head = BASE.split("# ---------------------------------------------------------------- Table 2")[0]
-    study = """
-[studies.table2_clamped]
-type = "table2"
-beam = "appendix_b"
-bc = "clamped"
-hsapt_modes = 14
-
-[studies.table2_clamped.published]
-source = "Choi, Xiong & Shenoi, Table 2, clamped"
-abaqus = [419, 835, 1299, 1757, 2211, 2658, 3100, 3535, 3963, 4384]
-hsapt = [419, 842, 1316, 1786, 2256, 2724, 3191, 3659, 4126, 4306]
-hsapt_kinds = ["flexural", "flexural", "flexural", "flexural", "flexural", "flexural", "flexural", "flexural", "flexural", "axial"]
-"""
-    p = tmp_path / f"{name}.toml"
-    p.write_text(head + study + checks)
-    return p
-
-
-STIFF = """
-[[studies.table2_clamped.checks]]
-id = "stiff_core_vs_paper"
-quantity = "hsapt_rigid_core.f"
-reference = "published.hsapt"
-reference_kind = "published"
-tolerance = { rel = 0.005 }
-"""
-
-
-def run(capsys, *argv):
-    code = main([str(a) for a in argv])
-    out, err = capsys.readouterr()
-    return code, out, err
+from _cli_common import STIFF, one_study_case, run
 
 
 def test_wrong_reference_fails_and_says_which_and_by_how_much(tmp_path, capsys):
