@@ -142,11 +142,19 @@ def cmd_power(args) -> int:
 
 
 def _admit(args, system, n_points: int) -> None:
-    """Refuse a request that cannot fit in ``--max-memory`` (:func:`cases.limits.power_estimate`)."""
-    est = power_estimate(system, n_points, args.modes, args.method, elements=args.elements,
-                         degree=args.degree)
-    key = ("--points" if args.points else "--modes" if args.modes else
-           "--elements" if args.elements else "--degree" if args.degree else "--method")
+    """Refuse a request that cannot fit in ``--max-memory`` (:func:`cases.limits.power_estimate`),
+    naming the option whose size costs most."""
+    def estimate(points=2, modes=None, elements=None, degree=None):
+        return power_estimate(system, points, modes, args.method, elements=elements,
+                              degree=degree)
+
+    est = estimate(n_points, args.modes, args.elements, args.degree)
+    alone = {"--points": estimate(points=n_points) if args.points else None,
+             "--modes": estimate(modes=args.modes) if args.modes else None,
+             "--elements": estimate(elements=args.elements) if args.elements else None,
+             "--degree": estimate(degree=args.degree) if args.degree else None}
+    given = {k: e.bytes for k, e in alone.items() if e is not None}
+    key = max(given, key=given.get) if given else "--method"
     modes = args.modes or system.n_modes
     what = (f"{args.method} power flow at {n_points} frequencies"
             + ("" if args.method == "full" else f" with {modes} modes per beam"))
