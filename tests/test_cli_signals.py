@@ -1,0 +1,129 @@
+"""SIGTERM and SIGINT really sent to a running ``sandwich-vv``: one line, exit 143 / 130,
+no temporary folder, the previous report intact, no worker left; and no traceback on
+bad input in a real process."""
+
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from cases.loader import CASES_DIR
+from cases.outputs import write_manifest
+
+APPENDIX_B = CASES_DIR / "appendix_b.toml"
+SECTION4 = CASES_DIR / "section4_raft.toml"
+TIMEOUT = 120
+
+
+def start(*argv, cwd: Path) -> subprocess.Popen:
+    env = dict(os.environ, OPENBLAS_NUM_THREADS="1", PYTHONUNBUFFERED="1")
+    return subprocess.Popen([sys.executable, "-m", "cases.cli", *map(str, argv)], cwd=cwd,
+                            env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            start_new_session=True)
+
+
+def wait_for_line(proc: subprocess.Popen, words: str) -> list[str]:
+    """Read stderr until a line holding ``words``; the lines read."""
+    lines, t0 = [], time.monotonic()
+    while time.monotonic() - t0 < TIMEOUT:
+        line = proc.stderr.readline()
+        if not line:
+            break
+        lines.append(line)
+        if words in line:
+            return lines
+    proc.kill()
+    pytest.fail(f"no line with {words!r} on stderr: {''.join(lines)}")
+
+
+def finish(proc: subprocess.Popen) -> tuple[int, str]:
+    _, rest = proc.communicate(timeout=TIMEOUT)
+    return proc.returncode, rest
+
+
+def processes_mentioning(text: str) -> list[int]:
+    """Live processes whose command line mentions ``text`` (left-over workers)."""
+    found = []
+    for d in Path("/proc").iterdir():
+        if d.name.isdigit():
+            try:
+                cmd = (d / "cmdline").read_bytes().replace(b"\0", b" ").decode(errors="replace")
+                state = (d / "stat").read_text().split()[2]
+            except OSError:
+                continue
+            if text in cmd and state != "Z":
+                found.append(int(d.name))
+    return found
+
+
+def previous_report(tmp_path: Path) -> Path:
+    rep = tmp_path / "rep"
+    rep.mkdir()
+    (rep / "report.md").write_text("the previous report\n")
+    write_manifest(rep)
+    return rep
+
+
+@pytest.mark.parametrize("sig, status, jobs, group", [
+    (signal.SIGTERM, 143, "1", False),
+    (signal.SIGINT, 130, "1", False),
+    (signal.SIGTERM, 143, "2", False),
+    (signal.SIGINT, 130, "2", True),   # Ctrl-C in a terminal: the whole process group
+])
+def test_run_interrupted_keeps_the_previous_report(tmp_path, sig, status, jobs, group):
+    rep = previous_report(tmp_path)
+    proc = start("run", APPENDIX_B, "--quick", "--out", rep, "--jobs", jobs, cwd=tmp_path)
+    wait_for_line(proc, "studies")
+    time.sleep(0.5)  # inside the first studies
+    (os.killpg if group else os.kill)(proc.pid, sig)
+    code, err = finish(proc)
+    assert code == status, err
+    assert "Traceback" not in err
+    lines = err.strip().splitlines()
+    assert lines[-1].startswith(f"sandwich-vv: interrupted ({sig.name})")
+    assert not any(line.startswith("sandwich-vv:") for line in lines[:-1])
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["rep"]
+    assert (rep / "report.md").read_text() == "the previous report\n"
+    assert processes_mentioning(str(rep)) == []
+
+
+def test_modes_vtu_interrupted_leaves_no_folder(tmp_path):
+    vtu = tmp_path / "vtu"
+    # a mesh big enough for a note on stderr (then about 10 s of solving)
+    proc = start("modes", APPENDIX_B, "--beam", "appendix_b", "--model", "fem", "--nx", "3000",
+                 "--modes", "10", "--vtu", vtu, cwd=tmp_path)
+    wait_for_line(proc, "note:")
+    proc.send_signal(signal.SIGTERM)
+    code, err = finish(proc)
+    assert code == 143 and "Traceback" not in err
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_power_csv_interrupted_leaves_no_file(tmp_path):
+    csv = tmp_path / "p.csv"
+    proc = start("power", SECTION4, "--method", "full", "--points", "40000", "--csv", csv,
+                 cwd=tmp_path)
+    wait_for_line(proc, "note:")
+    proc.send_signal(signal.SIGINT)
+    code, err = finish(proc)
+    assert code == 130 and "Traceback" not in err
+    assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize("argv", [
+    ["modes", "no_such.toml"],
+    ["power", SECTION4, "--points", "100000000"],
+    ["run", "--out", "."],
+    ["modes", APPENDIX_B, "--beam", "appendix_b", "--shapes", "3"],
+    ["power", SECTION4, "--plot", "x.nope", "--points", "3"],
+])
+def test_bad_input_in_a_real_process_is_one_line_and_exit_2(tmp_path, argv):
+    proc = start(*argv, cwd=tmp_path)
+    code, err = finish(proc)
+    assert code == 2 and "Traceback" not in err
+    assert err.count("\n") == 1 and err.startswith("sandwich-vv: error: ")
+    assert list(tmp_path.iterdir()) == []
