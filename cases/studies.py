@@ -171,7 +171,7 @@ def _check(t: Table, study: str) -> CheckSpec:
         if isinstance(raw, str):
             reference = raw
         elif isinstance(raw, list):
-            reference = t.numbers("reference")
+            reference = t.numbers("reference", min_length=1)
         else:
             reference = t.number("reference")
     tol = _tolerance(t.table("tolerance"))
