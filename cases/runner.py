@@ -29,7 +29,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from .checks import CheckRow, GoldFile, evaluate, summarize
-from .errors import CaseError
+from .errors import option_error
 from .interrupt import worker_init
 from .limits import (Estimate, admit, default_max_memory, fem_estimate, hsapt_estimate,
                      power_estimate)
@@ -153,7 +153,7 @@ def run(paths: list[str | Path] | None = None, out: str | Path = "report", *, qu
     names = [c.name for c in cases]
     for n in set(names):
         if names.count(n) > 1:
-            raise CaseError("command line", "CASE", f"two case files are named {n!r}")
+            raise option_error("CASE", f"two case files are named {n!r}")
     out = check_report_dir(out)
     jobs = max(1, int(jobs))
     work = [(c, name) for c in cases for name in c.sections.get("studies", {})]

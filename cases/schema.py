@@ -50,6 +50,7 @@ class Table:
             raise CaseError(self.source, path, f"must be a table, got {_describe(data)}")
         self.data = data
         self._used: set[str] = set()
+        self._asked: set[str] = set()  # keys read or tested for: the hints of finish()
 
     # ------------------------------------------------------------------ keys
     def key_path(self, key: str) -> str:
@@ -59,6 +60,7 @@ class Table:
         return CaseError(self.source, self.key_path(key) if key else self.path, problem)
 
     def has(self, key: str) -> bool:
+        self._asked.add(key)
         return key in self.data
 
     def raw(self, key: str, default: Any = MISSING) -> Any:
@@ -206,7 +208,7 @@ class Table:
 
         for key in self.data:
             if key not in self._used:
-                absent = sorted(k for k in self._used if k not in self.data)
+                absent = sorted(k for k in self._used | self._asked if k not in self.data)
                 near = difflib.get_close_matches(key, absent, n=1, cutoff=0.6)
                 hint = f" (did you mean {near[0]!r}?)" if near else ""
                 raise self.error(key, f"unknown key{hint}")

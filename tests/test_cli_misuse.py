@@ -372,6 +372,14 @@ def test_unknown_key_hints_the_key_meant(tmp_path, capsys):
     assert code == 2 and "case.titel: unknown key (did you mean 'title'?)" in err
 
 
+def test_unknown_key_hints_an_optional_key_too(tmp_path, capsys):
+    text = (CASES_DIR / "appendix_b.toml").read_text()
+    p = tmp_path / "c.toml"
+    p.write_text(text.replace("tolerance = { rel = ", "tolerance = { relx = ", 1))
+    code, _, err = run(capsys, "modes", p, "--beam", "appendix_b", "--modes", "2")
+    assert code == 2 and ".tolerance.relx: unknown key (did you mean 'rel'?)" in err, err
+
+
 def test_error_key_paths_are_exact(tmp_path, capsys):
     text = ASYMMETRIC.read_text()
     good = "meshes = [[60, 1, 2], [120, 2, 4], [240, 4, 8]]"

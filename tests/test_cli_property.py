@@ -99,12 +99,12 @@ def _flag(draw, option: str) -> list[str]:
 
 @st.composite
 def modes_argv(draw, case: Path, work: Path) -> list[str]:
-    argv = ["modes", str(case), *_opt(draw, "--beam", ["appendix_b", "appendix_b_lossy"],
-                                      ["nope"])]
+    argv = ["modes", str(case), *(_opt(draw, "--beam", ["appendix_b", "appendix_b_lossy"],
+                                       ["nope"]) or ["--beam", "appendix_b"])]
     argv += _opt(draw, "--bc", ["free", "clamped,free", "simply-supported"], ["hinged", "a,b,c"])
     argv += _opt(draw, "--modes", [1, 2, 3], [0, -1, 10 ** 6]) or ["--modes", "2"]
     json_ = _flag(draw, "--json")
-    argv += json_ + _opt(draw, "--shapes", [3] if json_ else [], [0, 1, 3])
+    argv += json_ + (_opt(draw, "--shapes", [3], [0, 1]) if json_ else _opt(draw, "--shapes", [], [3]))
     if draw(st.booleans()):
         argv += ["--model", "fem"] + (_opt(draw, "--nx", [2, 6], [0, 10 ** 6]) or ["--nx", "4"])
         argv += _opt(draw, "--element", ["q4", "q9", "q4i"], ["q4-bbar", "q5"])
