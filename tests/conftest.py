@@ -9,7 +9,7 @@ import pytest  # noqa: E402
 from hypothesis import HealthCheck, settings  # noqa: E402
 
 # default: a quick property test in every CI run; nightly: a thorough one
-settings.register_profile("default", max_examples=40, deadline=30_000, derandomize=True,
+settings.register_profile("default", max_examples=80, deadline=30_000, derandomize=True,
                           suppress_health_check=[HealthCheck.too_slow,
                                                  HealthCheck.function_scoped_fixture])
 settings.register_profile("nightly", max_examples=1000, deadline=60_000,
