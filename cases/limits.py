@@ -14,7 +14,8 @@ column, ``s`` = 2 for q9, 1 for the bilinear elements), ``ncv = max(2k + 1, 20)`
 ARPACK vectors for ``k`` modes::
 
     memory = 48 E e^2                  (COO assembly of K and M, indices and values)
-           + 4 * 12 n (s + 1)^2 * 4    (K, M, their shifted and restricted copies, CSR)
+           + 48 * 2 n (2 s + 1)^2      (K, M, their shifted and restricted copies, CSR:
+                                        12 bytes per entry, 2 (2s + 1)^2 entries a row)
            + b n (3 kd + 1)            (banded factor; LU for complex, Cholesky real)
            + 2 b n ncv                 (ARPACK's Krylov basis and the eigenvectors)
 
@@ -152,7 +153,8 @@ def fem_estimate(element: str, nx: int, ny_skin: int, ny_core: int, n_modes: int
     kd = (s + 1) * 2 * column
     b = 16 if lossy else 8
     ncv = max(2 * n_modes + 1, 20)
-    memory = (48.0 * n_el * e * e + 4 * 12.0 * n * 2 * (s + 1) ** 2 * 4
+    nnz = 2 * n * (2 * s + 1) ** 2           # an unknown couples to (2s + 1)^2 nodes
+    memory = (48.0 * n_el * e * e + 4 * 12.0 * nnz
               + b * n * (3 * kd + 1) + 2.0 * b * n * ncv)
     flops = (n_el * e * e * 50.0 + n * kd * kd * (4 if lossy else 1)
              + n * ncv * (12.0 * kd + 3.0 * ncv) * (4 if lossy else 1))

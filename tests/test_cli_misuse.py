@@ -264,7 +264,7 @@ def test_estimates_grow_with_the_sizes_and_match_the_formula():
     assert limits.fem_estimate("q9", 100, 1, 4, 10, True).bytes > small.bytes
     # q4, 10 x (1+1+1): 44 nodes, n = 88, kd = 2 * 2 * 4 = 16, 30 elements of 8 unknowns
     e = limits.fem_estimate("q4", 10, 1, 1, 5, False)
-    assert e.bytes == 48 * 30 * 64 + 4 * 12 * 88 * 2 * 4 * 4 + 8 * 88 * 49 + 2 * 8 * 88 * 20
+    assert e.bytes == 48 * 30 * 64 + 48 * 2 * 88 * 9 + 8 * 88 * 49 + 2 * 8 * 88 * 20
     assert limits.parse_memory("2GiB") == 2 ** 31 and limits.parse_memory("0.5G") == 5 * 10 ** 8
 
 
