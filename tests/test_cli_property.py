@@ -4,6 +4,7 @@ or foreign file behind (Hypothesis; ``HYPOTHESIS_PROFILE=nightly`` for many more
 examples)."""
 
 import contextlib
+import copy
 import io
 import json
 import math
@@ -83,7 +84,7 @@ def mutated_case(draw, text: str) -> str:
             new = draw(st.sampled_from([key + "x", key[:-1], key.upper(), key[::-1]])) or "k"
             node[new] = node.pop(key)
         else:
-            node[key] = draw(st.sampled_from(BAD_VALUES))
+            node[key] = copy.deepcopy(draw(st.sampled_from(BAD_VALUES)))  # never shared
     return dumps(data)
 
 
@@ -175,7 +176,12 @@ def _setup(work: Path) -> Path:
 OUTPUTS = {"modes": ("vtu",), "power": ("p.csv", "p.png"),
            "run": ("rep", "report_before", "gold")}
 
-SHIPPED = snapshot(CASES_DIR)
+def shipped_data() -> dict[str, bytes | None]:
+    """The case files, templates and gold files shipped under cases/ (not the code)."""
+    return {k: v for k, v in snapshot(CASES_DIR).items() if not k.endswith(".py")}
+
+
+SHIPPED = shipped_data()
 
 
 @given(data=st.data(), command=st.sampled_from(sorted(ARGV)))
@@ -213,4 +219,4 @@ def test_any_misuse_exits_0_1_or_2_cleanly(data, command):
 
 def test_the_shipped_cases_are_untouched():
     """Run after the property test: no example wrote into cases/ (gold included)."""
-    assert snapshot(CASES_DIR) == SHIPPED
+    assert shipped_data() == SHIPPED
