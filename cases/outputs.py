@@ -106,7 +106,24 @@ def check_output_file(path: str | Path, option: str, *,
 
 
 def check_output_dir(path: str | Path, option: str) -> Path:
-    """Refuse a folder that cannot be written into (created when missing, its parent must exist)."""
+    """Refuse, before any computation, a folder that cannot be written into.
+
+    Parameters
+    ----------
+    path : path
+        The folder (created later when missing: then its parent must exist).
+    option : str
+        The option that named it, for the message.
+
+    Returns
+    -------
+    Path
+
+    Raises
+    ------
+    CaseError
+        Naming ``option`` and the problem.
+    """
     path = Path(path)
     if path.exists():
         if not path.is_dir():

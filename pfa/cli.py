@@ -18,6 +18,7 @@ from pathlib import Path
 from cases.errors import CaseError, option_error
 from cases.limits import add_max_memory_option, admit, max_memory, power_estimate
 from cases.outputs import atomic_file, check_output_file, plot_formats
+from cases.schema import MAGNITUDE
 
 __all__ = ["add_power_parser", "cmd_power", "select_system", "format_power_table", "write_csv"]
 
@@ -84,6 +85,9 @@ def _frequencies(args, system) -> tuple[float, float, int]:
     for opt, v in (("--fmin", fmin), ("--fmax", fmax)):
         if not (v > 0 and np.isfinite(v)):
             raise option_error(opt, f"must be a positive frequency in Hz, got {v:g}")
+        if not MAGNITUDE[0] <= v <= MAGNITUDE[1]:  # as in a case file: omega^2 must not overflow
+            raise option_error(opt, f"must lie in [{MAGNITUDE[0]:g}, {MAGNITUDE[1]:g}] Hz, "
+                                    f"got {v:g}")
     if not fmax > fmin:
         raise option_error("--fmax", f"must exceed the lowest frequency ({fmin:g} Hz), "
                                       f"got {fmax:g}")

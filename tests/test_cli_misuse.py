@@ -310,6 +310,12 @@ def test_layer_stiffness_ratio_beyond_double_precision_is_refused(tmp_path, caps
     assert "its G = 100 Pa is 5e+10 times softer than the top layer's E = 5e+12 Pa" in err
 
 
+@pytest.mark.parametrize("option, value", [("--fmax", "1e300"), ("--fmin", "1e-300")])
+def test_absurd_frequencies_are_refused(capsys, option, value):
+    code, _, err = run(capsys, "power", SECTION4, "--points", "3", option, value)
+    assert code == 2 and option in err and "must lie in [1e-30, 1e+30] Hz" in err
+
+
 def test_absurd_counts_are_refused_when_the_file_is_read(tmp_path, capsys):
     text = SECTION4.read_text()
     p = tmp_path / "s4.toml"
