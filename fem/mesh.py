@@ -6,7 +6,7 @@ y *upwards* through the depth from the bottom face of the bottom skin
 width b is the out-of-plane thickness. (The paper's deflection ``w`` is
 positive downwards, so ``w = -u_y``; :mod:`fem.solution` converts.)
 
-``nx`` equal elements along the span; ``ny_skin`` equal element layers through
+``nx`` equal elements along the span (or given columns of nodes, :meth:`SandwichMesh.with_x_nodes`); ``ny_skin`` equal element layers through
 each skin and ``ny_core`` through the core. Subdomains ``top``, ``core`` and
 ``bottom``; boundaries ``left`` and ``right`` (the whole end faces) and, per
 layer, ``left_top``, ``left_core``, ``left_bottom`` (likewise ``right_*``).
@@ -73,12 +73,28 @@ class SandwichMesh:
     @classmethod
     def of(cls, beam: Beam, nx: int, ny_skin: int, ny_core: int) -> "SandwichMesh":
         """Mesh ``beam`` with the given numbers of elements."""
-        for name, n in (("nx", nx), ("ny_skin", ny_skin), ("ny_core", ny_core)):
+        if int(nx) != nx or nx < 1:
+            raise ValueError(f"nx must be a positive integer, got {nx!r}")
+        return cls.with_x_nodes(beam, np.linspace(0.0, beam.length, int(nx) + 1), ny_skin, ny_core)
+
+    @classmethod
+    def with_x_nodes(cls, beam: Beam, x_nodes: np.ndarray, ny_skin: int,
+                     ny_core: int) -> "SandwichMesh":
+        """Mesh ``beam`` with the columns of nodes at ``x_nodes`` (increasing,
+        from 0 to L; not necessarily equally spaced, e.g. with nodes at the
+        edges of contact patches, :mod:`fem.ports`)."""
+        for name, n in (("ny_skin", ny_skin), ("ny_core", ny_core)):
             if int(n) != n or n < 1:
                 raise ValueError(f"{name} must be a positive integer, got {n!r}")
+        x = np.asarray(x_nodes, float)
+        if (x.ndim != 1 or x.size < 2 or np.any(np.diff(x) <= 0)
+                or abs(x[0]) > 1e-12 * beam.length or abs(x[-1] - beam.length) > 1e-12 * beam.length):
+            raise ValueError("x_nodes must increase strictly from 0 to the beam's length")
+        x = x.copy()
+        x[0], x[-1] = 0.0, beam.length
+        nx = x.size - 1
         d_b, c, d_t = beam.bottom.thickness, beam.core.thickness, beam.top.thickness
         yi = np.array([0.0, d_b, d_b + c, d_b + c + d_t])
-        x = np.linspace(0.0, beam.length, nx + 1)
         y = np.concatenate([np.linspace(yi[0], yi[1], ny_skin + 1),
                             np.linspace(yi[1], yi[2], ny_core + 1)[1:],
                             np.linspace(yi[2], yi[3], ny_skin + 1)[1:]])

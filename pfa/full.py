@@ -47,7 +47,8 @@ from .isolators import isolator_matrices
 from .machines import machine_matrices
 from .response import ChainResponse
 
-__all__ = ["FullModel", "build_full_model", "full_response", "beam_mesh",
+__all__ = ["FullModel", "Block", "build_full_model", "assemble_blocks", "lumped_block",
+           "full_response", "beam_mesh",
            "DEFAULT_ELEMENTS", "DEFAULT_DEGREE"]
 
 #: Default discretization of each beam: at least this many elements over the
@@ -149,17 +150,31 @@ def build_full_model(system: System, *, elements: int = DEFAULT_ELEMENTS,
     """Assemble the full model of a system."""
     blocks, disc = [], {}
     for stage in system.stages:
-        if isinstance(stage, MachineSet):
-            K, M, ri, ro = machine_matrices(stage)
-            blocks.append(Block(K.astype(complex), M, ri, ro))
-        elif isinstance(stage, IsolatorSet):
-            blocks.append(Block(*isolator_matrices(stage)))
-        elif isinstance(stage, BeamStage):
+        if isinstance(stage, BeamStage):
             b, info = _beam_block(stage, elements, degree)
             blocks.append(b)
             disc[stage.name] = info
-        else:  # pragma: no cover
-            raise TypeError(f"unknown stage {stage!r}")
+        else:
+            blocks.append(lumped_block(stage))
+    return assemble_blocks(system, blocks, disc)
+
+
+def lumped_block(stage) -> Block:
+    """The block of a machine or isolator stage (rigid bodies; spring-mass-spring)."""
+    if isinstance(stage, MachineSet):
+        K, M, ri, ro = machine_matrices(stage)
+        return Block(K.astype(complex), M, ri, ro)
+    if isinstance(stage, IsolatorSet):
+        return Block(*isolator_matrices(stage))
+    raise TypeError(f"not a lumped stage: {stage!r}")
+
+
+def assemble_blocks(system: System, blocks: list, discretization: dict) -> FullModel:
+    """Couple the substructures' blocks (one per stage, in chain order) by the
+    interface constraints and Lagrange multipliers of the full model. Any
+    discretization of a beam serves (the HSAPT one here, the plane FE one of
+    :mod:`pfa.full_fem`), as long as each block gives its own K, M and port rows."""
+    disc = discretization
     offsets = np.cumsum([0] + [b.n_dofs for b in blocks])
     n = int(offsets[-1])
 
