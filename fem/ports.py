@@ -207,7 +207,7 @@ class FeBeam:
             out[k] = R @ self.solve(w, B)
         return out
 
-    def reduce(self, fmin: float, fmax: float, *, tol: float = 1e-10, max_points: int = 40,
+    def reduce(self, fmin: float, fmax: float, *, tol: float = 1e-12, max_points: int = 60,
                candidates: int = 400) -> "ReducedBeam":
         """A Krylov (multi-point moment-matching) reduced model of the ports, see
         :func:`reduce_beam`."""
@@ -381,7 +381,7 @@ def _m_orthonormal(V: np.ndarray, X: np.ndarray, M, drop: float = 1e-10) -> np.n
     return Q
 
 
-def reduce_beam(fb: FeBeam, fmin: float, fmax: float, *, tol: float = 1e-8,
+def reduce_beam(fb: FeBeam, fmin: float, fmax: float, *, tol: float = 1e-12,
                 max_points: int = 60, candidates: int = 400) -> ReducedBeam:
     """Multi-point rational Krylov reduction of the port dynamics of a beam.
 
@@ -397,11 +397,20 @@ def reduce_beam(fb: FeBeam, fmin: float, fmax: float, *, tol: float = 1e-8,
     residual. The expansion frequencies are chosen greedily: start at
     ``fmin``, ``sqrt(fmin fmax)`` and ``fmax``, then repeatedly add the
     candidate frequency (a log grid of ``candidates`` points plus the reduced
-    model's own resonances in the range) with the largest relative residual
-    ``||rho||_F / ||R^T||_F``, until it is below ``tol`` everywhere on the
-    candidates. Each expansion frequency costs one sparse LU of the beam; the
-    residual is explicit (``K V`` and ``M V`` formed once per step), not an
-    estimate from successive models.
+    model's own resonances in the range) with the largest normwise backward
+    error of the reduced solution ``x_r = V Y``,
+
+        eta(omega) = ||rho||_F / ((||K||_1 + omega^2 ||M||_1) ||x_r||_F + ||R^T||_F),
+
+    until it is below ``tol`` on every candidate. ``x_r`` is then the exact
+    solution of a problem perturbed by ``eta`` relative to the data, so its
+    forward error is bounded by ``cond(A) eta``: the bound a backward-stable
+    direct LU solve obeys with its own backward error (a few unit round-offs).
+    A residual relative to ``||R^T||`` alone would not do: it floors at
+    ``cond(A) eps`` (1e-9 to 1e-7 on these meshes), which the greedy search
+    cannot get below. Each expansion frequency costs one sparse LU of the
+    beam; the residual is explicit (one thin QR of ``[R^T, K V, M V]`` per
+    step, then a small product per frequency), not an estimate.
 
     Parameters
     ----------
@@ -409,7 +418,7 @@ def reduce_beam(fb: FeBeam, fmin: float, fmax: float, *, tol: float = 1e-8,
     fmin, fmax : float
         The frequency range [Hz] the model must hold over.
     tol : float
-        The largest relative residual accepted on the candidates.
+        The largest backward error accepted on the candidates.
     max_points : int
         Most expansion frequencies (a RuntimeError beyond).
     candidates : int
@@ -418,7 +427,7 @@ def reduce_beam(fb: FeBeam, fmin: float, fmax: float, *, tol: float = 1e-8,
     Returns
     -------
     ReducedBeam
-        ``estimate`` is the largest relative residual on the candidates,
+        ``estimate`` is the largest backward error on the candidates,
         ``history`` its value after each step.
     """
     if not 0 < fmin < fmax:
@@ -426,6 +435,7 @@ def reduce_beam(fb: FeBeam, fmin: float, fmax: float, *, tol: float = 1e-8,
     R = fb.rows
     B = R.T.toarray()
     Bn = float(np.linalg.norm(B))
+    normK, normM = spla.norm(fb.K, 1), spla.norm(fb.M, 1)
     r = fb.rigid.shape[1]
     V = fb.rigid.copy()
     grid = np.geomspace(fmin, fmax, candidates)
@@ -460,12 +470,15 @@ def reduce_beam(fb: FeBeam, fmin: float, fmax: float, *, tol: float = 1e-8,
         cand = np.union1d(grid, fn[(fn > fmin) & (fn < fmax)])
         w2 = (2 * np.pi * cand) ** 2
         T = np.linalg.qr(np.hstack([B, KV, MV]), mode="r").astype(complex)
+        Tv = np.linalg.qr(V, mode="r").astype(complex)
         P = B.shape[1]
         rr = 1.0 / (lam[None, :] - w2[:, None])
         Y = np.einsum("kn,fn,pn->fkp", X, rr, phi.T)
         C = np.concatenate([np.broadcast_to(np.eye(P), (cand.size, P, P)), -Y,
                             w2[:, None, None] * Y], axis=1)
-        return cand, np.linalg.norm(T @ C, axis=(1, 2)) / Bn
+        rho = np.linalg.norm(T @ C, axis=(1, 2))
+        x = np.linalg.norm(Tv @ Y, axis=(1, 2))
+        return cand, rho / ((normK + w2 * normM) * x + Bn)
 
     for f0 in (fmin, math.sqrt(fmin * fmax), fmax):
         add(f0)

@@ -1,0 +1,346 @@
+"""The full system with the raft and base as plane FE models: an independent judge.
+
+The machines are rigid bodies and the isolators spring-mass-spring (the
+lumped blocks of :mod:`pfa.full`); each beam is the plane finite element
+model of :mod:`fem` (plane stress by default), its ports contact patches on
+the outer skin faces (:mod:`fem.ports`: a uniform traction over the
+footprint, the port deflection its average with the same weight). The
+substructures are coupled exactly as in :mod:`pfa.full`: each interface a
+constraint ``r_out x - r_in x = 0`` with a Lagrange multiplier, the interface
+force, and the saddle-point system
+
+    [ K - omega^2 M   C^T ] [ x  ]   [ f ]
+    [ C               0   ] [ mu ] = [ 0 ]
+
+(:func:`pfa.full.assemble_blocks`, :func:`pfa.full.full_response`). No modal
+truncation; the dissipated power of each stage is ``(omega/2) Im(x^H K x)``
+over its own unknowns, so the balance ``P_i = P_(i+1) + D_i`` is a check.
+
+Two ways to solve it, the same equations:
+
+* ``fast=False``, the **direct** solve: one sparse LU of the whole coupled FE
+  system per frequency (the reference);
+* ``fast=True`` (default), the **reduced** solve: each FE beam replaced by
+  its Galerkin projection on a rational Krylov space (:func:`fem.ports.reduce_beam`:
+  the beam's rigid modes and ``(K - omega_j^2 M)^-1 R^T`` at greedily chosen
+  expansion frequencies, until the backward error of the solution is below ``tol`` over
+  the whole range); a few sparse LUs per beam in all, then a small dense-block
+  saddle-point solve per frequency. The projection keeps symmetry and
+  passivity, so reciprocity and the power balance hold in the reduced system
+  exactly as in the direct one; its agreement with the direct solve is
+  tested at sampled frequencies (``tests/test_full_fem.py``).
+
+See ``DERIVATION.md`` section 8.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse as sp
+
+from cases.systems import BeamStage, System
+
+from .full import Block, FullModel, assemble_blocks, full_response, lumped_block
+from .power import PowerResult
+
+__all__ = ["solve", "default_mesh", "build", "FeSystem", "METHOD", "DEFAULT_ELEMENT",
+           "DEFAULT_PLANE", "DEFAULT_PATCH", "BANDS", "band_powers", "compare_progressive",
+           "patch_study", "power_balance"]
+
+#: The method name in results and JSON.
+METHOD = "full-fem"
+DEFAULT_ELEMENT = "q9"
+DEFAULT_PLANE = "stress"
+#: Contact footprint [m] (the reason: :data:`fem.ports.DEFAULT_PATCH`).
+DEFAULT_PATCH = 0.010
+#: The frequency bands [Hz] of the Fig. 5 comparison (those of the claims' metrics).
+BANDS = ((1.0, 50.0), (50.0, 300.0), (300.0, 1000.0))
+#: Margin of the default mesh: the beam modes up to this many times the highest
+#: frequency asked are resolved to the accuracy of :func:`fem.solver.default_mesh`.
+MODE_MARGIN = 2.0
+
+
+def default_mesh(stage: BeamStage, fmax_hz: float, *, element: str = DEFAULT_ELEMENT,
+                 patch: float = DEFAULT_PATCH) -> tuple[int, int, int]:
+    """(nx, ny_skin, ny_core) converged for the power flow up to ``fmax_hz``.
+
+    The rule:
+
+    1. ``n`` = the number of elastic modes of the beam (its HSAPT model, its
+       edges) below ``MODE_MARGIN * fmax_hz`` (2 fmax), at least 1: the port
+       response up to fmax is these modes plus the static flexibility of the
+       higher ones, which converges faster than any mode does;
+    2. :func:`fem.solver.default_mesh` for ``n`` modes (its documented rule:
+       the lowest n frequencies within about 1e-4 of the exact solution for q9);
+    3. at least 2 q9 elements (4 bilinear) across a contact patch, where the
+       traction jumps at the patch edges: ``nx >= 2 L / patch`` (``4 L / patch``).
+
+    ``nx`` is the most an element may be long, ``L / nx``; the patch edges
+    add nodes (:func:`fem.ports.port_x_nodes`). Mesh convergence of the powers
+    at the first raft and base resonances is tested (``tests/test_full_fem.py``).
+    """
+    from fem.solver import default_mesh as modal_mesh
+
+    from .beams import beam_modes
+
+    sol = beam_modes(stage.beam, tuple(stage.edges), 12)
+    lam = np.asarray(sol.eigenvalues)
+    f = np.sqrt(np.clip(lam.real, 0, None)) / (2 * np.pi)
+    elastic = f[np.asarray(sol.kinds) != "rigid"]
+    n = max(1, int(np.sum(elastic < MODE_MARGIN * fmax_hz)))
+    if n >= elastic.size:  # more modes in range than computed: ask for more
+        sol = beam_modes(stage.beam, tuple(stage.edges), 4 * n)
+        f = np.sqrt(np.clip(np.asarray(sol.eigenvalues).real, 0, None)) / (2 * np.pi)
+        elastic = f[np.asarray(sol.kinds) != "rigid"]
+        n = max(1, int(np.sum(elastic < MODE_MARGIN * fmax_hz)))
+    nx, ns, nc = modal_mesh(element, n)
+    per_patch = 2 if element == "q9" else 4
+    nx = max(nx, math.ceil(per_patch * stage.beam.length / patch - 1e-9))
+    return nx, ns, nc
+
+
+@dataclass(frozen=True)
+class FeSystem:
+    """A system's plane FE beams (by stage name) and the options they were built with."""
+
+    system: System
+    beams: dict
+    options: dict
+
+    def mesh(self) -> dict:
+        """The discretization of every beam, JSON-ready."""
+        return {name: fb.info() for name, fb in self.beams.items()}
+
+    def model(self, reduced: dict | None = None) -> FullModel:
+        """The coupled saddle-point model; with ``reduced`` (stage name ->
+        :class:`fem.ports.ReducedBeam`) the beams are their reduced models."""
+        blocks, disc = [], {}
+        for stage in self.system.stages:
+            if isinstance(stage, BeamStage):
+                fb = self.beams[stage.name]
+                disc[stage.name] = fb.info()
+                if reduced is None:
+                    blocks.append(Block(fb.K, fb.M, fb.rows_in, fb.rows_out))
+                else:
+                    rb = reduced[stage.name]
+                    blocks.append(Block(sp.csr_matrix(rb.K), sp.csr_matrix(rb.M),
+                                        sp.csr_matrix(rb.rows_in),
+                                        sp.csr_matrix(rb.rows_out.reshape(-1, rb.n_dofs))))
+                    disc[stage.name].update(reduced_dofs=int(rb.n_dofs),
+                                            expansion_hz=[float(f) for f in rb.expansion_hz],
+                                            backward_error=float(rb.estimate))
+            else:
+                blocks.append(lumped_block(stage))
+        return assemble_blocks(self.system, blocks, disc)
+
+
+def build(system: System, fmax_hz: float, *, element: str = DEFAULT_ELEMENT,
+          plane: str = DEFAULT_PLANE, nx: int | None = None, ny_skin: int | None = None,
+          ny_core: int | None = None, patch: float = DEFAULT_PATCH,
+          core: str = "plane") -> FeSystem:
+    """The plane FE model of every beam of a system (meshes by :func:`default_mesh`
+    for ``fmax_hz`` where not given)."""
+    from fem.ports import fe_beam
+
+    beams = {}
+    for stage in system.stages:
+        if isinstance(stage, BeamStage):
+            dnx, dns, dnc = default_mesh(stage, fmax_hz, element=element, patch=patch)
+            beams[stage.name] = fe_beam(
+                stage, element=element, plane=plane, nx=nx or dnx, ny_skin=ny_skin or dns,
+                ny_core=ny_core or dnc, patch=patch, core=core)
+    return FeSystem(system, beams, {"element": element, "plane": plane, "patch": patch,
+                                    "core": core})
+
+
+def solve(system: System, frequency_hz=None, *, element: str = DEFAULT_ELEMENT,
+          plane: str = DEFAULT_PLANE, nx: int | None = None, ny_skin: int | None = None,
+          ny_core: int | None = None, patch: float = DEFAULT_PATCH, core: str = "plane",
+          fast: bool = True, tol: float = 1e-12, fe: FeSystem | None = None) -> PowerResult:
+    """Power flow of a system with its beams as plane FE models.
+
+    Parameters
+    ----------
+    system : System
+    frequency_hz : array_like, optional
+        Default: the system's frequency grid.
+    element, plane, core : str
+        The FE beams (``q9``, plane ``stress``, ``plane`` core by default; see
+        :func:`fem.solve`). ``core="antiplane"`` gives HSAPT's core idealisation,
+        a diagnostic.
+    nx, ny_skin, ny_core : int, optional
+        The beams' meshes (every beam alike); default :func:`default_mesh` of
+        each beam for the highest frequency asked.
+    patch : float
+        Contact footprint of every port [m].
+    fast : bool
+        The reduced (Krylov) beams, or the direct sparse solve per frequency.
+    tol : float
+        The reduced models' largest backward error over the range
+        (:func:`fem.ports.reduce_beam`).
+    fe : FeSystem, optional
+        Beams already built (their options then override the keywords).
+
+    Returns
+    -------
+    PowerResult
+        ``method = "full-fem"``; ``discretization`` holds each beam's mesh
+        (and, with ``fast``, its reduced size, expansion frequencies and
+        residual). ``n_modes`` is None per beam (no modal truncation).
+    """
+    f = system.frequency.values() if frequency_hz is None else np.asarray(frequency_hz, float)
+    if f.ndim != 1 or f.size == 0 or np.any(f <= 0):
+        raise ValueError("frequencies must be a non-empty list of positive values [Hz]")
+    omega = 2.0 * np.pi * f
+    fe = fe or build(system, float(f.max()), element=element, plane=plane, nx=nx,
+                     ny_skin=ny_skin, ny_core=ny_core, patch=patch, core=core)
+    reduced = None
+    if fast:
+        lo, hi = float(f.min()), float(f.max())
+        if hi <= lo * (1 + 1e-9):
+            lo, hi = 0.9 * lo, 1.1 * hi
+        reduced = {name: fb.reduce(lo, hi, tol=tol) for name, fb in fe.beams.items()}
+    model = fe.model(reduced)
+    resp, diss, disc = full_response(system, omega, model=model)
+    names = tuple(s.name for s in system.stages)
+    kinds = tuple(s.kind for s in system.stages)
+    power = {f"P{i + 1}": resp.input_power(i) for i in range(system.n_stages)}
+    dissipated = {f"S{i + 1}": d for i, d in enumerate(diss)}
+    modes = {s.name: None for s in system.stages if isinstance(s, BeamStage)}
+    disc = {"fast": bool(fast), **fe.options, "beams": disc}
+    return PowerResult(system.name, METHOD, f, names, kinds, power, dissipated, modes, disc, resp)
+
+
+# ---------------------------------------------------------------- comparisons
+def band_powers(result: PowerResult, bands=BANDS) -> dict:
+    """Band integrals ``int P df`` [W Hz] of every P_i and every D_i (trapezoidal
+    on the result's grid), ``{key: [per band]}``."""
+    f = result.frequency_hz
+    out = {}
+    for key, p in {**result.power_w, **result.dissipated_w}.items():
+        vals = []
+        for lo, hi in bands:
+            m = (f >= lo * (1 - 1e-12)) & (f <= hi * (1 + 1e-12))
+            vals.append(float(np.trapezoid(p[m], f[m])))
+        out[key] = vals
+    return out
+
+
+def power_balance(result: PowerResult) -> float:
+    """``max |P_i - P_(i+1) - D_i| / max P_1`` over stages and frequencies (the
+    last stage passes nothing on)."""
+    n = len(result.stage_names)
+    scale = float(np.max(np.abs(result.power_w["P1"])))
+    worst = 0.0
+    for i in range(n):
+        nxt = result.power_w[f"P{i + 2}"] if i + 1 < n else 0.0
+        d = result.power_w[f"P{i + 1}"] - nxt - result.dissipated_w[f"S{i + 1}"]
+        worst = max(worst, float(np.max(np.abs(d))) / scale)
+    return worst
+
+
+def _peaks(f: np.ndarray, p: np.ndarray, prominence_db: float = 3.0):
+    from scipy.signal import find_peaks
+
+    db = 10 * np.log10(np.maximum(p, 1e-300))
+    idx, _ = find_peaks(db, prominence=prominence_db)
+    return f[idx], db[idx]
+
+
+def compare_progressive(system: System, frequency_hz=None, *, fe_result: PowerResult | None = None,
+                        n_modes: int | None = None, bands=BANDS, **fe_options) -> dict:
+    """The FE full system against the HSAPT progressive method (Eq. 2).
+
+    Parameters
+    ----------
+    system : System
+    frequency_hz : array_like, optional
+        Default: 400 log-spaced points over the system's range.
+    fe_result : PowerResult, optional
+        A :func:`solve` result on that grid (computed when not given, with
+        ``fe_options``).
+    n_modes : int, optional
+        Modes per beam of the progressive method (default the system's).
+
+    Returns
+    -------
+    dict
+        ``bands``; ``band_rel[key]``: FE / progressive - 1 of the band
+        integral, per band, for P1, P3, P5 and every S<i> that dissipates;
+        ``pointwise_db[key]``: the largest |10 log10(FE / progressive)| per
+        band; ``p5_peaks``: the P5 peaks (prominence 3 dB) of each method and
+        the pairs (nearest in log frequency) with their frequency ratio and
+        level difference [dB]; ``power_balance``: of the FE system
+        (:func:`power_balance`); ``fe``, ``progressive``: the two results.
+    """
+    from .power import power_flow
+
+    if frequency_hz is None:
+        g = system.frequency
+        frequency_hz = np.geomspace(g.fmin, g.fmax, 400)
+    f = np.asarray(frequency_hz, float)
+    fe_result = fe_result or solve(system, f, **fe_options)
+    prog = power_flow(system, f, method="progressive", n_modes=n_modes)
+    bf, bp = band_powers(fe_result, bands), band_powers(prog, bands)
+    keys = ["P1", "P3", "P5"] + [k for k in fe_result.dissipated_w
+                                 if np.any(fe_result.dissipated_w[k] != 0)]
+    band_rel = {k: [bf[k][j] / bp[k][j] - 1 for j in range(len(bands))] for k in keys}
+    pointwise = {}
+    for k in keys:
+        a = fe_result.power_w.get(k, fe_result.dissipated_w.get(k))
+        b = prog.power_w.get(k, prog.dissipated_w.get(k))
+        db = np.abs(10 * np.log10(a / b))
+        pointwise[k] = [float(db[(f >= lo) & (f <= hi)].max()) for lo, hi in bands]
+    ffe, dfe = _peaks(f, fe_result.power_w["P5"])
+    fpr, dpr = _peaks(f, prog.power_w["P5"])
+    pairs = []
+    for fp, dp in zip(fpr, dpr):
+        if ffe.size:
+            j = int(np.argmin(np.abs(np.log(ffe / fp))))
+            pairs.append({"progressive_hz": float(fp), "fe_hz": float(ffe[j]),
+                          "frequency_ratio": float(ffe[j] / fp),
+                          "level_db": float(dfe[j] - dp)})
+    return {"bands": [list(b) for b in bands], "band_rel": band_rel, "pointwise_db": pointwise,
+            "p5_peaks": {"fe_hz": ffe.tolist(), "progressive_hz": fpr.tolist(), "pairs": pairs},
+            "power_balance": power_balance(fe_result), "fe": fe_result, "progressive": prog}
+
+
+def patch_study(system: System, patches=(0.005, 0.010, 0.020), frequency_hz=None, *,
+                reference: float = DEFAULT_PATCH, bands=BANDS, **fe_options) -> dict:
+    """How the FE system's powers depend on the contact footprint.
+
+    The mesh is the default one for the smallest patch, the same for every
+    patch (only the patch rows and the nodes at the patch edges change), so the
+    differences are the footprint's, not the mesh's.
+
+    Returns
+    -------
+    dict
+        ``patches``; ``band[patch][key]``: band integrals of P1, P3, P5;
+        ``band_rel[patch][key]``: relative to the ``reference`` patch, per band;
+        ``results``: the PowerResults by patch.
+    """
+    if frequency_hz is None:
+        g = system.frequency
+        frequency_hz = np.geomspace(g.fmin, g.fmax, 400)
+    f = np.asarray(frequency_hz, float)
+    patches = sorted(set(float(p) for p in patches) | {float(reference)})
+    element = fe_options.get("element", DEFAULT_ELEMENT)
+    meshes = {s.name: default_mesh(s, float(f.max()), element=element, patch=min(patches))
+              for s in system.stages if isinstance(s, BeamStage)}
+    nx = max(m[0] for m in meshes.values())
+    ns = max(m[1] for m in meshes.values())
+    nc = max(m[2] for m in meshes.values())
+    opts = {"nx": nx, "ny_skin": ns, "ny_core": nc, **fe_options}
+    results = {p: solve(system, f, patch=p, **opts) for p in patches}
+    band = {p: {k: v for k, v in band_powers(r, bands).items()
+                if k in ("P1", "P3", "P5") or np.any(r.dissipated_w.get(k, 0) != 0)}
+            for p, r in results.items()}
+    rel = {p: {k: [band[p][k][j] / band[reference][k][j] - 1 for j in range(len(bands))]
+               for k in band[p]} for p in patches}
+    return {"patches": patches, "bands": [list(b) for b in bands], "band": band,
+            "band_rel": rel, "mesh": {"nx": nx, "ny_skin": ns, "ny_core": nc},
+            "results": results}
