@@ -42,20 +42,19 @@ import numpy as np
 import scipy.sparse as sp
 
 from cases.systems import BeamStage, System
+from fem.ports import DEFAULT_PATCH  # contact footprint [m]; the reason is given there
 
 from .full import Block, FullModel, assemble_blocks, full_response, lumped_block
 from .power import PowerResult
 
 __all__ = ["solve", "default_mesh", "build", "FeSystem", "METHOD", "DEFAULT_ELEMENT",
            "DEFAULT_PLANE", "DEFAULT_PATCH", "BANDS", "band_powers", "compare_progressive",
-           "patch_study", "power_balance"]
+           "patch_study", "power_balance", "hsapt_port_receptance", "fig5_study"]
 
 #: The method name in results and JSON.
 METHOD = "full-fem"
 DEFAULT_ELEMENT = "q9"
 DEFAULT_PLANE = "stress"
-#: Contact footprint [m] (the reason: :data:`fem.ports.DEFAULT_PATCH`).
-DEFAULT_PATCH = 0.010
 #: The frequency bands [Hz] of the Fig. 5 comparison (those of the claims' metrics).
 BANDS = ((1.0, 50.0), (50.0, 300.0), (300.0, 1000.0))
 #: Margin of the default mesh: the beam modes up to this many times the highest
@@ -344,3 +343,99 @@ def patch_study(system: System, patches=(0.005, 0.010, 0.020), frequency_hz=None
     return {"patches": patches, "bands": [list(b) for b in bands], "band": band,
             "band_rel": rel, "mesh": {"nx": nx, "ny_skin": ns, "ny_core": nc},
             "results": results}
+
+
+def hsapt_port_receptance(stage: BeamStage, frequency_hz, *, patch: float | None = None,
+                          elements: int = 12, degree: int = 10) -> np.ndarray:
+    """The port receptance of a beam by its HSAPT model, no modal truncation, (F, P, P).
+
+    ``patch=None``: point ports, as the progressive and full methods take them.
+    ``patch=a``: each port the same uniform load over ``|x - x_p| <= a/2`` as
+    in :mod:`fem.ports`, its deflection averaged with the same weight (nodes at
+    the patch edges, Gauss-Legendre on every element inside): HSAPT's own
+    answer to what the footprint changes, separate from the plane model's
+    other differences. The mesh is :func:`pfa.full.beam_mesh`'s rule with the
+    patch edges as extra cuts.
+    """
+    import scipy.sparse.linalg as spla
+
+    from hsapt import Mesh, Section
+
+    from fem.ports import patch_extent
+
+    L = stage.beam.length
+    groups = [(stage.inputs.field, list(stage.inputs.x))]
+    if stage.outputs is not None:
+        groups.append((stage.outputs.field, list(stage.outputs.x)))
+    cuts = [0.0, L]
+    for _, xs in groups:
+        for x in xs:
+            cuts += [x] if patch is None else list(patch_extent(x, patch, L))
+    cuts = np.unique(np.round(np.asarray(cuts) / L, 12)) * L
+    nodes, hmax = [0.0], L / elements
+    for a, b in zip(cuts[:-1], cuts[1:]):
+        n = max(1, math.ceil((b - a) / hmax - 1e-9))
+        nodes.extend(np.linspace(a, b, n + 1)[1:])
+    nodes = np.asarray(nodes)
+    nodes[-1] = L
+    mesh = Mesh(nodes, degree, degree - 1)
+    K, M = mesh.assemble(Section.of(stage.beam))
+    fixed = mesh.fixed_dofs(*stage.edges)
+    free = np.setdiff1d(np.arange(mesh.n_dofs), fixed)
+    rows = []
+    xg, wg = np.polynomial.legendre.leggauss(degree + 1)
+    for field, xs in groups:
+        for x in xs:
+            if patch is None:
+                rows.append(mesh.interpolation(field, np.array([x])))
+                continue
+            lo, hi = patch_extent(x, patch, L)
+            inner = nodes[(nodes > lo) & (nodes < hi)]
+            c = np.concatenate([[lo], inner, [hi]])
+            a, b = c[:-1, None], c[1:, None]
+            pts = (0.5 * (a + b) + 0.5 * (b - a) * xg).ravel()
+            wts = (0.5 * (b - a) * wg).ravel() / (hi - lo)
+            rows.append(sp.csr_matrix(wts[None, :]) @ mesh.interpolation(field, pts))
+    R = sp.vstack(rows).tocsr()[:, free]
+    K = K.tocsr()[free][:, free].astype(complex)
+    M = M.tocsr()[free][:, free]
+    B = R.T.toarray().astype(complex)
+    f = np.atleast_1d(np.asarray(frequency_hz, float))
+    out = np.empty((f.size, R.shape[0], R.shape[0]), complex)
+    for k, w in enumerate(2 * np.pi * f):
+        out[k] = R @ spla.splu((K - w ** 2 * M).tocsc()).solve(B)
+    return out
+
+
+def fig5_study(system: System, frequency_hz=None, *, patches=(0.005, 0.010, 0.020),
+               variants=(("antiplane_core", {"core": "antiplane"}),
+                         ("plane_strain", {"plane": "strain"})),
+               bands=BANDS) -> dict:
+    """The FE full system against the HSAPT progressive method, and why they differ.
+
+    ``model``: :func:`compare_progressive` with the defaults (q9, plane stress,
+    10 mm patches); each of ``variants`` the same with one option changed (the
+    core with HSAPT's antiplane idealisation: what the core's in-plane stiffness
+    contributes; plane strain against plane stress); ``patch``: :func:`patch_study`.
+    JSON-ready (the PowerResults are left out; ``model_result`` keeps the FE one).
+    """
+    if frequency_hz is None:
+        g = system.frequency
+        frequency_hz = np.geomspace(g.fmin, g.fmax, 400)
+    f = np.asarray(frequency_hz, float)
+
+    def strip(c):
+        return {k: v for k, v in c.items() if k not in ("fe", "progressive")}
+
+    base = compare_progressive(system, f, bands=bands)
+    out = {"frequency_hz": [float(f.min()), float(f.max()), int(f.size)],
+           "bands": [list(b) for b in bands], "model": strip(base),
+           "mesh": base["fe"].discretization}
+    for name, opts in variants:
+        out[name] = strip(compare_progressive(system, f, bands=bands, **opts))
+    ps = patch_study(system, patches, f, bands=bands)
+    out["patch"] = {k: v for k, v in ps.items() if k != "results"}
+    out["patch"]["band"] = {str(p): v for p, v in ps["band"].items()}
+    out["patch"]["band_rel"] = {str(p): v for p, v in ps["band_rel"].items()}
+    out["model_result"] = base["fe"]
+    return out
