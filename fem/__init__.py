@@ -39,6 +39,7 @@ _EXPORTS = {
     "ELEMENTS": "elements", "ElementQuad1Incompatible": "elements",
     "convergence_study": "convergence", "ConvergenceStudy": "convergence",
     "write_vtu": "vtu",
+    "fe_beam": "ports", "FeBeam": "ports", "reduce_beam": "ports", "ReducedBeam": "ports",
 }
 
 __all__ = sorted(_EXPORTS) + ["pair_modes"]

@@ -191,11 +191,11 @@ def test_mesh_convergence_of_p5_at_the_first_raft_and_base_resonances(system):
         sol = beam_modes(st.beam, tuple(st.edges), 2)
         f.append(np.sqrt(sol.eigenvalues[np.asarray(sol.kinds) != "rigid"][0].real) / (2 * np.pi))
     f = np.array(f)
-    p5 = []
-    meshes = {name: full_fem.default_mesh(system.stage(name), 1000.0) for name in ("raft", "base")}
-    nx0 = max(m[0] for m in meshes.values())
-    for s, nc in ((1.0, 4), (1.5, 6), (2.0, 8)):
-        r = full_fem.solve(system, f, nx=int(round(s * nx0)), ny_core=nc, fast=False)
+    # the default meshes (raft 72, base 84 along the span, 4 core layers), then
+    # both beams with 1.5 and 2 times the base's 84 and 6 and 8 core layers
+    p5 = [full_fem.solve(system, f, fast=False).power_w["P5"]]
+    for s, nc in ((1.5, 6), (2.0, 8)):
+        r = full_fem.solve(system, f, nx=int(round(s * 84)), ny_core=nc, fast=False)
         p5.append(r.power_w["P5"])
     p5 = np.array(p5)
     d_coarse = np.abs(p5[0] / p5[2] - 1)
@@ -243,3 +243,12 @@ def test_fig5_study_quantifies_the_differences(system):
     assert np.all(np.abs(d3["0.01"]) < np.abs(d3["0.02"]))
     for key in ("antiplane_core", "plane_strain"):
         assert set(study[key]["band_rel"]) == set(m["band_rel"])
+
+
+def test_docstring_examples():
+    import doctest
+
+    import fem.ports
+
+    result = doctest.testmod(fem.ports)
+    assert result.attempted > 0 and result.failed == 0
