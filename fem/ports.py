@@ -321,12 +321,17 @@ class ReducedBeam:
             ``(R V x_n)`` with ``x_n^T Mr x_n = 1`` (unconjugated): the
             receptance is ``sum_n phi_n phi_n^T / (lam_n - omega^2)``.
         """
-        cache = self.__dict__.get("_modes")
+        lam, X = self.eigenpairs()
+        return lam, (self.rows @ X).T
+
+    def eigenpairs(self) -> tuple[np.ndarray, np.ndarray]:
+        """Eigenvalues and eigenvectors (k, k) of the reduced pencil, ``X^T Mr X = I``
+        (unconjugated; computed once)."""
+        cache = self.__dict__.get("_eigenpairs")
         if cache is None:
             cache = _reduced_modes(self.K, self.M, self.n_rigid)
-            object.__setattr__(self, "_modes", cache)
-        lam, X = cache
-        return lam, (self.rows @ X).T
+            object.__setattr__(self, "_eigenpairs", cache)
+        return cache
 
     def receptance(self, omega) -> np.ndarray:
         """Port receptance of the reduced model, (F, P, P), vectorised over frequency."""
@@ -465,7 +470,7 @@ def reduce_beam(fb: FeBeam, fmin: float, fmax: float, *, tol: float = 1e-12,
         (one thin QR per step), ``rho = Q T [I; -Y; omega^2 Y]``, so its norm
         is that of a small matrix product per frequency."""
         lam, phi = red.modes()
-        X = red.__dict__["_modes"][1]
+        X = red.eigenpairs()[1]
         fn = np.sqrt(lam[r:].real.clip(0)) / (2 * np.pi)
         cand = np.union1d(grid, fn[(fn > fmin) & (fn < fmax)])
         w2 = (2 * np.pi * cand) ** 2

@@ -252,3 +252,35 @@ def test_docstring_examples():
 
     result = doctest.testmod(fem.ports)
     assert result.attempted > 0 and result.failed == 0
+
+
+def test_reduction_error_is_quadratic_in_the_residual(fe):
+    # DERIVATION 8.3: for the Galerkin projection of the complex symmetric A,
+    # H - H_r = rho^T A^-1 rho exactly, rho = R^T - A V Y. Checked on a
+    # deliberately poor model (built for 1-2 Hz only: expansion at 1, 1.41 and
+    # 2 Hz), where H - H_r is large at 450 Hz: the identity to 1e-6 of
+    # |H - H_r| (the floor 1e-9 of the direct solves over a difference of at
+    # least 1e-3 of H).
+    fb = fe.beams["raft"]
+    rb = fb.reduce(1.0, 2.0, tol=1.0)
+    w = 2 * np.pi * 450.0
+    A = fb.dynamic_stiffness(w)
+    B = fb.rows.T.toarray().astype(complex)
+    Y = np.linalg.solve(rb.K - w ** 2 * rb.M, rb.rows.T)
+    rho = B - A @ (rb.V @ Y)
+    dH = fb.receptance(w)[0] - rb.rows @ Y
+    identity = rho.T @ fb.solve(w, rho)
+    assert np.abs(dH).max() > 1e-3 * np.abs(rb.rows @ Y).max()   # a poor model indeed
+    assert np.abs(dH - identity).max() < 1e-6 * np.abs(dH).max()
+
+
+def test_reduced_beam_is_passive_and_exact_on_rigid_motion(fe):
+    # Im Kr = V^T Im(K) V is positive semidefinite (the core's loss): its
+    # eigenvalues above -1e-12 of the largest (round-off of the projection);
+    # the rigid rows and columns are exactly zero; Mr is the identity to 1e-12
+    # (V is M-orthonormal by two passes of Gram-Schmidt).
+    rb = fe.beams["raft"].reduce(1.0, 1000.0)
+    ev = np.linalg.eigvalsh(0.5 * (rb.K.imag + rb.K.imag.T))
+    assert ev.min() > -1e-12 * ev.max()
+    assert rb.n_rigid == 3 and np.all(rb.K[:3] == 0) and np.all(rb.K[:, :3] == 0)
+    assert np.abs(rb.M - np.eye(rb.n_dofs)).max() < 1e-12
