@@ -3,8 +3,9 @@
 Substructures as two-port mobilities over frequency (:mod:`pfa.machines`,
 :mod:`pfa.isolators`, :mod:`pfa.beams`), joined by the progressive
 equivalent-mobility method of Eq. (2) (:mod:`pfa.progressive`), checked by a
-direct coupled solve of the same mobilities (:mod:`pfa.direct`) and by a full
-model without modal truncation (:mod:`pfa.full`). The derivation, with the
+direct coupled solve of the same mobilities (:mod:`pfa.direct`), by a full
+model without modal truncation (:mod:`pfa.full`), and by the full system with
+the raft and base as plane FE models on contact patches (:mod:`pfa.full_fem`). The derivation, with the
 sign convention, is in ``DERIVATION.md`` beside this file.
 
 Examples

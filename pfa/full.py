@@ -24,6 +24,9 @@ same mesh the two agree to 5e-9, ``tests/test_pfa_system.py``); the ports
 are points on a skin, which a 1D skin takes exactly while a plane model would
 need a contact patch and resolve the local stress concentration; and the
 plane FE package was not available to this package when it was written.
+(It is now: :mod:`pfa.full_fem` couples the plane FE beams, on contact
+patches, through :func:`assemble_blocks` and :func:`full_response` of this
+module.)
 
 The dissipated power of each substructure is ``(omega/2) Im(x^H K x)`` over its
 own dofs (``x^H K x`` has imaginary part ``x^H Im(K) x``: K's real and
