@@ -242,11 +242,21 @@ def power_balance(result: PowerResult) -> float:
 
 
 def _peaks(f: np.ndarray, p: np.ndarray, prominence_db: float = 3.0):
+    """Peaks of a spectrum (prominence in dB), each refined by the parabola
+    through its grid maximum and the two neighbours in (log f, dB): frequency
+    [Hz] and level [dB] between grid points."""
     from scipy.signal import find_peaks
 
     db = 10 * np.log10(np.maximum(p, 1e-300))
     idx, _ = find_peaks(db, prominence=prominence_db)
-    return f[idx], db[idx]
+    lf = np.log(f)
+    ym, y0, yp = db[idx - 1], db[idx], db[idx + 1]
+    curv = ym - 2 * y0 + yp
+    delta = np.where(curv < 0, 0.5 * (ym - yp) / np.where(curv < 0, curv, -1.0), 0.0)
+    delta = np.clip(delta, -1.0, 1.0)
+    step = np.where(delta >= 0, lf[np.minimum(idx + 1, f.size - 1)] - lf[idx],
+                    lf[idx] - lf[idx - 1])
+    return np.exp(lf[idx] + delta * step), y0 - 0.25 * (ym - yp) * delta
 
 
 def compare_progressive(system: System, frequency_hz=None, *, fe_result: PowerResult | None = None,
@@ -270,7 +280,8 @@ def compare_progressive(system: System, frequency_hz=None, *, fe_result: PowerRe
         ``bands``; ``band_rel[key]``: FE / progressive - 1 of the band
         integral, per band, for P1, P3, P5 and every S<i> that dissipates;
         ``pointwise_db[key]``: the largest |10 log10(FE / progressive)| per
-        band; ``p5_peaks``: the P5 peaks (prominence 3 dB) of each method and
+        band; ``p5_peaks``: the P5 peaks (prominence 3 dB, each refined
+        between grid points by a parabola in (log f, dB)) of each method and
         the pairs (nearest in log frequency) with their frequency ratio and
         level difference [dB]; ``power_balance``: of the FE system
         (:func:`power_balance`); ``fe``, ``progressive``: the two results.
