@@ -49,7 +49,8 @@ from .power import PowerResult
 
 __all__ = ["solve", "default_mesh", "build", "FeSystem", "METHOD", "DEFAULT_ELEMENT",
            "DEFAULT_PLANE", "DEFAULT_PATCH", "BANDS", "band_powers", "compare_progressive",
-           "patch_study", "power_balance", "hsapt_port_receptance", "fig5_study"]
+           "patch_study", "power_balance", "hsapt_port_receptance", "fig5_study",
+           "solve_port_direct"]
 
 #: The method name in results and JSON.
 METHOD = "full-fem"
@@ -211,6 +212,43 @@ def solve(system: System, frequency_hz=None, *, element: str = DEFAULT_ELEMENT,
     modes = {s.name: None for s in system.stages if isinstance(s, BeamStage)}
     disc = {"fast": bool(fast), **fe.options, "beams": disc}
     return PowerResult(system.name, METHOD, f, names, kinds, power, dissipated, modes, disc, resp)
+
+
+def solve_port_direct(system: System, frequency_hz, *, fe: FeSystem) -> PowerResult:
+    """A second direct reference: each FE beam's exact port mobility, coupled by
+    the dual assembly of :mod:`pfa.direct`.
+
+    Each beam's port receptance is one sparse LU per frequency with its rigid
+    modes in closed form (:meth:`fem.ports.FeBeam.solve`); the chain is then
+    coupled by the same interface conditions (``B Y B^T mu = B Y f``). Unlike
+    the saddle-point direct solve, which factors a floating raft's nearly
+    singular block (its rigid modes, ``||K|| / (omega^2 m)`` ~ 1e10 and more at
+    a few Hz) together with the rest, it takes the rigid motion exactly, so
+    it keeps its accuracy at the lowest frequencies. The beams' dissipated
+    power is the balance of their port powers here (a definition, as in the
+    modal methods), the isolators' from their springs.
+    """
+    from .direct import direct
+    from .power import _dissipation, stage_mobility
+    from .twoport import TwoPort
+
+    f = np.asarray(frequency_hz, float)
+    omega = 2.0 * np.pi * f
+    blocks = []
+    for stage in system.stages:
+        if isinstance(stage, BeamStage):
+            fb = fe.beams[stage.name]
+            blocks.append(TwoPort.from_full(fb.mobility(omega), fb.rows_in.shape[0]))
+        else:
+            blocks.append(stage_mobility(stage, omega, 0))
+    resp = direct(blocks, system.excitation.vector())
+    diss = _dissipation(system, omega, resp)
+    power = {f"P{i + 1}": resp.input_power(i) for i in range(system.n_stages)}
+    return PowerResult(system.name, METHOD + "-port-direct", f,
+                       tuple(s.name for s in system.stages), tuple(s.kind for s in system.stages),
+                       power, {f"S{i + 1}": d for i, d in enumerate(diss)},
+                       {s.name: None for s in system.stages if isinstance(s, BeamStage)},
+                       {"fast": False, **fe.options, "beams": fe.mesh()}, resp)
 
 
 # ---------------------------------------------------------------- comparisons

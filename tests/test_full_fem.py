@@ -44,7 +44,8 @@ def fast400(system, fe):
 @pytest.fixture(scope="module")
 def sampled(system, fe):
     return (full_fem.solve(system, SAMPLED, fe=fe),
-            full_fem.solve(system, SAMPLED, fe=fe, fast=False))
+            full_fem.solve(system, SAMPLED, fe=fe, fast=False),
+            full_fem.solve_port_direct(system, SAMPLED, fe=fe))
 
 
 # ---------------------------------------------------------------- ports
@@ -141,9 +142,12 @@ def test_fast_path_equals_the_direct_solve(sampled):
     # x^H Im(K) x with x dominated by the rigid motion, where the cancellation
     # loses the digits its value lacks): 1e-8, the issue's bound and the floor
     # of the direct solve (module docstring).
-    fast, direct = sampled
+    fast, direct, ports = sampled
     for k in fast.power_w:
         assert np.max(np.abs(fast.power_w[k] / direct.power_w[k] - 1)) < 1e-8, k
+        # and the second direct reference (beams' exact port mobilities coupled
+        # by pfa.direct, rigid modes in closed form), the same bound
+        assert np.max(np.abs(fast.power_w[k] / ports.power_w[k] - 1)) < 1e-8, k
     for k in fast.dissipated_w:
         d = np.abs(fast.dissipated_w[k] - direct.dissipated_w[k]) / direct.power_w["P1"]
         assert np.max(d) < 1e-8, k
@@ -284,3 +288,51 @@ def test_reduced_beam_is_passive_and_exact_on_rigid_motion(fe):
     assert ev.min() > -1e-12 * ev.max()
     assert rb.n_rigid == 3 and np.all(rb.K[:3] == 0) and np.all(rb.K[:, :3] == 0)
     assert np.abs(rb.M - np.eye(rb.n_dofs)).max() < 1e-12
+
+
+def test_any_system_asymmetric_raft_and_clipped_patch(system):
+    # Nothing in the solver is specific to Section 4: the raft replaced by the
+    # asymmetric beam of cases/asymmetric_beam.toml (aluminium over
+    # glass-epoxy, lossy skin, foam core; 0.5 m long, the ports where they
+    # were), the base's outer lower isolator moved to 2 mm from the clamped
+    # end so that its patch is clipped to 7 mm. The same identities hold:
+    # fast = direct to 1e-8 (as above), the balance to 1e-10 (reduced) and
+    # 1e-8 (direct).
+    #
+    # The direct reference here is solve_port_direct (each beam's port
+    # receptance with its rigid modes in closed form, coupled by pfa.direct).
+    # The saddle-point direct solve was the reference first and differed by
+    # 5e-8 at 3 Hz: it factors this longer, stiffer-skinned floating raft's
+    # nearly singular block with the rest and loses digits there; the two
+    # direct solves differ by as much (asserted below, 1e-6), while the fast
+    # path, whose rigid block is exact, agrees with the port-direct one.
+    import dataclasses
+
+    from cases.loader import CASES_DIR, load_case
+    from cases.systems import Ports
+
+    asym = load_case(CASES_DIR / "asymmetric_beam.toml").beams["asymmetric"]
+    raft = system.stage("raft").with_beam(asym)
+    base = system.stage("base")
+    base = dataclasses.replace(base, inputs=Ports("top", (0.002, 0.150, 0.225)))
+    raft = dataclasses.replace(raft, outputs=Ports("bottom", (0.002, 0.150, 0.225)))
+    s = system.replace_stage("raft", raft).replace_stage("base", base)
+    f = np.array([3.0, 80.0, 700.0])
+    fe = full_fem.build(s, 1000.0)
+    # the clipped patch carries the whole force (over all unknowns; the part on
+    # the clamped end's nodes goes straight into the support)
+    from fem.ports import patch_rows
+
+    fb = fe.beams["base"]
+    full = patch_rows(fb.matrices, "top", base.inputs.x, fb.patch).toarray()
+    assert np.allclose(full.sum(axis=1), -1.0, atol=1e-13, rtol=0)
+    assert np.allclose(full @ fb.matrices.basis.doflocs[0], [-0.0035, -0.150, -0.225],
+                       atol=1e-13, rtol=0)   # the clipped patch's centre is 3.5 mm
+    fast = full_fem.solve(s, f, fe=fe)
+    direct = full_fem.solve_port_direct(s, f, fe=fe)
+    saddle = full_fem.solve(s, f, fe=fe, fast=False)
+    for k in fast.power_w:
+        assert np.max(np.abs(fast.power_w[k] / direct.power_w[k] - 1)) < 1e-8, k
+        assert np.max(np.abs(saddle.power_w[k] / direct.power_w[k] - 1)) < 1e-6, k
+    assert full_fem.power_balance(fast) < 1e-10
+    assert full_fem.power_balance(saddle) < 1e-8
