@@ -25,6 +25,12 @@ and integrated by 3-point Gauss-Legendre per piece (the q9 trace on a face is
 quadratic, the bilinear one linear). :func:`port_x_nodes` builds the columns
 of nodes so that every patch edge is a node (the traction jumps there).
 
+**Fast frequency path.** :func:`reduce_beam` projects a beam on a rational
+Krylov space (its rigid modes and ``(K - omega_j^2 M)^-1 R^T`` at greedily
+chosen expansion frequencies) until the reduced solution's backward error is
+below a tolerance over the whole frequency range; the reduced model keeps
+reciprocity and passivity (``pfa/DERIVATION.md``, section 8.3).
+
 Examples
 --------
 >>> from cases.loader import load_case, CASES_DIR
