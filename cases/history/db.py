@@ -39,7 +39,8 @@ from sqlalchemy.exc import ArgumentError, NoSuchModuleError, SQLAlchemyError
 from ..errors import CaseError
 
 __all__ = ["History", "HistoryError", "NoHistoryError", "open_history", "record_run",
-           "resolve_url", "default_db_path", "load_report_dir", "metadata", "runs", "checks",
+           "resolve_url", "default_db_path", "load_report_dir", "list_runs", "check_series",
+           "check_keys", "cases_known", "run_info", "run_checks", "resolve_run", "metadata", "runs", "checks",
            "study_times", "STATUSES", "DB_ENV"]
 
 #: The environment variable naming the database when ``--db`` is not given.
@@ -417,14 +418,23 @@ def _source_data(source, key: str) -> tuple[dict, dict, str | None]:
 
 
 # ------------------------------------------------------------------ recording
+def _finite_or_none(value):
+    """``value`` with non-finite floats replaced by None (as in ``summary.json``)."""
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    if isinstance(value, (list, tuple)):
+        return [_finite_or_none(v) for v in value]
+    return value
+
+
 def _encode(value) -> tuple[str | None, float | None]:
     """(JSON text, float if a finite scalar) of a computed, reference or error value."""
+    value = _finite_or_none(value)
     if value is None:
         return None, None
-    text = json.dumps(value)
+    text = json.dumps(value, allow_nan=False)
     if isinstance(value, (int, float)) and not isinstance(value, bool):
-        v = float(value)
-        return text, (v if math.isfinite(v) else None)
+        return text, float(value)
     return text, None
 
 
@@ -609,6 +619,11 @@ def check_series(history: History, check_id: str, *, last: int | None = None) ->
              "quick": r.quick, "computed": _decode(r.computed_json),
              "error": _decode(r.error_json), "status": r.status, "message": r.message}
             for r in reversed(_read(history, stmt))]
+
+
+def check_keys(history: History) -> list[str]:
+    """Every check id in the history."""
+    return sorted(r[0] for r in _read(history, select(checks.c.check_key).distinct()))
 
 
 def cases_known(history: History) -> list[str]:
