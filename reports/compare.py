@@ -10,6 +10,9 @@ a solver.
 :func:`write_compare_report` writes ``index.html``, ``compare.md`` and
 ``compare.json`` into a directory that appears whole or not at all, and
 refuses to replace a directory that is not a previous comparison report.
+:func:`render_since_markdown` and :func:`render_since_html` render the "Since
+the last run" section of a run's own report (``cases.history.since_last_run``'s
+dict, and ``cases.history.trend``'s for the sparklines).
 """
 
 from __future__ import annotations
@@ -25,7 +28,8 @@ from jinja2 import Environment, PackageLoader, StrictUndefined
 
 from .sparkline import sparkline_svg
 
-__all__ = ["render_compare_markdown", "render_compare_html", "write_compare_report",
+__all__ = ["render_compare_markdown", "render_compare_html", "render_since_markdown",
+           "render_since_html", "write_compare_report",
            "ReportDirError", "check_out_dir", "FORMAT", "MARKER"]
 
 FORMAT = "sandwich-vv-compare"
@@ -93,11 +97,17 @@ def _spark(trend) -> str:
     return sparkline_svg(trend.get("computed") or [], statuses=trend.get("status"))
 
 
+def _last_or_none(values):
+    values = list(values)
+    return values[-1] if values else None
+
+
 def _env(autoescape: bool) -> Environment:
     env = Environment(loader=PackageLoader("reports", "templates"), autoescape=autoescape,
                       undefined=StrictUndefined, trim_blocks=True, lstrip_blocks=True,
                       keep_trailing_newline=True)
-    env.filters.update(fmt=_fmt, tol=_tol, side=_side, counts=_counts, md=_md_cell, spark=_spark)
+    env.filters.update(fmt=_fmt, tol=_tol, side=_side, counts=_counts, md=_md_cell, spark=_spark,
+                       last_or_none=_last_or_none)
     return env
 
 
@@ -116,6 +126,32 @@ def render_compare_markdown(data: dict) -> str:
 def render_compare_html(data: dict) -> str:
     """The comparison as one self-contained HTML page."""
     return _env(True).get_template("compare.html.j2").render(**_context(data))
+
+
+def _since_context(since: dict, trend: dict | None) -> dict:
+    ctx = _context(since)
+    ctx["trends"] = (trend or {}).get("series") or {}
+    ctx["runs"] = (trend or {}).get("runs") or []
+    return ctx
+
+
+def render_since_markdown(since: dict) -> str:
+    """The "Since the last run" section (Markdown) of ``cases.history.since_last_run``'s dict."""
+    return _env(False).get_template("since_last_run.md.j2").render(**_since_context(since, None))
+
+
+def render_since_html(since: dict, trend: dict | None = None) -> str:
+    """The "Since the last run" section (an HTML fragment), with sparklines of ``trend``.
+
+    Parameters
+    ----------
+    since : dict
+        ``cases.history.since_last_run(db, run_id)``.
+    trend : dict, optional
+        ``cases.history.trend(db, headline_check_ids, last=N)``: one sparkline
+        per check.
+    """
+    return _env(True).get_template("since_last_run.html.j2").render(**_since_context(since, trend))
 
 
 def _is_compare_report(path: Path) -> bool:

@@ -6,7 +6,7 @@ import json
 
 import pytest
 
-from _history_common import LATEST, latest_summary, row, summary, write_report_dir
+from _history_common import row, summary, write_report_dir
 from cases.history import record_run
 from cases.history.cli import add_db_arguments, add_parsers, main_compare, main_history
 

@@ -254,3 +254,25 @@ def test_sparkline_gaps_statuses_constants_and_no_data():
     assert {y for _, y in _points(flat)[0]} == {5.0}
     assert sparkline_svg([None, float("nan")]).endswith('aria-label="no data"><title>no data</title></svg>')
     assert "&lt;x&gt;" in sparkline_svg([1.0], title="<x>")
+
+
+def test_the_since_last_run_section_for_the_run_report(tmp_path):
+    from reports.compare import render_since_html, render_since_markdown
+
+    db = tmp_path / "h.sqlite"
+    record_run(summary([row("f[1]"), row("g[1]")]), db=db)
+    assert "No earlier run of this kind in the history database." in \
+        render_since_markdown(since_last_run(db, 1))
+    record_run(summary([row("f[1]", "FAIL", computed=103.0, error=0.03),
+                        row("g[1]", computed=100.5, error=0.005)]), db=db)
+    s = since_last_run(db, 2)
+    md = render_since_markdown(s)
+    assert "Compared with run 1 (2026-12-01T02:00:00+00:00, commit `aaaaaaaaaaaa`): " \
+           "**1 regression**" in md
+    assert "- **regression** status `beam.modes.f[1]`: PASS -> FAIL" in md
+    assert "- drift `beam.modes.g[1]`: PASS, but the computed value moved by 0.5" in md
+    page = render_since_html(s, trend(db, ["beam.modes.f[1]"], last=5))
+    assert page.startswith('<section id="since-last-run">')
+    assert "<th>last 2 runs</th>" in page and page.count("<svg") == 1
+    assert '<polyline points="3.0,21.0 117.0,3.0"' in page  # 100 -> 103, full height
+    assert "</svg></td><td>103</td>" in page

@@ -1,7 +1,5 @@
 """The history database on SQLite: recording, queries, migrations, bad input, parallel writers."""
 
-import json
-import os
 import sqlite3
 
 import pytest

@@ -36,8 +36,8 @@ from pathlib import Path
 
 from sqlalchemy import select
 
-from .db import (History, HistoryError, NoHistoryError, checks, list_runs, load_report_dir,
-                 open_history, previous_run_id, resolve_run, run_checks, run_info, runs,
+from .db import (History, HistoryError, NoHistoryError, checks, load_report_dir, open_history,
+                 previous_run_id, resolve_run, run_checks, run_info, runs,
                  validate_checks, _REF, _read, check_dict)
 
 __all__ = ["compare", "load_side", "since_last_run", "trend", "is_run_ref", "DEFAULT_DRIFT",
