@@ -189,14 +189,51 @@ def test_run_db_options_are_exclusive():
         p.parse_args(["--db", "x", "--no-db"])
 
 
+MINI_CASE = """
+[materials.skin]
+E = 36e9
+nu = 0.3
+rho = 4400.0
+[materials.core]
+E = 50e6
+G = 20e6
+nu = 0.25
+rho = 52.06
+[beams.b]
+length = 0.300
+width = 0.020
+top = { material = "skin", thickness = 0.0005 }
+core = { material = "core", thickness = 0.01905 }
+bottom = { material = "skin", thickness = 0.0005 }
+
+[studies.clamped]
+type = "table2"
+beam = "b"
+bc = "clamped"
+hsapt_modes = 14
+[studies.clamped.published]
+source = "Table 2, clamped"
+abaqus = [419, 835, 1299, 1757, 2211, 2658, 3100, 3535, 3963, 4384]
+hsapt = [419, 842, 1316, 1786, 2256, 2724, 3191, 3659, 4126, 4306]
+hsapt_kinds = ["flexural", "flexural", "flexural", "flexural", "flexural", "flexural", "flexural", "flexural", "flexural", "axial"]
+[[studies.clamped.checks]]
+id = "stiff_core_vs_paper"
+quantity = "hsapt_rigid_core.f"
+reference = "published.hsapt"
+reference_kind = "published"
+tolerance = { rel = 0.005 }
+"""
+
+
 def test_a_real_run_is_recorded_as_its_report_says(tmp_path, db):
     from reports.writer import summary_dict
-    from test_runner import STIFF, one_study_case
 
     from cases.history import db as hdb
     from cases.runner import run
 
-    outcome = run([one_study_case(tmp_path, STIFF)], tmp_path / "report", progress=False)
+    (tmp_path / "mini.toml").write_text(MINI_CASE)
+    outcome = run([tmp_path / "mini.toml"], tmp_path / "report", progress=False)
+    assert outcome.summary["checks"] == 10
     times = {r.study_id: r.seconds for r in outcome.results}
     run_id = record_run(outcome.out, db=db, study_seconds=times)
     again = record_run(summary_dict(outcome), db=db, study_seconds=times)

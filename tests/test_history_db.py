@@ -193,3 +193,14 @@ def test_parallel_writers_lose_nothing(dbfile):
         assert _count(h, hdb.runs) == 12
         assert _count(h, hdb.checks) == 12 * 200
         assert all(r["counts"]["checks"] == 200 for r in hdb.list_runs(h))
+
+
+def test_a_bad_environment_url_is_named_and_a_password_never_shown(monkeypatch):
+    pytest.importorskip("psycopg")
+    monkeypatch.setenv("SANDWICH_VV_DB", "postgresql://me:secret@127.0.0.1:1/vv")
+    with pytest.raises(HistoryError) as err:
+        record_run(summary([row("f[1]")]))
+    msg = str(err.value)
+    assert msg.startswith("environment: SANDWICH_VV_DB: cannot open "
+                          "postgresql+psycopg://me:***@127.0.0.1:1/vv: ")
+    assert "secret" not in msg and "\n" not in msg
