@@ -162,7 +162,7 @@ def _is_compare_report(path: Path) -> bool:
 
 
 def check_out_dir(out: str | os.PathLike) -> None:
-    """Raise :class:`ReportDirError` unless ``out`` may become (or be replaced by) a comparison report."""
+    """Raise :class:`ReportDirError` unless ``out`` may become (or replace) a comparison report."""
     out = Path(out)
     if out.exists() and not out.is_dir():
         raise ReportDirError(f"{out} exists and is not a directory")

@@ -3,9 +3,10 @@
 ``record_run`` stores a finished run (its provenance, wall time, each study's
 time and every check row) in one transaction; ``open_history`` opens (and
 migrates) the database named by ``--db``, ``SANDWICH_VV_DB`` or, by default,
-an SQLite file in the user's data directory. :mod:`cases.history.compare`
-(``compare``) compares two runs (or report directories); :mod:`cases.history.cli` holds the
-``history`` and ``compare`` subcommands.
+an SQLite file in the user's data directory. ``cases.history.compare.compare``
+compares two runs (or report directories); ``since_last_run`` and ``trend``
+give the run's own report its "since the last run" section and sparklines;
+:mod:`cases.history.cli` holds the ``history`` and ``compare`` subcommands.
 """
 
 from .compare import load_side, since_last_run, trend

@@ -106,7 +106,8 @@ def load_side(ref: str | os.PathLike, *, db=None, key: str = "OLD") -> dict:
     if path.is_dir():
         return _side_from_dir(path, key)
     if not is_run_ref(str(ref)):
-        what = "is not a directory" if path.exists() else "is neither a report directory nor a run id (last, last~N or a number)"
+        what = ("is not a directory" if path.exists() else
+                "is neither a report directory nor a run id (last, last~N or a number)")
         raise HistoryError(key, f"{str(ref)!r} {what}")
     try:
         history = open_history(db, create=False)
@@ -253,7 +254,8 @@ def _check_changes(old_rows: list[dict], new_rows: list[dict], drift: float) -> 
     for n in new_rows:
         o = old.get(n["id"])
         if o is None:
-            changed.append(_entry("new", None, n, n["status"] == "FAIL", f"new check ({n['status']})"))
+            changed.append(_entry("new", None, n, n["status"] == "FAIL",
+                                  f"new check ({n['status']})"))
             continue
         e = _pair(o, n, drift)
         if e is None:

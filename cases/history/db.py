@@ -40,8 +40,9 @@ from ..errors import CaseError
 
 __all__ = ["History", "HistoryError", "NoHistoryError", "open_history", "record_run",
            "resolve_url", "default_db_path", "load_report_dir", "list_runs", "check_series",
-           "check_keys", "cases_known", "run_info", "run_checks", "resolve_run", "metadata", "runs", "checks",
-           "study_times", "STATUSES", "DB_ENV"]
+           "check_keys", "cases_known", "run_info", "run_checks", "resolve_run",
+           "previous_run_id", "migrate", "validate_checks", "check_dict", "metadata", "runs",
+           "checks", "study_times", "STATUSES", "DB_ENV"]
 
 #: The environment variable naming the database when ``--db`` is not given.
 DB_ENV = "SANDWICH_VV_DB"
