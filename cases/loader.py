@@ -44,8 +44,8 @@ from .errors import CaseError
 from .model import Beam, Layer, Material
 from .schema import Table
 
-__all__ = ["Case", "load_case", "read_toml", "register_section", "shipped_cases",
-           "CASES_DIR"]
+__all__ = ["Case", "load_case", "load_case_data", "read_toml", "register_section",
+           "shipped_cases", "CASES_DIR"]
 
 #: Folder of the shipped case files.
 CASES_DIR = Path(__file__).resolve().parent
@@ -114,9 +114,19 @@ def read_toml(path: str | Path) -> dict:
 
 def load_case(path: str | Path) -> Case:
     """Load and validate a case file."""
+    path = Path(path)
+    return load_case_data(read_toml(path), path)
+
+
+def load_case_data(data: dict, path: str | Path) -> Case:
+    """Validate the data of a case file already read (a dict as from TOML).
+
+    ``path`` names the file in error messages and gives the case its name.
+    Used by parameter studies, which change values of the data and validate
+    the result exactly as a file is validated.
+    """
     _load_section_readers()
     path = Path(path)
-    data = read_toml(path)
     top = Table(data, str(path), "")
     case_info = top.table("case", default={})
     title = case_info.string("title", default=path.stem)
