@@ -88,8 +88,30 @@ class PointJob:
     quick: bool = False
 
 
-def _evaluate_point(model, quantities, modes: dict, quick: bool) -> dict:
-    """The task of one point (module level: workers import it by name)."""
+_SINGLE_THREADED = False
+
+
+def _single_threaded_worker() -> None:
+    """Hold this worker process's BLAS to one thread, once: a worker runs one
+    task at a time on one core, and one thread makes every reduction's order,
+    and so every result, independent of the machine's load."""
+    global _SINGLE_THREADED
+    if not _SINGLE_THREADED:
+        from threadpoolctl import threadpool_limits
+
+        threadpool_limits(limits=1)
+        _SINGLE_THREADED = True
+
+
+def _modes_task(beam, edges, n_modes: int, requests: tuple):
+    """The task of one eigenproblem (module level: workers import it by name)."""
+    _single_threaded_worker()
+    return solve_modes(beam, edges, n_modes, requests)
+
+
+def _point_task(model, quantities, modes: dict, quick: bool) -> dict:
+    """The task of one point."""
+    _single_threaded_worker()
     return evaluate(model, quantities, modes, quick)
 
 
@@ -139,7 +161,8 @@ class Engine:
         env = {"OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
         self._cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
                                      host="127.0.0.1", dashboard_address=None,
-                                     silence_logs=logging.ERROR, env=env)
+                                     scheduler_kwargs={"dashboard": False},
+                                     silence_logs=logging.CRITICAL, env=env)
         self.client = Client(self._cluster)
         self._own_client = True
         self.kind = "LocalCluster"
@@ -223,24 +246,25 @@ class Engine:
                 keys[lookup] = tkey
             point_keys.append(keys)
         if self.client is None:
-            cache = {}
-            for tkey, args in tasks.items():
-                cache[tkey] = solve_modes(*args)
+            from threadpoolctl import threadpool_limits
 
-            def one(i):
-                modes = {lk: cache[tk] for lk, tk in point_keys[i].items()}
-                return _evaluate_point(jobs[i].model, jobs[i].quantities, modes, jobs[i].quick)
+            with threadpool_limits(limits=1):  # as on a worker, and restored after
+                cache = {tk: solve_modes(*args) for tk, args in tasks.items()}
 
-            results = _inline(one, n, labels, progress)
+                def one(i):
+                    modes = {lk: cache[tk] for lk, tk in point_keys[i].items()}
+                    return evaluate(jobs[i].model, jobs[i].quantities, modes, jobs[i].quick)
+
+                results = _inline(one, n, labels, progress)
         else:
             c = self.client
-            mode_futs = {tk: c.submit(solve_modes, *args, key=tk, pure=False, retries=self.retries)
+            mode_futs = {tk: c.submit(_modes_task, *args, key=tk, pure=False, retries=self.retries)
                          for tk, args in tasks.items()}
             run = uuid.uuid4().hex[:12]
             futs = []
             for i, job in enumerate(jobs):
                 modes = {lk: mode_futs[tk] for lk, tk in point_keys[i].items()}
-                futs.append(c.submit(_evaluate_point, job.model, job.quantities, modes, job.quick,
+                futs.append(c.submit(_point_task, job.model, job.quantities, modes, job.quick,
                                      key=f"uq-point-{run}-{i}", pure=False, retries=self.retries))
             results = self._gather(futs, labels, progress)
             del mode_futs

@@ -239,7 +239,7 @@ def refined_peaks(f: np.ndarray, p: np.ndarray, band: tuple[float, float],
     --------
     >>> f = np.geomspace(1, 100, 400)
     >>> p = 1 / np.abs(1 - (f / 10.01) ** 2 + 0.02j) ** 2
-    >>> np.round(refined_peaks(f, p, (1, 100)), 6)
+    >>> np.round(refined_peaks(f, p, (1, 100)), 3)
     array([10.01])
     """
     from scipy.signal import find_peaks

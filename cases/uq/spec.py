@@ -237,6 +237,18 @@ def _nominal(pt: Table, case) -> tuple[str, float | None]:
     return path, None if value is None else float(value)
 
 
+def _check_settable(pt: Table, case, path: str, trial: float) -> None:
+    """A path to a key absent from the case (an optional key such as ``eta``)
+    must be one the loader accepts: try it with a value of the parameter."""
+    from .params import set_values
+
+    try:
+        validate(set_values(case.raw, {path: trial}, source=pt.source), pt.source)
+    except CaseError as exc:
+        if exc.key == path:
+            raise pt.error("path", f"{path!r}: {exc.problem}") from None
+
+
 def _sweep_parameter(pt: Table, case) -> Parameter:
     path, nominal = _nominal(pt, case)
     name = pt.string("name", default=path)
@@ -262,6 +274,8 @@ def _sweep_parameter(pt: Table, case) -> Parameter:
             raise rt.error("min", f"must be positive for log spacing, got {lo!r}")
         rt.finish()
         values = (np.geomspace(lo, hi, n) if spacing == "log" else np.linspace(lo, hi, n)).tolist()
+    if nominal is None:
+        _check_settable(pt, case, path, float(values[0]))
     pt.finish()
     return Parameter(path, name, nominal, values=tuple(float(v) for v in values))
 
@@ -270,6 +284,8 @@ def _mc_parameter(pt: Table, case) -> Parameter:
     path, nominal = _nominal(pt, case)
     name = pt.string("name", default=path)
     kind = pt.string("distribution", choices=DISTRIBUTIONS)
+    if nominal is None and not pt.has("mean") and kind != "uniform":
+        _check_settable(pt, case, path, 1.0)
     try:
         if kind == "uniform":
             dist = Distribution.uniform(pt.number("min"), pt.number("max"))
@@ -300,6 +316,8 @@ def _mc_parameter(pt: Table, case) -> Parameter:
                 dist = Distribution.truncated_normal(mean, **spread, low=lo, high=hi)
     except ValueError as exc:
         raise pt.error("distribution", str(exc)) from None
+    if nominal is None:
+        _check_settable(pt, case, path, dist.mean)
     pt.finish()
     return Parameter(path, name, nominal, distribution=dist)
 
