@@ -160,7 +160,7 @@ class Engine:
 
         env = {"OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
         self._cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
-                                     host="127.0.0.1", dashboard_address=None,
+                                     host="127.0.0.1", dashboard_address=":0",
                                      scheduler_kwargs={"dashboard": False},
                                      silence_logs=logging.CRITICAL, env=env)
         self.client = Client(self._cluster)
