@@ -221,8 +221,9 @@ class Engine:
         if self.client is None:
             return _inline(lambda i: fn(items[i]), len(items), labels, progress)
         run = uuid.uuid4().hex[:12]
-        futs = [self.client.submit(fn, item, key=f"{key_prefix}-{run}-{i}", pure=False,
-                                   retries=self.retries) for i, item in enumerate(items)]
+        futs = self.client.map(fn, list(items), key=[f"{key_prefix}-{run}-{i}"
+                                                     for i in range(len(items))],
+                               pure=False, retries=self.retries)
         return self._gather(futs, labels, progress)
 
     def run_points(self, jobs: Sequence[PointJob], *, progress: Progress | None = None,
@@ -261,11 +262,12 @@ class Engine:
             mode_futs = {tk: c.submit(_modes_task, *args, key=tk, pure=False, retries=self.retries)
                          for tk, args in tasks.items()}
             run = uuid.uuid4().hex[:12]
-            futs = []
-            for i, job in enumerate(jobs):
-                modes = {lk: mode_futs[tk] for lk, tk in point_keys[i].items()}
-                futs.append(c.submit(_point_task, job.model, job.quantities, modes, job.quick,
-                                     key=f"uq-point-{run}-{i}", pure=False, retries=self.retries))
+            modes = [{lk: mode_futs[tk] for lk, tk in keys.items()} for keys in point_keys]
+            # one message for all the points (client.map), one key each
+            futs = c.map(_point_task, [j.model for j in jobs], [j.quantities for j in jobs],
+                         modes, [j.quick for j in jobs],
+                         key=[f"uq-point-{run}-{i}" for i in range(n)], pure=False,
+                         retries=self.retries)
             results = self._gather(futs, labels, progress)
             del mode_futs
         stats = {"points": n, "eigenproblems": len(tasks),

@@ -30,7 +30,7 @@ import numpy as np
 from ..errors import CaseError
 from .design import grid, monte_carlo_design, saltelli_design
 from .engine import Engine, PointJob
-from .params import read_case_source, set_values, validate
+from .params import read_case_source, set_values, strip_studies, validate
 from .spec import MonteCarloSpec, SweepSpec, quantity_names, validate_study
 from .stats import STAT_NAMES, convergence, histogram, percentile_name, sobol_indices, summary
 
@@ -105,11 +105,15 @@ def _prepare(case, spec, kind: str, name: str):
 
 
 def _models(src, spec, rows: list[dict], what: str) -> list:
+    import dataclasses
+
     out = []
+    model_data = strip_studies(src.data)   # the studies do not change the model
     for i, values in enumerate(rows):
-        data = set_values(src.data, values, source=src.source)
+        data = set_values(model_data, values, source=src.source)
         try:
-            out.append(validate(data, src.source))
+            # the raw data stays here: a task needs the model objects only
+            out.append(dataclasses.replace(validate(data, src.source), raw={}))
         except CaseError as exc:
             text = ", ".join(f"{k} = {v:.6g}" for k, v in values.items())
             raise CaseError(exc.source, exc.key,
