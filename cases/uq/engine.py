@@ -29,6 +29,11 @@ Guarantees:
   computed once per cluster, not once per point.
 
 Progress: ``progress(done, total, eta_seconds)`` after each point completes.
+
+The workers of a running cluster import this project by name (the tasks are
+its functions): start them from an environment with the same version
+installed, e.g. ``dask worker tcp://HOST:8786 --nworkers 2 --nthreads 1``
+(one thread per worker process; the tasks hold BLAS to one thread themselves).
 """
 
 from __future__ import annotations
