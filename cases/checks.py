@@ -29,7 +29,7 @@ import math
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
-from .errors import CaseError
+from sandwich.errors import CaseError
 from .results import Quantity, StudyResult
 from .studies import CheckSpec, StudySpec
 

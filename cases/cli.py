@@ -6,7 +6,7 @@ scripts rely on them):
 ``modes``
     Free vibration of one beam of a case file by one model.
 ``power``
-    Power flow spectra of a system of a case file (:mod:`pfa.cli`).
+    Power flow spectra of a system of a case file (:mod:`cases.power_cli`).
 ``run``
     Every study of the given (default: every shipped) case file, checked,
     into one report directory. Exit 0 when every check passes, 1 when any
@@ -39,12 +39,12 @@ import json  # noqa: E402
 import sys  # noqa: E402
 from pathlib import Path  # noqa: E402
 
-from fem import cli as fem_cli  # noqa: E402
+from . import fem_cli  # noqa: E402
 
-from .errors import CaseError, option_error  # noqa: E402
+from sandwich.errors import CaseError, option_error  # noqa: E402
 from .interrupt import Terminated, exit_status, signal_name, signals_as_exceptions  # noqa: E402
 from .limits import add_max_memory_option, admit, hsapt_estimate, max_memory  # noqa: E402
-from .model import EDGE_CONDITIONS, parse_edges  # noqa: E402
+from sandwich.model import EDGE_CONDITIONS, parse_edges  # noqa: E402
 
 __all__ = ["main", "build_parser"]
 
@@ -83,7 +83,7 @@ def build_parser() -> argparse.ArgumentParser:
     fem_cli.add_arguments(m)
     m.set_defaults(func=cmd_modes)
 
-    from pfa.cli import add_power_parser  # the power subcommand's options live in pfa/cli.py
+    from cases.power_cli import add_power_parser  # the power subcommand's options live in pfa/cli.py
     add_power_parser(sub)
 
     r = sub.add_parser("run", help="run the validation suite and write a report",

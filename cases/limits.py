@@ -46,7 +46,7 @@ import os
 import sys
 from dataclasses import dataclass
 
-from .errors import COMMAND_LINE, CaseError, option_error
+from sandwich.errors import COMMAND_LINE, CaseError, option_error
 
 __all__ = ["Estimate", "parse_memory", "available_memory", "default_max_memory",
            "fem_estimate", "hsapt_estimate", "power_estimate", "admit", "format_bytes",

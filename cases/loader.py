@@ -3,7 +3,7 @@
 A case file declares materials and beams (and, for the power flow and the
 runner, systems, studies and checks: see those modules). The loader is strict:
 an unknown or missing key, a value out of range or a reference to an undefined
-material stops with a :class:`~cases.errors.CaseError` that names the file and
+material stops with a :class:`~sandwich.errors.CaseError` that names the file and
 the key path.
 
 Examples
@@ -40,8 +40,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable
 
-from .errors import CaseError
-from .model import Beam, Layer, Material
+from sandwich.errors import CaseError
+from sandwich.model import Beam, Layer, Material
 from .schema import Table
 
 __all__ = ["Case", "load_case", "load_case_data", "read_toml", "register_section",

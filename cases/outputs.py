@@ -27,7 +27,7 @@ import tempfile
 from pathlib import Path
 from typing import Iterator
 
-from .errors import option_error
+from sandwich.errors import option_error
 
 __all__ = ["MANIFEST", "check_output_file", "check_output_dir", "check_report_dir",
            "atomic_file", "staging_dir", "write_manifest", "read_manifest", "plot_formats"]

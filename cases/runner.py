@@ -1,7 +1,7 @@
 """The case runner: every study of every case, checked, into one report directory.
 
 ``run`` loads and validates every case file first (a bad one stops the run
-with :class:`~cases.errors.CaseError` before anything is written), runs the
+with :class:`~sandwich.errors.CaseError` before anything is written), runs the
 studies (in parallel processes with ``jobs > 1``), evaluates their checks,
 and writes the report into a staging folder beside ``out`` that is renamed
 into place at the end: the report directory appears whole or not at all.
@@ -29,7 +29,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from .checks import CheckRow, GoldFile, evaluate, summarize
-from .errors import option_error
+from sandwich.errors import option_error
 from .interrupt import worker_init
 from .limits import (Estimate, admit, default_max_memory, fem_estimate, hsapt_estimate,
                      power_estimate)

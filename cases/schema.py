@@ -1,6 +1,6 @@
 """A small strict reader for TOML tables: every key is declared, typed and checked.
 
-Every problem raises :class:`cases.errors.CaseError` with the file and the
+Every problem raises :class:`sandwich.errors.CaseError` with the file and the
 dotted key path, and a table with a key nobody asked for is an error too
 (:meth:`Table.finish`), so a typo never passes silently.
 
@@ -19,7 +19,7 @@ from __future__ import annotations
 import math
 from typing import Any, Callable
 
-from .errors import CaseError
+from sandwich.errors import CaseError
 
 __all__ = ["Table", "MISSING", "MAGNITUDE", "MAX_COUNT"]
 

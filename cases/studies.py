@@ -32,7 +32,7 @@ import math
 from dataclasses import dataclass, field
 from typing import Any
 
-from .errors import CaseError
+from sandwich.errors import CaseError
 from .loader import Case, register_section
 from .schema import Table
 

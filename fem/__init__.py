@@ -6,16 +6,16 @@ three layers (:mod:`fem.mesh`), plane strain or plane stress
 (:mod:`fem.elements`) with the weak forms of :mod:`fem.forms`, layer loss
 factors as complex moduli (:mod:`fem.assembly`), edge conditions and exact
 rigid-body modes (:mod:`fem.edges`), and sparse shift-invert for the lowest
-modes (:mod:`fem.eigen`). Around it: mesh convergence studies
-(:mod:`fem.convergence`), VTU output (:mod:`fem.vtu`) and the command line
-options (:mod:`fem.cli`). It shares no physics code with :mod:`hsapt`, so
-that each can judge the other through :mod:`cases.modal` (kinds, MAC,
+modes (:mod:`fem.eigen`), and mesh convergence studies
+(:mod:`fem.convergence`); VTU output and the command line live in the harness
+(:mod:`cases.vtu`, :mod:`cases.fem_cli`). It shares no physics code with :mod:`hsapt`, so
+that each can judge the other through :mod:`sandwich.modal` (kinds, MAC,
 pairing). As a diagnostic, the core can be given HSAPT's own idealisation
 (``solve(..., core="antiplane")``: no in-plane normal stress), which shows how
 much of a difference from HSAPT is the core's in-plane stiffness.
 
-The public names load on first use, so that ``import fem.cli`` (done by
-every ``sandwich-vv`` call) does not import scikit-fem.
+The public names load on first use, so that importing the package (done by
+every ``sandwich-vv`` call that builds its parser) does not import scikit-fem.
 
 Examples
 --------
@@ -38,18 +38,13 @@ _EXPORTS = {
     "ANTIPLANE_REFUSED": "constitutive",
     "ELEMENTS": "elements", "ElementQuad1Incompatible": "elements",
     "convergence_study": "convergence", "ConvergenceStudy": "convergence",
-    "write_vtu": "vtu",
     "fe_beam": "ports", "FeBeam": "ports", "reduce_beam": "ports", "ReducedBeam": "ports",
 }
 
-__all__ = sorted(_EXPORTS) + ["pair_modes"]
+__all__ = sorted(_EXPORTS)
 
 
 def __getattr__(name):
-    if name == "pair_modes":
-        from cases.modal import pair_modes
-
-        return pair_modes
     if name in _EXPORTS:
         return getattr(importlib.import_module(f".{_EXPORTS[name]}", __name__), name)
     raise AttributeError(f"module 'fem' has no attribute {name!r}")

@@ -26,7 +26,7 @@ import scipy.sparse as sp
 from skfem import Basis, ElementVector
 from skfem.assembly import CellBasis
 
-from cases.model import Beam
+from sandwich.model import Beam
 
 from .constitutive import LayerModuli, check_core, layer_moduli
 from .elements import ElementSpec, element_spec

@@ -49,7 +49,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from cases.model import Beam, Material
+from sandwich.model import Beam, Material
 
 __all__ = ["LayerModuli", "PLANES", "CORE_MODELS", "ANTIPLANE_REFUSED", "check_core",
            "layer_moduli"]

@@ -24,8 +24,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from cases.modal import pair_modes
-from cases.model import Beam
+from sandwich.modal import pair_modes
+from sandwich.model import Beam
 
 __all__ = ["convergence_study", "ConvergenceStudy", "ModeConvergence", "observed_order",
            "SAFETY_FACTOR"]

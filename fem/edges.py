@@ -1,6 +1,6 @@
 """Edge conditions of the plane model and the rigid-body motions they admit.
 
-Per end, named as in :data:`cases.model.EDGE_CONDITIONS`:
+Per end, named as in :data:`sandwich.model.EDGE_CONDITIONS`:
 
 ``free``
     nothing held.
@@ -30,7 +30,7 @@ from __future__ import annotations
 import numpy as np
 import scipy.linalg as sla
 
-from cases.model import EDGE_CONDITIONS
+from sandwich.model import EDGE_CONDITIONS
 
 from .assembly import FeMatrices
 

@@ -38,7 +38,7 @@ import numpy as np
 import scipy.linalg as sla
 from scipy.optimize import brentq
 
-from cases.model import Beam
+from sandwich.model import Beam
 
 from .constitutive import layer_moduli
 
@@ -129,7 +129,7 @@ def simply_supported_modes(beam: Beam, f_max: float, *, plane: str = "strain",
 
     Examples
     --------
-    >>> from cases.model import Beam, Layer, Material
+    >>> from sandwich.model import Beam, Layer, Material
     >>> st = Material("st", 200e9, 0.0, 7800.0)
     >>> bar = Beam("bar", 1.0, 0.01, Layer(st, 0.01), Layer(st, 0.01), Layer(st, 0.01))
     >>> modes = simply_supported_modes(bar, 3000.0, plane="stress")

@@ -24,7 +24,7 @@ from dataclasses import dataclass
 import numpy as np
 from skfem import MeshQuad1
 
-from cases.model import Beam
+from sandwich.model import Beam
 
 __all__ = ["SandwichMesh", "LAYERS", "PAPER_MESH"]
 
@@ -53,7 +53,7 @@ class SandwichMesh:
 
     Examples
     --------
-    >>> from cases.model import Beam, Layer, Material
+    >>> from sandwich.model import Beam, Layer, Material
     >>> gc = Material("gc", 36e9, 0.3, 4400.0); pvc = Material("pvc", 50e6, 0.25, 52.06, G=20e6)
     >>> b = Beam("b", 0.3, 0.02, Layer(gc, 5e-4), Layer(pvc, 0.01905), Layer(gc, 5e-4))
     >>> m = SandwichMesh.of(b, 150, 1, 10)

@@ -49,7 +49,7 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-from cases.systems import BeamStage
+from sandwich.systems import BeamStage
 
 from .assembly import FeMatrices, assemble
 from .edges import admissible_rigid_modes, held_dofs, rigid_motions

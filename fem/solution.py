@@ -14,8 +14,8 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse as sp
 
-from cases.modal import ModalSolution, SkinShapes
-from cases.model import Beam
+from sandwich.modal import ModalSolution, SkinShapes
+from sandwich.model import Beam
 
 from .assembly import FeMatrices
 
@@ -26,7 +26,7 @@ __all__ = ["FemSolution", "line_interpolation"]
 class FemSolution(ModalSolution):
     """Modes of one beam by the plane FE model.
 
-    Attributes (besides those of :class:`cases.modal.ModalSolution`)
+    Attributes (besides those of :class:`sandwich.modal.ModalSolution`)
     ----------------------------------------------------------------
     matrices : FeMatrices
         The mesh, the basis and the layer matrices the modes come from.

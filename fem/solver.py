@@ -9,8 +9,8 @@ conditions leave free. The rigid-body modes the edges admit are built exactly
 As in ``hsapt``: ``f = sqrt(Re lambda) / (2 pi)``, ``eta = Im lambda / Re lambda``;
 every mode is normalised with the unconjugated transpose, ``x^T M x = 1``, M
 the consistent mass of the whole plane body (width b); the sign of each mode
-is fixed by :func:`cases.modal.orientation_signs` on the skin displacements at
-the 201 points of :meth:`cases.modal.ModalSolution.sample_points`, as in
+is fixed by :func:`sandwich.modal.orientation_signs` on the skin displacements at
+the 201 points of :meth:`sandwich.modal.ModalSolution.sample_points`, as in
 hsapt; modes are listed rigid first, then by ascending Re lambda.
 """
 
@@ -20,8 +20,8 @@ import math
 
 import numpy as np
 
-from cases.modal import classify, negative_loss_warnings, orientation_signs, skin_lever
-from cases.model import EDGE_CONDITIONS, Beam
+from sandwich.modal import classify, negative_loss_warnings, orientation_signs, skin_lever
+from sandwich.model import EDGE_CONDITIONS, Beam
 
 from .assembly import assemble
 from .constitutive import PLANES
@@ -72,7 +72,7 @@ def solve(beam: Beam, edges: tuple[str, str] = ("free", "free"), n_modes: int = 
     ----------
     beam : Beam
     edges : (str, str)
-        Left and right edge conditions, from :data:`cases.model.EDGE_CONDITIONS`.
+        Left and right edge conditions, from :data:`sandwich.model.EDGE_CONDITIONS`.
     n_modes : int
         Number of elastic modes.
     element : str

@@ -18,7 +18,7 @@ from __future__ import annotations
 import numpy as np
 import scipy.linalg as sla
 
-from cases.model import Beam
+from sandwich.model import Beam
 
 from .section import Section
 

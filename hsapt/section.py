@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from cases.model import Beam
+from sandwich.model import Beam
 
 __all__ = ["Section"]
 

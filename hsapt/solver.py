@@ -15,7 +15,7 @@ transpose, M the consistent mass of the kinetic energy (skins plus the core's
 linear-through-depth motion). With that normalisation the modal expansion of
 the receptance ``(K - omega^2 M)^{-1} = sum_n x_n x_n^T / (lambda_n - omega^2)``
 holds exactly for complex symmetric K, which is what the power flow uses. The
-remaining sign is fixed by :func:`cases.modal.orientation_signs` (the first
+remaining sign is fixed by :func:`sandwich.modal.orientation_signs` (the first
 skin displacement sample reaching half the mode's largest is positive).
 """
 
@@ -29,9 +29,9 @@ import numpy as np
 import scipy.linalg as sla
 import scipy.sparse as sp
 
-from cases.modal import (ModalSolution, SkinShapes, classify, negative_loss_warnings,
+from sandwich.modal import (ModalSolution, SkinShapes, classify, negative_loss_warnings,
                          orientation_signs, skin_lever)
-from cases.model import EDGE_CONDITIONS, Beam
+from sandwich.model import EDGE_CONDITIONS, Beam
 
 from .assembly import Mesh
 from .eigen import lowest_modes
@@ -47,7 +47,7 @@ RIGID_ORDER = ("axial", "translation", "rotation")
 class HsaptSolution(ModalSolution):
     """Modes of one beam by HSAPT.
 
-    Attributes (besides those of :class:`cases.modal.ModalSolution`)
+    Attributes (besides those of :class:`sandwich.modal.ModalSolution`)
     ----------------------------------------------------------------
     mesh : Mesh
     section : Section
@@ -95,7 +95,7 @@ def default_mesh(n_modes: int, beam: Beam | None = None) -> tuple[int, int]:
 
     Examples
     --------
-    >>> from cases.model import Beam, Layer, Material
+    >>> from sandwich.model import Beam, Layer, Material
     >>> gc = Material("gc", 36e9, 0.3, 4400.0); pvc = Material("pvc", 50e6, 0.25, 52.06, G=20e6)
     >>> b = Beam("b", 0.3, 0.02, Layer(gc, 5e-4), Layer(pvc, 0.01905), Layer(gc, 5e-4))
     >>> long = Beam("long", 0.6, 0.02, b.top, b.core, b.bottom)
@@ -126,7 +126,7 @@ def solve(beam: Beam, edges: tuple[str, str] = ("free", "free"), n_modes: int = 
     ----------
     beam : Beam
     edges : (str, str)
-        Left and right edge conditions, from :data:`cases.model.EDGE_CONDITIONS`.
+        Left and right edge conditions, from :data:`sandwich.model.EDGE_CONDITIONS`.
     n_modes : int
         Number of elastic modes.
     elements, degree : int, optional
@@ -139,7 +139,7 @@ def solve(beam: Beam, edges: tuple[str, str] = ("free", "free"), n_modes: int = 
 
     Examples
     --------
-    >>> from cases.model import Beam, Layer, Material
+    >>> from sandwich.model import Beam, Layer, Material
     >>> gc = Material("gc", 36e9, 0.3, 4400.0); pvc = Material("pvc", 50e6, 0.25, 52.06, G=20e6)
     >>> b = Beam("b", 0.3, 0.02, Layer(gc, 5e-4), Layer(pvc, 0.01905), Layer(gc, 5e-4))
     >>> s = solve(b, ("free", "free"), 3)

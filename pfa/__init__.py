@@ -27,7 +27,7 @@ from .response import ChainResponse
 from .twoport import TwoPort
 
 # The rest loads on first use (PEP 562): every ``sandwich-vv`` command imports
-# pfa.cli to build its parser, and ``modes`` should not pay for hsapt, the
+# cases.power_cli to build its parser, and ``modes`` should not pay for hsapt, the
 # beams' mobilities or scipy.signal.
 _LAZY = {
     **dict.fromkeys(("beam_mobility", "beam_modes", "modal_mobility", "port_modes"), "beams"),

@@ -31,8 +31,8 @@ from functools import lru_cache
 
 import numpy as np
 
-from cases.model import Beam
-from cases.systems import BeamStage
+from sandwich.model import Beam
+from sandwich.systems import BeamStage
 from hsapt import HsaptSolution, solve
 
 from .twoport import TwoPort

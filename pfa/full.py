@@ -43,7 +43,7 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-from cases.systems import BeamStage, IsolatorSet, MachineSet, System
+from sandwich.systems import BeamStage, IsolatorSet, MachineSet, System
 from hsapt import Mesh, Section
 
 from .isolators import isolator_matrices

@@ -41,7 +41,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse as sp
 
-from cases.systems import BeamStage, System
+from sandwich.systems import BeamStage, System
 from fem.ports import DEFAULT_PATCH  # contact footprint [m]; the reason is given there
 
 from .full import Block, FullModel, assemble_blocks, full_response, lumped_block

@@ -25,7 +25,7 @@ from __future__ import annotations
 import numpy as np
 import scipy.sparse as sp
 
-from cases.systems import IsolatorSet
+from sandwich.systems import IsolatorSet
 
 from .twoport import TwoPort, diagonal
 

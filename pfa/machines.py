@@ -28,7 +28,7 @@ from __future__ import annotations
 import numpy as np
 import scipy.sparse as sp
 
-from cases.systems import MachineSet
+from sandwich.systems import MachineSet
 
 from .twoport import TwoPort
 

@@ -20,7 +20,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from cases.systems import BeamStage, IsolatorSet, MachineSet, System
+from sandwich.systems import BeamStage, IsolatorSet, MachineSet, System
 
 from .beams import beam_mobility
 from .direct import direct

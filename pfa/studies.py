@@ -24,7 +24,7 @@ from typing import Callable
 
 import numpy as np
 
-from cases.systems import System
+from sandwich.systems import System
 
 from .power import PowerResult, power_flow
 

@@ -18,7 +18,7 @@ settings.register_profile("nightly", max_examples=1000, deadline=60_000,
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "default"))
 
 from cases.loader import CASES_DIR, load_case  # noqa: E402
-from cases.model import Beam, Layer, Material  # noqa: E402
+from sandwich.model import Beam, Layer, Material  # noqa: E402
 
 
 @pytest.fixture(scope="session")

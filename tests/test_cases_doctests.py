@@ -5,7 +5,7 @@ import importlib
 
 import pytest
 
-MODULES = ["cases.errors", "cases.schema", "cases.loader", "cases.outputs", "cases.limits"]
+MODULES = ["sandwich.errors", "cases.schema", "cases.loader", "cases.outputs", "cases.limits"]
 
 
 @pytest.mark.parametrize("name", MODULES)

@@ -26,7 +26,7 @@ import pytest
 
 import fem
 import hsapt
-from cases.modal import mac_matrix, pair_modes
+from sandwich.modal import mac_matrix, pair_modes
 from fem.exact import simply_supported_modes
 
 CASES = [("beam_b_lossy", "free"), ("beam_b_lossy", "clamped"),

@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 
 import fem
-from cases.model import Beam, Layer, Material
+from sandwich.model import Beam, Layer, Material
 from fem.exact import simply_supported_modes
 
 

@@ -37,7 +37,7 @@ def test_eigenpairs_normalisation_and_signs(request, beam_name, edges):
     s = sol.skin_shapes(sol.sample_points()).stacked()
     mag = np.abs(s)
     first = np.argmax(mag >= 0.5 * mag.max(axis=1, keepdims=True), axis=1)
-    assert np.all(s[np.arange(s.shape[0]), first].real > 0)  # cases.modal.orientation_signs
+    assert np.all(s[np.arange(s.shape[0]), first].real > 0)  # sandwich.modal.orientation_signs
     eta = sol.loss_factor[sol.elastic]
     if beam.is_lossy:
         assert np.all((eta > 0) & (eta < max(l.material.eta for l in beam.layers)))

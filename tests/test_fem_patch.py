@@ -16,7 +16,7 @@ import pytest
 import scipy.sparse.linalg as spla
 from skfem import Basis, ElementVector, MeshQuad1
 
-from cases.model import Material
+from sandwich.model import Material
 from fem.assembly import stiffness_matrix
 from fem.constitutive import ANTIPLANE_REFUSED, LayerModuli
 from fem.edges import component_of_dofs

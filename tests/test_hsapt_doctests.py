@@ -5,7 +5,7 @@ import importlib
 
 import pytest
 
-MODULES = ["hsapt", "hsapt.basis", "hsapt.solver", "cases.errors", "cases.loader", "cases.model",
+MODULES = ["hsapt", "hsapt.basis", "hsapt.solver", "sandwich.errors", "cases.loader", "sandwich.model",
            "cases.schema", "cases.systems"]
 
 

@@ -1,9 +1,9 @@
-"""cases.modal.pair_modes: optimal against greedy assignment, and fem with fem."""
+"""sandwich.modal.pair_modes: optimal against greedy assignment, and fem with fem."""
 
 import numpy as np
 
 import fem
-from cases.modal import ModalSolution, SkinShapes, pair_modes
+from sandwich.modal import ModalSolution, SkinShapes, pair_modes
 
 
 class Prescribed(ModalSolution):
@@ -57,7 +57,7 @@ def test_orientation_signs_do_not_flip_on_ties():
     on the largest sample alone flips with round-off, this one does not."""
     import numpy as np
 
-    from cases.modal import SkinShapes, orientation_signs
+    from sandwich.modal import SkinShapes, orientation_signs
 
     x = np.linspace(0, 1, 11)
     w = np.cos(np.pi * x)[None, :]  # +1 at x = 0, -1 at x = 1

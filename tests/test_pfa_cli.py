@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from cases.cli import main
-from cases.errors import CaseError
+from sandwich.errors import CaseError
 from cases.loader import load_case
 
 from _pfa_common import SECTION4, section4

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from cases.systems import Excitation, FrequencyGrid, IsolatorSet, MachineSet, System
+from sandwich.systems import Excitation, FrequencyGrid, IsolatorSet, MachineSet, System
 from pfa import (TwoPort, direct, isolator_mobility, machine_mobility, power_flow, progressive,
                  rigid_point_mobility)
 from pfa.isolators import isolator_matrices

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from cases.systems import BeamStage
+from sandwich.systems import BeamStage
 from pfa import beam_mobility, power_flow, progressive, stage_mobility
 from pfa.beams import beam_modes
 

@@ -4,7 +4,7 @@ import copy
 
 import pytest
 
-from cases.errors import CaseError
+from sandwich.errors import CaseError
 from cases.loader import CASES_DIR, read_toml
 from cases.uq.params import get_value, parse_path, set_values, validate
 from cases.uq.spec import quantity_names, validate_study

@@ -8,7 +8,7 @@ from typing import Any
 import numpy as np
 
 from ..loader import Case
-from ..model import parse_edges
+from sandwich.model import parse_edges
 from ..results import RunContext, StudyResult
 from ..schema import Table
 

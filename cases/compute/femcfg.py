@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from ..errors import CaseError
+from sandwich.errors import CaseError
 from ..schema import MAX_COUNT, Table
 
 __all__ = ["FemMesh", "FemConfig", "read_mesh", "read_meshes", "read_fem", "fem_solve"]

@@ -190,7 +190,7 @@ class Table2(StudyType):
         plane-stress diagnosis; HSAPT against plane-stress FE (cross-model)."""
         import pandas as pd  # (loaded when a study runs, not when a case is read)
         import fem
-        from cases.modal import mac_matrix, pair_modes
+        from sandwich.modal import mac_matrix, pair_modes
 
         from .femcfg import fem_solve
 
@@ -371,7 +371,7 @@ def _paired(hs, fe, n_points: int = 201):
     with indices, kinds, frequencies, loss factors and the MAC on the skin
     deflections (w_t, w_b), on the axial displacements (u_t, u_b) and on all four.
     """
-    from cases.modal import mac_matrix, pair_modes
+    from sandwich.modal import mac_matrix, pair_modes
 
     pairs = {p.i: p for p in pair_modes(hs, fe, n_points=n_points)}
     x = np.linspace(0.0, hs.beam.length, n_points)
@@ -586,7 +586,7 @@ class BeamReport(StudyType):
         return frozenset(q)
 
     def read_params(self, t: Table, case: Case) -> ReportParams:
-        from cases.model import parse_edges
+        from sandwich.model import parse_edges
 
         from .femcfg import ELEMENTS, PLANES, read_meshes
 

@@ -25,7 +25,7 @@ import math
 import sys
 from pathlib import Path
 
-from ..errors import CaseError
+from sandwich.errors import CaseError
 from . import db as hdb
 from .compare import DEFAULT_DRIFT, compare, is_run_ref, load_side, trend
 

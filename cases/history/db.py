@@ -36,7 +36,7 @@ from sqlalchemy import (Boolean, Column, Float, ForeignKey, Index, Integer, Meta
 from sqlalchemy.engine import URL, Engine, make_url
 from sqlalchemy.exc import ArgumentError, NoSuchModuleError, SQLAlchemyError
 
-from ..errors import CaseError
+from sandwich.errors import CaseError
 
 __all__ = ["History", "HistoryError", "NoHistoryError", "open_history", "record_run",
            "resolve_url", "default_db_path", "load_report_dir", "list_runs", "check_series",

@@ -10,7 +10,7 @@ named by its key path as the loader's error messages name it::
 :func:`set_values` sets values on a copy of the raw TOML data and
 :func:`validate` runs the copy through the case loader, so a value that the
 loader would refuse in a file (a negative modulus, a Poisson's ratio of 0.6)
-is refused here with the same :class:`~cases.errors.CaseError`, naming the key.
+is refused here with the same :class:`~sandwich.errors.CaseError`, naming the key.
 
 Examples
 --------
@@ -33,7 +33,7 @@ import re
 from pathlib import Path
 from typing import Any, Mapping
 
-from ..errors import CaseError
+from sandwich.errors import CaseError
 
 __all__ = ["parse_path", "format_path", "get_value", "set_values", "validate",
            "strip_studies", "CaseSource", "read_case_source"]

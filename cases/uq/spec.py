@@ -3,7 +3,7 @@
 Every key is checked with the project's strict reader (:class:`cases.schema.Table`):
 an unknown key, a bad value, a parameter path that does not lead to a number
 of the case, a beam or system the case does not have, raise
-:class:`~cases.errors.CaseError` with the file and the exact key path
+:class:`~sandwich.errors.CaseError` with the file and the exact key path
 (``studies.mc.parameters[2].cov``).
 
 A sweep::
@@ -60,8 +60,8 @@ import math
 from dataclasses import dataclass
 import numpy as np
 
-from ..errors import CaseError
-from ..model import parse_edges
+from sandwich.errors import CaseError
+from sandwich.model import parse_edges
 from ..schema import Table
 from .design import COMBINE, DESIGNS, DISTRIBUTIONS, Distribution, check_correlation
 from .params import get_value, validate

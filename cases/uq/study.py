@@ -27,7 +27,7 @@ from typing import Any, Callable
 
 import numpy as np
 
-from ..errors import CaseError
+from sandwich.errors import CaseError
 from .design import grid, monte_carlo_design, saltelli_design
 from .engine import Engine, PointJob
 from .params import read_case_source, set_values, strip_studies, validate

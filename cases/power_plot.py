@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from cases.errors import CaseError
+from sandwich.errors import CaseError
 
 __all__ = ["plot_power", "plot_study"]
 

@@ -15,7 +15,7 @@ import json
 import sys
 from pathlib import Path
 
-from cases.errors import CaseError, option_error
+from sandwich.errors import CaseError, option_error
 from cases.limits import add_max_memory_option, admit, max_memory, power_estimate
 from cases.outputs import atomic_file, check_output_file, plot_formats
 from cases.schema import MAGNITUDE
@@ -132,7 +132,7 @@ def cmd_power(args) -> int:
     if args.csv:
         write_csv(result, args.csv)
     if args.plot:
-        from pfa.plot import plot_power
+        from cases.power_plot import plot_power
 
         with atomic_file(args.plot) as tmp:
             plot_power({args.method: result}, tmp,

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import argparse
 
-from cases.errors import option_error
+from sandwich.errors import option_error
 
 __all__ = ["add_arguments", "solve_from_args", "check_model_options", "FEM_OPTIONS"]
 
@@ -51,8 +51,8 @@ def check_model_options(args) -> None:
 
 def solve_from_args(args, beam, edges):
     """Validate the fem options, solve, and write ``--vtu`` if asked."""
-    from .constitutive import PLANES, check_core
-    from .elements import ELEMENTS
+    from fem.constitutive import PLANES, check_core
+    from fem.elements import ELEMENTS
 
     check_model_options(args)
     element = args.element or "q9"
@@ -74,7 +74,7 @@ def solve_from_args(args, beam, edges):
         from cases.outputs import check_output_dir
 
         check_output_dir(args.vtu, "--vtu")
-    from .solver import default_mesh, solve
+    from fem.solver import default_mesh, solve
 
     _admit(args, beam, element, default_mesh(element, args.modes))
     try:

@@ -18,8 +18,8 @@ import numpy as np
 
 from cases.outputs import atomic_file
 
-from .mesh import LAYERS
-from .solution import FemSolution
+from fem.mesh import LAYERS
+from fem.solution import FemSolution
 
 __all__ = ["write_vtu", "vtu_mesh"]
 
