@@ -34,10 +34,14 @@ import scipy.linalg as sla
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-from sandwich.spectrum import (Completeness, check_eigenpairs, lowest_complete, negative_count,
-                               projection_count)
+from sandwich.spectrum import (Completeness, IncompleteSpectrum, check_eigenpairs, lowest_complete,
+                               negative_count, projection_count)
 
 __all__ = ["lowest_modes", "factorize", "BandedCholesky", "BandedLU", "bandwidth"]
+
+#: Largest pencil solved densely when no count closes (loss factors too large for
+#: the gaps of the spectrum).
+DENSE_FALLBACK = 4000
 
 #: Largest ``n kd^2`` for a banded Cholesky (real) and a banded LU (complex, about
 #: eight times the work) before SuperLU is used instead.
@@ -163,7 +167,11 @@ def lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int, *, sigma: float,
     the k-th: by a Sturm count of ``Re K - mu M`` (elastic), by the
     continuation from the elastic pencil (lossy; ``Re K`` is the elastic
     stiffness, ``Im K <= eta_max Re K``), or, with loss factors too large for
-    the gaps of the spectrum, by the argument principle.
+    the gaps of the spectrum, by the projection count; if that fails too, a
+    pencil of at most :data:`DENSE_FALLBACK` unknowns is solved densely (every
+    eigenvalue), and a larger one raises
+    :class:`sandwich.spectrum.IncompleteSpectrum` rather than return a list
+    that may have a gap.
 
     Parameters
     ----------
@@ -254,5 +262,21 @@ def lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int, *, sigma: float,
         return projection_count(Phi.T @ (K @ Phi), lam_e.real, mu, eta_max, cut, n_rigid)
 
     fallback = projection if is_complex else None
-    return lowest_complete(solve, k, count_below=count_below, eta_max=eta_max if is_complex else 0.0,
-                           n_rigid=n_rigid, available=n - n_rigid - 2, fallback=fallback)
+    try:
+        return lowest_complete(solve, k, count_below=count_below,
+                               eta_max=eta_max if is_complex else 0.0, n_rigid=n_rigid,
+                               available=n - n_rigid - 2, fallback=fallback)
+    except IncompleteSpectrum:
+        if n > DENSE_FALLBACK:
+            raise
+        return _dense_all(K, M, k, n_rigid)
+
+
+def _dense_all(K, M, k, n_rigid):
+    """Every eigenpair of a small pencil (dense QZ), the rigid ones dropped."""
+    lam, X = sla.eig(K.toarray(), M.toarray())
+    order = np.argsort(lam.real)[n_rigid:n_rigid + k]
+    lam, X = lam[order].astype(complex), X[:, order]
+    n = K.shape[0]
+    return lam, X, Completeness("dense-all", float(np.max(lam.real)), n, n, k + n_rigid, 1,
+                                {"eigenvalues_computed": n})

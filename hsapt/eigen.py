@@ -58,8 +58,9 @@ def lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int, massless: np.ndarray, *
     ``Re lambda``, whatever their loss factors. The list is shown complete by
     :mod:`sandwich.spectrum`: a Sturm count of the elastic pencil at a cut
     above the k-th mode (real K), the whole spectrum (dense complex K), or the
-    continuation from the elastic pencil (sparse complex K, with the argument
-    principle as the last resort).
+    continuation from the elastic pencil or the projection count (sparse
+    complex K; where the loss factors are too large for the gaps of the
+    spectrum, the whole condensed pencil is solved densely after all).
 
     Parameters
     ----------
@@ -136,8 +137,13 @@ def lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int, massless: np.ndarray, *
             return projection_count(Y.T @ (Ks @ Y), lam_e.real, mu, eta_max, cut, n_zero)
 
         fallback = projection if is_complex else None
-        lam, X, cert = lowest_complete(solve, k, count_below=count_below, eta_max=eta_max,
-                                       n_rigid=n_zero, available=available, fallback=fallback)
+        try:
+            lam, X, cert = lowest_complete(solve, k, count_below=count_below, eta_max=eta_max,
+                                           n_rigid=n_zero, available=available, fallback=fallback)
+        except IncompleteSpectrum:
+            # loss factors too large for any gap of the spectrum (a core with eta = 0.5):
+            # the whole condensed pencil, densely, is complete by construction
+            lam, X, cert = _dense_condensed(Ks, Ms, Ke, dd, t, k, n_zero, sigma, eta_max)
     return lam, X * d[:, None], cert
 
 

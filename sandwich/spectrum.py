@@ -326,7 +326,7 @@ def certify(lam: np.ndarray, k: int, count_below: Callable[[float], int], *, eta
     return None
 
 
-def check_eigenpairs(K, M, lam: np.ndarray, X: np.ndarray, *, residual: float = 1e-6,
+def check_eigenpairs(K, M, lam: np.ndarray, X: np.ndarray, *, residual: float = 1e-4,
                      independence: float = 1e-8) -> None:
     """Refuse computed pairs that could make a count close falsely.
 
@@ -336,7 +336,10 @@ def check_eigenpairs(K, M, lam: np.ndarray, X: np.ndarray, *, residual: float = 
     ``|K x - lambda M x| / (|K x| + |lambda| |M x|)`` below ``residual``) and
     the pairs must be linearly independent (the smallest eigenvalue of the
     Gram matrix ``X^H M X`` of the M-normalised vectors above
-    ``independence``).
+    ``independence``). A spurious pair has a residual of order one; 1e-4
+    leaves room for the solves with ``K - sigma M`` on fine meshes of thin
+    stiff skins (condition numbers above 1e12), whose eigenvalues, taken as
+    Rayleigh quotients, are accurate to the residual squared.
 
     Raises
     ------
