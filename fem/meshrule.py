@@ -1,0 +1,447 @@
+"""Default FE meshes that follow the beam, and warnings for meshes that cannot
+resolve the modes asked.
+
+STUDY_PLACEHOLDER
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+from cases.model import Beam
+
+from .constitutive import PLANES, LayerModuli
+from .elements import ELEMENTS
+
+__all__ = ["default_mesh", "mesh_plan", "adequacy", "MeshPlan", "WaveEstimate",
+           "wave_estimate", "shear_lag_length", "dofs", "negative_loss_factor_warning",
+           "Q9_PER_HALF_WAVE", "Q9_PER_SHEAR_LAG", "Q9_SKIN_ASPECT", "Q9_CORE_PER_HALF_WAVE",
+           "BILINEAR_FACTOR", "MAX_DOFS", "TARGET"]
+
+#: Accuracy the default q9 mesh aims at (simply supported, against :mod:`fem.exact`):
+#: every requested frequency within ``freq`` relative and every loss factor
+#: within ``eta`` relative (of ``max(|eta_exact|, 0.01 max eta_layer)``).
+TARGET = {"freq": 1e-3, "eta": 1e-2}
+
+#: q9 elements per half-wavelength of the shortest wave at the highest frequency asked.
+Q9_PER_HALF_WAVE = 9.0
+#: q9 elements per shear-lag length (the skins' slip boundary layer at clamped or free ends).
+Q9_PER_SHEAR_LAG = 2.0
+#: Largest q9 element length over the thinnest skin's thickness.
+Q9_SKIN_ASPECT = 100.0
+#: q9 element layers through the core per half-wavelength of the through-thickness
+#: variation (the core's shear wave, or the decay of the shortest wave along the span).
+Q9_CORE_PER_HALF_WAVE = 3.0
+#: At least this many q9 layers through the core, and through each skin.
+Q9_MIN_CORE, Q9_MIN_SKIN = 2, 1
+#: The bilinear elements (q4, q4-bbar, q4i) get this many times q9's elements in
+#: every direction (the same nodes).
+BILINEAR_FACTOR = 2
+#: The estimated frequency of mode n is the lower of the n-th flexural mode and
+#: this factor times the n-th frequency counted over every branch
+#: (:func:`_nth_branch_frequency`).
+SPECTRUM_MARGIN = 1.25
+#: Largest number of unknowns of a default mesh (2 per node).
+MAX_DOFS = 300_000
+
+
+def shear_lag_length(beam: Beam) -> float:
+    """The length [m] over which the skins' relative axial slip decays from an
+    end, ``1 / kappa``, ``kappa^2 = (G_c / t_c) (1 / (E_t t_t) + 1 / (E_b t_b))``
+    (the formula of :func:`hsapt.solver.shear_lag_length`, repeated here: the FE
+    package does not import HSAPT).
+
+    Examples
+    --------
+    >>> from cases.model import Beam, Layer, Material
+    >>> gc = Material("gc", 36e9, 0.3, 4400.0); pvc = Material("pvc", 50e6, 0.25, 52.06, G=20e6)
+    >>> b = Beam("b", 0.3, 0.02, Layer(gc, 5e-4), Layer(pvc, 0.01905), Layer(gc, 5e-4))
+    >>> round(b.length / shear_lag_length(b), 2)
+    3.24
+    """
+    t, c, b = beam.top, beam.core, beam.bottom
+    k2 = c.material.G / c.thickness * (1.0 / (t.material.E * t.thickness)
+                                       + 1.0 / (b.material.E * b.thickness))
+    return 1.0 / math.sqrt(k2)
+
+
+@dataclass(frozen=True)
+class WaveEstimate:
+    """Where the highest mode asked lies, from a sandwich dispersion estimate.
+
+    Attributes
+    ----------
+    n_modes : int
+    frequency_hz : float
+        Upper estimate of the frequency of mode ``n_modes`` [Hz].
+    k_along : float
+        The largest wavenumber along the span among the waves that propagate
+        at that frequency [rad/m].
+    wave : str
+        Which wave that is (``flexural``, ``top skin bending``, ``bottom skin
+        bending``, ``core shear``).
+    k_core : float
+        Wavenumber of the through-thickness variation in the core [rad/m].
+    """
+
+    n_modes: int
+    frequency_hz: float
+    k_along: float
+    wave: str
+    k_core: float
+
+    @property
+    def half_wavelength(self) -> float:
+        """pi / k_along [m]."""
+        return math.pi / self.k_along
+
+
+def _section(beam: Beam, plane: str):
+    """Per unit width: skins' axial (A) and bending (D) stiffness and mass, core
+    moduli, and the sandwich's D_0, D_f, S, m."""
+    b = beam.width
+    out = {}
+    for name in ("top", "bottom"):
+        layer = getattr(beam, name)
+        m = LayerModuli.of(layer.material, plane)
+        E1 = m.C11 - m.C12 ** 2 / m.C22  # a thin layer: sigma_yy = 0
+        t = layer.thickness
+        out[name] = dict(A=E1 * t * b, D=E1 * t ** 3 * b / 12, m=layer.material.rho * t * b, t=t)
+    cm = LayerModuli.of(beam.core.material, plane)
+    c = beam.core.thickness
+    t_t, t_b = beam.top.thickness, beam.bottom.thickness
+    d = c + 0.5 * (t_t + t_b)
+    At, Ab = out["top"]["A"], out["bottom"]["A"]
+    D0 = d * d * At * Ab / (At + Ab) + (cm.C11 - cm.C12 ** 2 / cm.C22) * c ** 3 * b / 12
+    Df = out["top"]["D"] + out["bottom"]["D"]
+    S = beam.core.material.G * b * d * d / c
+    mc = beam.core.material.rho * c * b
+    return out, dict(D0=D0, Df=Df, S=S, m=beam.mass_per_length, mc=mc, c=c,
+                     C22=cm.C22 * b, G=beam.core.material.G, rho_c=beam.core.material.rho)
+
+
+def _flexural_omega2(k: float, sec) -> float:
+    """omega^2 of the sandwich's flexural wave of wavenumber k (thick faces,
+    shear-flexible core, no rotary inertia: Allen's partial deflections)."""
+    D0, Df, S, m = sec["D0"], sec["Df"], sec["S"], sec["m"]
+    return k ** 4 * (Df + D0 * S / (S + k * k * D0)) / m
+
+
+def _flexural_k(omega2: float, sec) -> float:
+    """Inverse of :func:`_flexural_omega2` (it increases with k)."""
+    lo, hi = 0.0, 1.0
+    while _flexural_omega2(hi, sec) < omega2:
+        hi *= 2.0
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if _flexural_omega2(mid, sec) < omega2 else (lo, mid)
+        if hi - lo <= 1e-12 * hi:
+            break
+    return hi
+
+
+def _nth_branch_frequency(beam: Beam, n: int, plane: str) -> float:
+    """The n-th lowest frequency [Hz] of a simply supported beam counted over
+    approximate branches, each at the wavenumbers ``j pi / L``: flexural
+    (:func:`_flexural_omega2`), axial (skins together), sliding and thickness
+    (skins against each other on the core's shear and transverse stiffness,
+    each skin carrying a third of the core's mass) and the core's own layer
+    modes between the skins (shear and compressional, ``m pi / c`` across
+    its depth, m >= 1)."""
+    skins, sec = _section(beam, plane)
+    L, c, b = beam.length, sec["c"], beam.width
+    cm = LayerModuli.of(beam.core.material, plane)
+    rho_c = beam.core.material.rho
+    mt, mb = (skins[s]["m"] + sec["mc"] / 3 for s in ("top", "bottom"))
+    A = skins["top"]["A"] + skins["bottom"]["A"]
+    Dr = max(skins["top"]["D"] / mt, skins["bottom"]["D"] / mb)
+    Ar = max(skins["top"]["A"] / mt, skins["bottom"]["A"] / mb)
+    slide = sec["G"] * b / c * (1 / mt + 1 / mb)
+    thick = sec["C22"] / c * (1 / mt + 1 / mb)
+    w2 = []
+    for j in range(0, n + 1):
+        k = j * math.pi / L
+        if j:
+            w2 += [_flexural_omega2(k, sec), k * k * A / sec["m"]]
+        w2 += [slide + k * k * Ar, thick + k ** 4 * Dr]
+        for m in range(1, n + 1):
+            ky = m * math.pi / c
+            w2 += [(ky * ky * cm.G + k * k * cm.C11) / rho_c, (ky * ky * cm.C22 + k * k * cm.G) / rho_c]
+    w2 = sorted(w2)
+    return math.sqrt(w2[n - 1]) / (2 * math.pi)
+
+
+def wave_estimate(beam: Beam, n_modes: int, edges=("free", "free"),
+                  plane: str = "strain") -> WaveEstimate:
+    """Estimate the highest frequency asked and the shortest waves there.
+
+    The n-th elastic mode lies at or below the n-th flexural one (axial,
+    sliding and thickness modes only interleave below it), whose wavenumber
+    is ``(n + delta) pi / L`` (``delta = 0`` simply supported at both ends, 1
+    otherwise, conservatively). Its frequency is taken from the sandwich
+    flexural dispersion (thick faces, shear-flexible core, no rotary inertia;
+    the plane model's flexural branch lies below it, so this errs high). At
+    that frequency the shortest waves along the span are the largest of
+
+    * the flexural wavenumber itself;
+    * each skin's own bending wave on the core's transverse stiffness,
+      ``k^4 = (omega^2 m_s' - C22_c / c) / D_s`` with ``m_s' = m_s + m_c / 3``,
+      once it propagates (above the skins' thickness resonance);
+    * the core's shear wave ``omega sqrt(rho_c / G_c)``.
+
+    Through the core the variation has the wavenumber
+    ``max(k_along, omega sqrt(rho_c / G_c))``: the core's shear wave across
+    its depth, or the decay of the shortest wave away from the skins.
+
+    Parameters
+    ----------
+    beam : Beam
+    n_modes : int
+    edges : (str, str)
+    plane : str
+
+    Returns
+    -------
+    WaveEstimate
+
+    Examples
+    --------
+    >>> from cases.model import Beam, Layer, Material
+    >>> gc = Material("gc", 36e9, 0.3, 4400.0); pvc = Material("pvc", 50e6, 0.25, 52.06, G=20e6)
+    >>> b = Beam("b", 0.3, 0.02, Layer(gc, 5e-4), Layer(pvc, 0.01905), Layer(gc, 5e-4))
+    >>> w = wave_estimate(b, 1, ("simply-supported", "simply-supported"))
+    >>> round(w.frequency_hz), w.wave        # exact plane strain: 738 Hz
+    (758, 'flexural')
+    """
+    if plane not in PLANES:
+        raise ValueError(f"unknown plane {plane!r}; choose from {', '.join(PLANES)}")
+    skins, sec = _section(beam, plane)
+    delta = 0 if tuple(edges) == ("simply-supported", "simply-supported") else 1
+    k_n = (n_modes + delta) * math.pi / beam.length
+    w2 = min(_flexural_omega2(k_n, sec),
+             (SPECTRUM_MARGIN * 2 * math.pi) ** 2 * _nth_branch_frequency(beam, n_modes + delta, plane) ** 2)
+    cands = {"flexural": _flexural_k(w2, sec),
+             "core shear": math.sqrt(w2 * sec["rho_c"] / sec["G"])}
+    spring = sec["C22"] / sec["c"]
+    for name in ("top", "bottom"):
+        s = skins[name]
+        excess = w2 * (s["m"] + sec["mc"] / 3) - spring
+        if excess > 0:
+            cands[f"{name} skin bending"] = (excess / s["D"]) ** 0.25
+    wave = max(cands, key=cands.get)
+    k = cands[wave]
+    return WaveEstimate(n_modes=int(n_modes), frequency_hz=math.sqrt(w2) / (2 * math.pi),
+                        k_along=k, wave=wave, k_core=max(k, cands["core shear"]))
+
+
+def dofs(element: str, nx: int, ny_skin: int, ny_core: int) -> int:
+    """Number of unknowns (2 per node, before the edge conditions) of a mesh."""
+    ny = 2 * ny_skin + ny_core
+    if element == "q9":
+        return 2 * (2 * nx + 1) * (2 * ny + 1)
+    return 2 * (nx + 1) * (ny + 1)
+
+
+@dataclass(frozen=True)
+class MeshPlan:
+    """A default mesh and why it is what it is.
+
+    Attributes
+    ----------
+    element : str
+    mesh : (int, int, int)
+        (nx, ny_skin, ny_core).
+    wave : WaveEstimate
+    nx_needs : dict
+        The element count along the span each criterion asks for (q9
+        elements, before the bilinear factor): ``half-wave``, ``shear-lag``,
+        ``skin aspect``, ``minimum``.
+    dofs : int
+        Unknowns of the mesh.
+    capped : bool
+        True when :data:`MAX_DOFS` made the mesh coarser than the criteria ask.
+    warnings : list of str
+        :func:`adequacy` of the mesh (empty unless capped).
+    """
+
+    element: str
+    mesh: tuple[int, int, int]
+    wave: WaveEstimate
+    nx_needs: dict
+    dofs: int
+    capped: bool
+    warnings: list = field(default_factory=list)
+
+
+def _requirements(beam: Beam, n_modes: int, edges, plane: str):
+    """What q9 needs: (nx_needs, ny_skin, ny_core, wave)."""
+    w = wave_estimate(beam, n_modes, edges, plane)
+    L = beam.length
+    t_min = min(beam.top.thickness, beam.bottom.thickness)
+    needs = {"half-wave": math.ceil(Q9_PER_HALF_WAVE * L / w.half_wavelength),
+             "shear-lag": math.ceil(Q9_PER_SHEAR_LAG * L / shear_lag_length(beam)),
+             "skin aspect": math.ceil(L / (Q9_SKIN_ASPECT * t_min)),
+             "minimum": 20}
+    kc = w.k_core
+    ny_core = max(Q9_MIN_CORE, math.ceil(Q9_CORE_PER_HALF_WAVE * beam.core.thickness * kc / math.pi))
+    t_max = max(beam.top.thickness, beam.bottom.thickness)
+    ny_skin = max(Q9_MIN_SKIN, math.ceil(Q9_CORE_PER_HALF_WAVE * t_max * w.k_along / math.pi))
+    return needs, ny_skin, ny_core, w
+
+
+def mesh_plan(element: str, n_modes: int, beam: Beam, edges=("free", "free"),
+              plane: str = "strain", max_dofs: int = MAX_DOFS) -> MeshPlan:
+    """The default mesh with its reasons and cost (see :func:`default_mesh`)."""
+    if element not in ELEMENTS:
+        raise ValueError(f"unknown element {element!r}; choose from {', '.join(ELEMENTS)}")
+    if n_modes < 1:
+        raise ValueError("n_modes must be at least 1")
+    needs, ns, nc, w = _requirements(beam, n_modes, edges, plane)
+    nx = max(needs.values())
+    f = 1 if element == "q9" else BILINEAR_FACTOR
+    nx, ns, nc = f * nx, f * ns, f * nc
+    capped = False
+    if dofs(element, nx, ns, nc) > max_dofs:
+        capped = True
+        per_column = dofs(element, 1, ns, nc) - dofs(element, 0, ns, nc)
+        nx = max(1, (max_dofs - dofs(element, 0, ns, nc)) // per_column)
+    mesh = (int(nx), int(ns), int(nc))
+    warn = adequacy(element, *mesh, beam, n_modes=n_modes, edges=edges, plane=plane) if capped else []
+    return MeshPlan(element, mesh, w, needs, dofs(element, *mesh), capped, warn)
+
+
+def default_mesh(element: str, n_modes: int, beam: Beam, edges=("free", "free"),
+                 plane: str = "strain") -> tuple[int, int, int]:
+    """(nx, ny_skin, ny_core) for the lowest ``n_modes`` elastic modes of ``beam``.
+
+    For q9, the largest of (see the module docstring for the study behind
+    the constants)
+
+    * ``Q9_PER_HALF_WAVE`` elements per half-wavelength of the shortest wave
+      at the estimated frequency of mode ``n_modes`` (:func:`wave_estimate`);
+    * ``Q9_PER_SHEAR_LAG`` per shear-lag length (:func:`shear_lag_length`);
+    * element length at most ``Q9_SKIN_ASPECT`` times the thinnest skin;
+    * 20;
+
+    along the span; through the core ``Q9_CORE_PER_HALF_WAVE`` layers per
+    half-wavelength of the through-thickness variation (at least
+    ``Q9_MIN_CORE``), and the same rule through each skin (at least one).
+    The bilinear elements get ``BILINEAR_FACTOR`` times as many in every
+    direction. No mesh has more than ``MAX_DOFS`` unknowns: beyond, nx is cut
+    and :func:`adequacy` says what the mesh cannot resolve
+    (:func:`mesh_plan` returns the reasons, the cost and those warnings).
+
+    Parameters
+    ----------
+    element : str
+        ``q4``, ``q4-bbar``, ``q4i`` or ``q9``.
+    n_modes : int
+        Number of elastic modes asked.
+    beam : Beam
+    edges : (str, str)
+        Edge conditions (simply supported at both ends needs a little less).
+    plane : str
+        ``strain`` or ``stress``.
+
+    Returns
+    -------
+    (int, int, int)
+
+    Examples
+    --------
+    >>> from cases.model import Beam, Layer, Material
+    >>> gc = Material("gc", 36e9, 0.3, 4400.0); pvc = Material("pvc", 50e6, 0.25, 52.06, G=20e6)
+    >>> b = Beam("b", 0.3, 0.02, Layer(gc, 5e-4), Layer(pvc, 0.01905), Layer(gc, 5e-4))
+    >>> default_mesh("q9", 10, b)
+    DOCTEST_PLACEHOLDER
+    """
+    return mesh_plan(element, n_modes, beam, edges, plane).mesh
+
+
+def adequacy(element: str, nx: int, ny_skin: int, ny_core: int, beam: Beam, *,
+             n_modes: int, edges=("free", "free"), plane: str = "strain") -> list[str]:
+    """Warnings, phrased for a user, for a mesh that cannot resolve the modes asked.
+
+    A mesh is flagged when it has fewer elements than the default rule asks
+    along the span for any of its criteria (per half-wavelength of the
+    highest mode, per shear-lag length, skin aspect ratio) or through the
+    core: below those the study of the module docstring no longer shows the
+    target accuracy :data:`TARGET`.
+
+    Parameters
+    ----------
+    element : str
+    nx, ny_skin, ny_core : int
+    beam : Beam
+    n_modes : int
+        Number of elastic modes asked.
+    edges : (str, str)
+    plane : str
+
+    Returns
+    -------
+    list of str
+        Empty when the mesh is adequate.
+
+    Examples
+    --------
+    >>> from cases.model import Beam, Layer, Material
+    >>> gc = Material("gc", 36e9, 0.3, 4400.0); pvc = Material("pvc", 50e6, 0.25, 52.06, G=20e6)
+    >>> b = Beam("b", 100.0, 0.02, Layer(gc, 5e-4), Layer(pvc, 0.01905), Layer(gc, 5e-4))
+    >>> for w in adequacy("q9", 144, 1, 8, b, n_modes=10):
+    ...     print(w)
+    ADEQUACY_PLACEHOLDER
+    """
+    if element not in ELEMENTS:
+        raise ValueError(f"unknown element {element!r}; choose from {', '.join(ELEMENTS)}")
+    needs, ns, nc, w = _requirements(beam, n_modes, edges, plane)
+    f = 1 if element == "q9" else BILINEAR_FACTOR
+    L = beam.length
+    h = L / nx
+    out = []
+    tgt = f"{TARGET['freq']:g} in frequency"
+    per_half = nx / f * w.half_wavelength / L
+    if nx < f * needs["half-wave"]:
+        out.append(f"the mesh has {per_half:.2g} {element} elements per half-wavelength "
+                   f"({1e3 * w.half_wavelength:.3g} mm, {w.wave}) of mode {n_modes} "
+                   f"(about {w.frequency_hz:.4g} Hz); at least {f * Q9_PER_HALF_WAVE:g} are needed "
+                   f"for {tgt}: use --nx {f * needs['half-wave']} or more")
+    if nx < f * needs["shear-lag"]:
+        sl = shear_lag_length(beam)
+        out.append(f"the mesh has {nx * sl / L:.2g} {element} elements per shear-lag length "
+                   f"({1e3 * sl:.3g} mm, over which the skins' slip decays from an end); at "
+                   f"least {f * Q9_PER_SHEAR_LAG:g} are needed: use --nx {f * needs['shear-lag']} "
+                   f"or more")
+    t_min = min(beam.top.thickness, beam.bottom.thickness)
+    if nx < f * needs["skin aspect"]:
+        out.append(f"the elements are {h / t_min:.3g} times as long as the thinnest skin is "
+                   f"thick ({1e3 * t_min:.3g} mm); at most {Q9_SKIN_ASPECT / f:g} for {element}: "
+                   f"use --nx {f * needs['skin aspect']} or more")
+    if ny_core < f * nc:
+        out.append(f"the mesh has {ny_core} {element} element layers through the core; "
+                   f"mode {n_modes} (about {w.frequency_hz:.4g} Hz) needs {f * nc}: "
+                   f"use --ny-core {f * nc} or more")
+    if ny_skin < f * ns:
+        out.append(f"the mesh has {ny_skin} {element} element layers through a skin; "
+                   f"mode {n_modes} needs {f * ns}: use --ny-skin {f * ns} or more")
+    return out
+
+
+def negative_loss_factor_warning(loss_factors, mesh_warnings=()) -> list[str]:
+    """A warning for every negative modal loss factor (physically impossible
+    for passive layers: the mesh, or the eigensolver, has failed), with the
+    mesh warnings as the likely cause when there are any.
+
+    Examples
+    --------
+    >>> negative_loss_factor_warning([0.01, -0.002, 0.03])
+    ['mode 2 has a negative loss factor (-0.002): not physical for passive layers; refine the mesh']
+    """
+    out = []
+    cause = "; the mesh is too coarse (see above)" if mesh_warnings else "; refine the mesh"
+    for i, eta in enumerate(loss_factors):
+        if eta < 0:
+            out.append(f"mode {i + 1} has a negative loss factor ({eta:.3g}): not physical "
+                       f"for passive layers{cause}")
+    return out
