@@ -25,7 +25,7 @@ __all__ = ["default_mesh", "mesh_plan", "adequacy", "MeshPlan", "WaveEstimate",
 TARGET = {"freq": 1e-3, "eta": 1e-2}
 
 #: q9 elements per half-wavelength of the shortest wave at the highest frequency asked.
-Q9_PER_HALF_WAVE = 9.0
+Q9_PER_HALF_WAVE = 10.0
 #: q9 elements per shear-lag length (the skins' slip boundary layer at clamped or free ends).
 Q9_PER_SHEAR_LAG = 2.0
 #: Largest q9 element length over the thinnest skin's thickness.
