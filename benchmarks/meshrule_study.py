@@ -123,7 +123,7 @@ if __name__ == "__main__":
         n = int(sys.argv[2]); names = sys.argv[3].split(",")
         for name in names:
             b = make(name)
-            for edges in (("clamped", "clamped"), ("free", "free"), ("clamped", "free")):
+            for edges in [tuple(e.split("-")) for e in (sys.argv[4] if len(sys.argv) > 4 else "clamped-clamped,free-free,clamped-free").split(",")]:
                 p = mr.mesh_plan("q9", n, b, edges)
                 nx, nsk, nc = p.mesh
                 t = time.time()

@@ -15,8 +15,8 @@ from .constitutive import PLANES, LayerModuli
 from .elements import ELEMENTS
 
 __all__ = ["default_mesh", "mesh_plan", "adequacy", "MeshPlan", "WaveEstimate",
-           "wave_estimate", "shear_lag_length", "dofs", "negative_loss_factor_warning",
-           "Q9_PER_HALF_WAVE", "Q9_PER_SHEAR_LAG", "Q9_SKIN_ASPECT", "Q9_CORE_PER_HALF_WAVE",
+           "wave_estimate", "shear_lag_length", "roundoff_estimate", "skin_bending_shares", "dofs", "negative_loss_factor_warning",
+           "Q9_PER_HALF_WAVE", "CLAMPED_FACTOR", "Q9_PER_SHEAR_LAG", "Q9_SKIN_ASPECT", "Q9_BENDING_ASPECT", "Q9_CORE_PER_HALF_WAVE", "Q9_SKIN_PER_HALF_WAVE",
            "BILINEAR_FACTOR", "MAX_DOFS", "TARGET"]
 
 #: Accuracy the default q9 mesh aims at (simply supported, against :mod:`fem.exact`):
@@ -26,13 +26,25 @@ TARGET = {"freq": 1e-3, "eta": 1e-2}
 
 #: q9 elements per half-wavelength of the shortest wave at the highest frequency asked.
 Q9_PER_HALF_WAVE = 10.0
+#: With a clamped end (``clamped`` or ``clamped-skins``) the stress is singular at
+#: the corners of the end face and q9 converges at about order 2: this many
+#: times more elements per half-wavelength.
+CLAMPED_FACTOR = 2.2
 #: q9 elements per shear-lag length (the skins' slip boundary layer at clamped or free ends).
 Q9_PER_SHEAR_LAG = 2.0
 #: Largest q9 element length over the thinnest skin's thickness.
 Q9_SKIN_ASPECT = 100.0
+#: Largest q9 element length over a skin's thickness, times that skin's share of
+#: the flexural stiffness by its own bending (:func:`skin_bending_shares`): thick
+#: skins on a soft core bend on their own, where q9 with one layer locks.
+Q9_BENDING_ASPECT = 2.0
 #: q9 element layers through the core per half-wavelength of the through-thickness
 #: variation (the core's shear wave, or the decay of the shortest wave along the span).
 Q9_CORE_PER_HALF_WAVE = 3.0
+#: q9 element layers through the thicker skin per half-wavelength of the same
+#: variation (thick skins on a stiff core need two layers sooner than the core
+#: rule would say: 5 mm steel skins at 14 kHz).
+Q9_SKIN_PER_HALF_WAVE = 6.0
 #: At least this many q9 layers through the core, and through each skin.
 Q9_MIN_CORE, Q9_MIN_SKIN = 2, 1
 #: The bilinear elements (q4, q4-bbar, q4i) get this many times q9's elements in
@@ -42,6 +54,8 @@ BILINEAR_FACTOR = 2
 #: this factor times the n-th frequency counted over every branch
 #: (:func:`_nth_branch_frequency`).
 SPECTRUM_MARGIN = 1.25
+#: Machine epsilon, and the factor of the rounding estimate (:func:`roundoff_estimate`).
+EPS, ROUNDOFF_FACTOR = 2.2e-16, 0.6
 #: Largest number of unknowns of a default mesh (2 per node).
 MAX_DOFS = 300_000
 
@@ -211,8 +225,8 @@ def wave_estimate(beam: Beam, n_modes: int, edges=("free", "free"),
     >>> gc = Material("gc", 36e9, 0.3, 4400.0); pvc = Material("pvc", 50e6, 0.25, 52.06, G=20e6)
     >>> b = Beam("b", 0.3, 0.02, Layer(gc, 5e-4), Layer(pvc, 0.01905), Layer(gc, 5e-4))
     >>> w = wave_estimate(b, 1, ("simply-supported", "simply-supported"))
-    >>> round(w.frequency_hz), w.wave        # exact plane strain: 738 Hz
-    (758, 'flexural')
+    >>> round(w.frequency_hz), w.wave        # exact plane strain: 324.6 Hz
+    (325, 'flexural')
     """
     if plane not in PLANES:
         raise ValueError(f"unknown plane {plane!r}; choose from {', '.join(PLANES)}")
@@ -256,13 +270,14 @@ class MeshPlan:
     nx_needs : dict
         The element count along the span each criterion asks for (q9
         elements, before the bilinear factor): ``half-wave``, ``shear-lag``,
-        ``skin aspect``, ``minimum``.
+        ``skin aspect``, ``skin bending``, ``minimum``.
     dofs : int
         Unknowns of the mesh.
     capped : bool
         True when :data:`MAX_DOFS` made the mesh coarser than the criteria ask.
     warnings : list of str
-        :func:`adequacy` of the mesh (empty unless capped).
+        :func:`adequacy` of the mesh: empty unless capped, or the beam too
+        slender for the FE model in double precision (:func:`roundoff_estimate`).
     """
 
     element: str
@@ -274,19 +289,44 @@ class MeshPlan:
     warnings: list = field(default_factory=list)
 
 
+def skin_bending_shares(beam: Beam, k: float, plane: str = "strain") -> dict:
+    """Share of each skin's own bending in the flexural stiffness at wavenumber
+    k, ``D_i / (D_f + D_0 S / (S + k^2 D_0))`` (the partial deflections of
+    :func:`_flexural_omega2`)."""
+    skins, sec = _section(beam, plane)
+    D0, Df, S = sec["D0"], sec["Df"], sec["S"]
+    total = Df + D0 * S / (S + k * k * D0)
+    return {name: skins[name]["D"] / total for name in ("top", "bottom")}
+
+
+def _skin_bending_need(beam: Beam, w: "WaveEstimate", plane: str) -> int:
+    """nx for element length at most ``Q9_BENDING_ASPECT / share_i`` times
+    the thickness of each skin i (q9's parasitic shear in a skin bending on
+    its own)."""
+    k = _flexural_k((2 * math.pi * w.frequency_hz) ** 2, _section(beam, plane)[1])
+    shares = skin_bending_shares(beam, k, plane)
+    return max(math.ceil(beam.length * shares[name] / (Q9_BENDING_ASPECT * getattr(beam, name).thickness))
+               for name in ("top", "bottom"))
+
+
 def _requirements(beam: Beam, n_modes: int, edges, plane: str):
     """What q9 needs: (nx_needs, ny_skin, ny_core, wave)."""
     w = wave_estimate(beam, n_modes, edges, plane)
     L = beam.length
     t_min = min(beam.top.thickness, beam.bottom.thickness)
-    needs = {"half-wave": math.ceil(Q9_PER_HALF_WAVE * L / w.half_wavelength),
+    s_b = sum(skin_bending_shares(beam, _flexural_k((2 * math.pi * w.frequency_hz) ** 2,
+                                                    _section(beam, plane)[1]), plane).values())
+    per_half = Q9_PER_HALF_WAVE * (1.0 + s_b) * (
+        CLAMPED_FACTOR if any(e in ("clamped", "clamped-skins") for e in edges) else 1.0)
+    needs = {"half-wave": math.ceil(per_half * L / w.half_wavelength),
              "shear-lag": math.ceil(Q9_PER_SHEAR_LAG * L / shear_lag_length(beam)),
              "skin aspect": math.ceil(L / (Q9_SKIN_ASPECT * t_min)),
+             "skin bending": _skin_bending_need(beam, w, plane),
              "minimum": 20}
     kc = w.k_core
     ny_core = max(Q9_MIN_CORE, math.ceil(Q9_CORE_PER_HALF_WAVE * beam.core.thickness * kc / math.pi))
     t_max = max(beam.top.thickness, beam.bottom.thickness)
-    ny_skin = max(Q9_MIN_SKIN, math.ceil(Q9_CORE_PER_HALF_WAVE * t_max * w.k_along / math.pi))
+    ny_skin = max(Q9_MIN_SKIN, math.ceil(Q9_SKIN_PER_HALF_WAVE * t_max * kc / math.pi))
     return needs, ny_skin, ny_core, w
 
 
@@ -307,7 +347,7 @@ def mesh_plan(element: str, n_modes: int, beam: Beam, edges=("free", "free"),
         per_column = dofs(element, 1, ns, nc) - dofs(element, 0, ns, nc)
         nx = max(1, (max_dofs - dofs(element, 0, ns, nc)) // per_column)
     mesh = (int(nx), int(ns), int(nc))
-    warn = adequacy(element, *mesh, beam, n_modes=n_modes, edges=edges, plane=plane) if capped else []
+    warn = adequacy(element, *mesh, beam, n_modes=n_modes, edges=edges, plane=plane)
     return MeshPlan(element, mesh, w, needs, dofs(element, *mesh), capped, warn)
 
 
@@ -318,15 +358,24 @@ def default_mesh(element: str, n_modes: int, beam: Beam, edges=("free", "free"),
     For q9, the largest of (see the module docstring for the study behind
     the constants)
 
-    * ``Q9_PER_HALF_WAVE`` elements per half-wavelength of the shortest wave
-      at the estimated frequency of mode ``n_modes`` (:func:`wave_estimate`);
+    * ``Q9_PER_HALF_WAVE (1 + s_b)`` elements per half-wavelength of the
+      shortest wave at the estimated frequency of mode ``n_modes``
+      (:func:`wave_estimate`), ``s_b`` the skins' share of the flexural
+      stiffness by their own bending there (:func:`skin_bending_shares`;
+      q9 with one layer through a skin is slower in bending than in
+      stretching);
     * ``Q9_PER_SHEAR_LAG`` per shear-lag length (:func:`shear_lag_length`);
     * element length at most ``Q9_SKIN_ASPECT`` times the thinnest skin;
+    * element length at most ``Q9_BENDING_ASPECT / s_i`` times skin i's
+      thickness, ``s_i`` its share of the flexural stiffness by its own
+      bending at that frequency (:func:`skin_bending_shares`);
     * 20;
 
     along the span; through the core ``Q9_CORE_PER_HALF_WAVE`` layers per
     half-wavelength of the through-thickness variation (at least
-    ``Q9_MIN_CORE``), and the same rule through each skin (at least one).
+    ``Q9_MIN_CORE``), and ``Q9_SKIN_PER_HALF_WAVE`` through each skin (at
+    least one). With a clamped end, ``CLAMPED_FACTOR`` times more per
+    half-wavelength along the span.
     The bilinear elements get ``BILINEAR_FACTOR`` times as many in every
     direction. No mesh has more than ``MAX_DOFS`` unknowns: beyond, nx is cut
     and :func:`adequacy` says what the mesh cannot resolve
@@ -354,7 +403,7 @@ def default_mesh(element: str, n_modes: int, beam: Beam, edges=("free", "free"),
     >>> gc = Material("gc", 36e9, 0.3, 4400.0); pvc = Material("pvc", 50e6, 0.25, 52.06, G=20e6)
     >>> b = Beam("b", 0.3, 0.02, Layer(gc, 5e-4), Layer(pvc, 0.01905), Layer(gc, 5e-4))
     >>> default_mesh("q9", 10, b)
-    DOCTEST_PLACEHOLDER
+    (111, 1, 3)
     """
     return mesh_plan(element, n_modes, beam, edges, plane).mesh
 
@@ -390,8 +439,10 @@ def adequacy(element: str, nx: int, ny_skin: int, ny_core: int, beam: Beam, *,
     >>> gc = Material("gc", 36e9, 0.3, 4400.0); pvc = Material("pvc", 50e6, 0.25, 52.06, G=20e6)
     >>> b = Beam("b", 100.0, 0.02, Layer(gc, 5e-4), Layer(pvc, 0.01905), Layer(gc, 5e-4))
     >>> for w in adequacy("q9", 144, 1, 8, b, n_modes=10):
-    ...     print(w)
-    ADEQUACY_PLACEHOLDER
+    ...     print(w[:65])
+    the mesh has 0.13 q9 elements per shear-lag length (92.6 mm, over
+    the elements are 1.39e+03 times as long as the thinnest skin is th
+    this beam is too slender for the plane FE model in double precisio
     """
     if element not in ELEMENTS:
         raise ValueError(f"unknown element {element!r}; choose from {', '.join(ELEMENTS)}")
@@ -403,9 +454,10 @@ def adequacy(element: str, nx: int, ny_skin: int, ny_core: int, beam: Beam, *,
     tgt = f"{TARGET['freq']:g} in frequency"
     per_half = nx / f * w.half_wavelength / L
     if nx < f * needs["half-wave"]:
-        out.append(f"the mesh has {per_half:.2g} {element} elements per half-wavelength "
-                   f"({1e3 * w.half_wavelength:.3g} mm, {w.wave}) of mode {n_modes} "
-                   f"(about {w.frequency_hz:.4g} Hz); at least {f * Q9_PER_HALF_WAVE:g} are needed "
+        need = f * needs["half-wave"] * w.half_wavelength / L
+        out.append(f"the mesh has {per_half:.2g} {element} elements per half-wavelength of "
+                   f"mode {n_modes} (about {w.frequency_hz:.4g} Hz; {w.wave} wave, half-wavelength "
+                   f"{1e3 * w.half_wavelength:.3g} mm); at least {need:.3g} are needed "
                    f"for {tgt}: use --nx {f * needs['half-wave']} or more")
     if nx < f * needs["shear-lag"]:
         sl = shear_lag_length(beam)
@@ -418,6 +470,10 @@ def adequacy(element: str, nx: int, ny_skin: int, ny_core: int, beam: Beam, *,
         out.append(f"the elements are {h / t_min:.3g} times as long as the thinnest skin is "
                    f"thick ({1e3 * t_min:.3g} mm); at most {Q9_SKIN_ASPECT / f:g} for {element}: "
                    f"use --nx {f * needs['skin aspect']} or more")
+    if nx < f * needs["skin bending"]:
+        out.append(f"the skins bend on their own in mode {n_modes} and the elements are too long "
+                   f"for {element} to follow it without locking: use --nx {f * needs['skin bending']} "
+                   f"or more")
     if ny_core < f * nc:
         out.append(f"the mesh has {ny_core} {element} element layers through the core; "
                    f"mode {n_modes} (about {w.frequency_hz:.4g} Hz) needs {f * nc}: "
@@ -425,7 +481,49 @@ def adequacy(element: str, nx: int, ny_skin: int, ny_core: int, beam: Beam, *,
     if ny_skin < f * ns:
         out.append(f"the mesh has {ny_skin} {element} element layers through a skin; "
                    f"mode {n_modes} needs {f * ns}: use --ny-skin {f * ns} or more")
+    r = roundoff_estimate(beam, ny_skin, ny_core, edges, plane)
+    if r > TARGET["freq"]:
+        out.append(f"this beam is too slender for the plane FE model in double precision: "
+                   f"rounding alone may move the lowest frequency by about {r:.1g} relative "
+                   f"(the stiffest element mode through the thickness lies "
+                   f"{r / (ROUNDOFF_FACTOR * EPS):.1g} times above the lowest eigenvalue); no mesh cures this (finer layers make it worse): "
+                   f"use the beam model (--model hsapt)")
     return out
+
+
+def _first_mode_half_waves(edges) -> float:
+    """k_1 L / pi of the first elastic flexural mode of an Euler-Bernoulli beam
+    with these ends (rounded down: 0.59 clamped-free, 1.0 simply supported,
+    1.25 simply supported with free or clamped, 1.5 free-free or clamped-clamped)."""
+    held = {"clamped": "c", "clamped-skins": "c", "free": "f", "simply-supported": "s"}
+    a, b = sorted(held[e] for e in edges)
+    return {("c", "f"): 0.59, ("s", "s"): 1.0, ("c", "s"): 1.25, ("f", "s"): 1.25,
+            ("c", "c"): 1.5, ("f", "f"): 1.5}[(a, b)]
+
+
+def roundoff_estimate(beam: Beam, ny_skin: int, ny_core: int, edges=("free", "free"),
+                      plane: str = "strain") -> float:
+    """Relative error of the lowest eigenvalue from rounding alone, estimated
+    as ``ROUNDOFF_FACTOR * EPS * lambda_max / lambda_1``.
+
+    ``lambda_max = max_layers C11 / (rho h_y^2)`` (``h_y`` the layer's
+    element height) stands for the stiffest element mode, ``lambda_1`` the
+    lowest flexural one at the first mode's wavenumber of an
+    Euler-Bernoulli beam with the same ends (:func:`_first_mode_half_waves`). A slender beam's
+    stiffness matrix is ill-conditioned: the eigensolver's shift-invert loses
+    about ``log10(lambda_max / lambda_1)`` digits. Measured on the Appendix B
+    section stretched to 5 m and 20 m (q9, one element through each skin),
+    the lowest frequency's error, erratic under refinement, is 0.3-0.6 times
+    ``EPS * lambda_max / lambda_1``; see the module docstring.
+    """
+    _, sec = _section(beam, plane)
+    lam_max = 0.0
+    for name, n in (("top", ny_skin), ("bottom", ny_skin), ("core", ny_core)):
+        layer = getattr(beam, name)
+        m = LayerModuli.of(layer.material, plane)
+        lam_max = max(lam_max, m.C11 / layer.material.rho / (layer.thickness / n) ** 2)
+    k1 = _first_mode_half_waves(edges) * math.pi / beam.length
+    return ROUNDOFF_FACTOR * EPS * lam_max / _flexural_omega2(k1, sec)
 
 
 def negative_loss_factor_warning(loss_factors, mesh_warnings=()) -> list[str]:
