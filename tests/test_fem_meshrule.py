@@ -159,8 +159,19 @@ def test_the_dof_cap_cuts_nx_and_says_so():
 def test_bilinear_elements_get_twice_q9_in_every_direction():
     beam, _ = FIXED["appendix_b"]
     nx, ns, nc = mr.default_mesh("q9", 10, beam)
-    assert mr.default_mesh("q4", 10, beam) == (2 * nx, 2 * ns, 2 * nc)
-    assert mr.adequacy("q4", nx, ns, nc, beam, n_modes=10)   # q9's mesh is too coarse for q4
+    assert mr.default_mesh("q4i", 10, beam) == (2 * nx, 2 * ns, 2 * nc)
+    assert mr.adequacy("q4i", nx, ns, nc, beam, n_modes=10)   # q9's mesh is too coarse for q4i
+    assert mr.adequacy("q4i", *mr.default_mesh("q4i", 10, beam), beam, n_modes=10) == []
+    assert any("locks" in w for w in mr.adequacy("q4", *mr.default_mesh("q4", 10, beam), beam,
+                                                 n_modes=10))
+
+
+@pytest.mark.parametrize("case", ["appendix_b", "soft_thick_core"])
+def test_default_q4i_mesh_meets_its_looser_target(case):
+    beam, n = FIXED[case]
+    ef, ee = errors_against_exact(beam, n, element="q4i")
+    assert np.abs(ef).max() < mr.TARGET_Q4I["freq"]
+    assert np.abs(ee).max() < mr.TARGET_Q4I["eta"]
 
 
 def test_wave_estimate_errs_high_on_the_frequency_of_the_highest_mode():
