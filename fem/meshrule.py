@@ -123,9 +123,11 @@ from .constitutive import PLANES, LayerModuli
 from .elements import ELEMENTS
 
 __all__ = ["default_mesh", "mesh_plan", "adequacy", "MeshPlan", "WaveEstimate",
-           "wave_estimate", "shear_lag_length", "roundoff_estimate", "skin_bending_shares", "dofs", "negative_loss_factor_warning",
-           "Q9_PER_HALF_WAVE", "CLAMPED_FACTOR", "Q9_PER_SHEAR_LAG", "Q9_SKIN_ASPECT", "Q9_BENDING_ASPECT", "Q9_CORE_PER_HALF_WAVE", "Q9_SKIN_PER_HALF_WAVE",
-           "BILINEAR_FACTOR", "MAX_DOFS", "TARGET", "TARGET_Q4I", "LOCKING"]
+           "wave_estimate", "shear_lag_length", "roundoff_estimate", "skin_bending_shares",
+           "dofs", "negative_loss_factor_warning", "Q9_PER_HALF_WAVE", "CLAMPED_FACTOR",
+           "Q9_PER_SHEAR_LAG", "Q9_SKIN_ASPECT", "Q9_BENDING_ASPECT", "Q9_CORE_PER_HALF_WAVE",
+           "Q9_SKIN_PER_HALF_WAVE", "BILINEAR_FACTOR", "MAX_DOFS", "TARGET", "TARGET_Q4I",
+           "LOCKING"]
 
 #: Accuracy the default q9 mesh aims at (simply supported, against :mod:`fem.exact`):
 #: every requested frequency within ``freq`` relative and every loss factor
@@ -293,7 +295,8 @@ def _nth_branch_frequency(beam: Beam, n: int, plane: str) -> float:
         w2 += [slide + k * k * Ar, thick + k ** 4 * Dr]
         for m in range(1, n + 1):
             ky = m * math.pi / c
-            w2 += [(ky * ky * cm.G + k * k * cm.C11) / rho_c, (ky * ky * cm.C22 + k * k * cm.G) / rho_c]
+            w2 += [(ky * ky * cm.G + k * k * cm.C11) / rho_c,
+                   (ky * ky * cm.C22 + k * k * cm.G) / rho_c]
     w2 = sorted(w2)
     return math.sqrt(w2[n - 1]) / (2 * math.pi)
 
@@ -307,7 +310,12 @@ def wave_estimate(beam: Beam, n_modes: int, edges=("free", "free"),
     is ``(n + delta) pi / L`` (``delta = 0`` simply supported at both ends, 1
     otherwise, conservatively). Its frequency is taken from the sandwich
     flexural dispersion (thick faces, shear-flexible core, no rotary inertia;
-    the plane model's flexural branch lies below it, so this errs high). At
+    the plane model's flexural branch lies below it, so this errs high), or,
+    when lower, ``SPECTRUM_MARGIN`` times the (n + delta)-th frequency counted
+    over every approximate branch (:func:`_nth_branch_frequency`; where
+    thickness and core modes crowd the spectrum, as in short thick beams,
+    the flexural bound alone was 1.7 MHz for the 40th mode of a beam whose
+    40th mode is at 30 kHz). At
     that frequency the shortest waves along the span are the largest of
 
     * the flexural wavenumber itself;
@@ -346,7 +354,7 @@ def wave_estimate(beam: Beam, n_modes: int, edges=("free", "free"),
     delta = 0 if tuple(edges) == ("simply-supported", "simply-supported") else 1
     k_n = (n_modes + delta) * math.pi / beam.length
     w2 = min(_flexural_omega2(k_n, sec),
-             (SPECTRUM_MARGIN * 2 * math.pi) ** 2 * _nth_branch_frequency(beam, n_modes + delta, plane) ** 2)
+             (SPECTRUM_MARGIN * 2 * math.pi * _nth_branch_frequency(beam, n_modes + delta, plane)) ** 2)
     cands = {"flexural": _flexural_k(w2, sec),
              "core shear": math.sqrt(w2 * sec["rho_c"] / sec["G"])}
     spring = sec["C22"] / sec["c"]
@@ -417,7 +425,8 @@ def _skin_bending_need(beam: Beam, w: "WaveEstimate", plane: str) -> int:
     its own)."""
     k = _flexural_k((2 * math.pi * w.frequency_hz) ** 2, _section(beam, plane)[1])
     shares = skin_bending_shares(beam, k, plane)
-    return max(math.ceil(beam.length * shares[name] / (Q9_BENDING_ASPECT * getattr(beam, name).thickness))
+    return max(math.ceil(beam.length * shares[name]
+                         / (Q9_BENDING_ASPECT * getattr(beam, name).thickness))
                for name in ("top", "bottom"))
 
 
@@ -436,7 +445,8 @@ def _requirements(beam: Beam, n_modes: int, edges, plane: str):
              "skin bending": _skin_bending_need(beam, w, plane),
              "minimum": 20}
     kc = w.k_core
-    ny_core = max(Q9_MIN_CORE, math.ceil(Q9_CORE_PER_HALF_WAVE * beam.core.thickness * kc / math.pi))
+    ny_core = max(Q9_MIN_CORE,
+                  math.ceil(Q9_CORE_PER_HALF_WAVE * beam.core.thickness * kc / math.pi))
     t_max = max(beam.top.thickness, beam.bottom.thickness)
     ny_skin = max(Q9_MIN_SKIN, math.ceil(Q9_SKIN_PER_HALF_WAVE * t_max * kc / math.pi))
     return needs, ny_skin, ny_core, w
@@ -602,7 +612,8 @@ def adequacy(element: str, nx: int, ny_skin: int, ny_core: int, beam: Beam, *,
         out.append(f"this beam is too slender for the plane FE model in double precision: "
                    f"rounding alone may move the lowest frequency by about {r:.1g} relative "
                    f"(the stiffest element mode through the thickness lies "
-                   f"{r / (ROUNDOFF_FACTOR * EPS):.1g} times above the lowest eigenvalue); no mesh cures this (finer layers make it worse): "
+                   f"{r / (ROUNDOFF_FACTOR * EPS):.1g} times above the lowest eigenvalue); "
+                   f"no mesh cures this (finer layers make it worse): "
                    f"use the beam model (--model hsapt)")
     return out
 
