@@ -78,6 +78,11 @@ short_thinskin  0.1 m, Al 0.2 / 20, 8 MPa, 60, 0.2, 3 mm / glass-ceramic 0.2
   short_thinskin  3.8e-4, 7.3e-4     (123, 1, 2)        2.8e-4, 3.5e-4 (548, 1, 3)
   ==============  =================  =================  ==================
 
+  And 40 random beams across the documented ranges (log-uniform skin and
+  core thicknesses and core E, G / E 0.25-0.45, rho 30-300, eta 0-0.5, any
+  two skins, L 0.1-2 m, 1-12 modes; seed 2026): every frequency within
+  4.8e-4, every loss factor within 1.0e-3.
+
   (40 modes of thick_short are not in the table: :mod:`fem.exact` itself
   fails there, its transfer-matrix product overflowing, with duplicated and
   missed roots above about 17 kHz.)
