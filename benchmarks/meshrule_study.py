@@ -1,4 +1,5 @@
-"""Calibration study of fem.meshrule (run by hand; prints tables).
+"""Calibration study of fem.meshrule (run by hand; prints tables; the numbers are in
+fem/meshrule.py's docstring). Parts: estimate, default, sweep, edges, random.
 
 python benchmarks/meshrule_study.py [part]
 """
@@ -136,3 +137,20 @@ if __name__ == "__main__":
                 de = (np.abs(ec - ef_) / np.maximum(np.abs(ef_), 0.01 * etamax)).max()
                 print(f"{name:15s} {edges} n={n} mesh={p.mesh} needs={p.nx_needs} "
                       f"vs 2x: max|df|={df:.1e} max|deta|={de:.1e} {time.time() - t:.1f}s", flush=True)
+
+    if part == "random":  # 40 random beams across the documented ranges (seed 2026)
+        rng = np.random.default_rng(2026)
+        names = list(MAT)
+        for i in range(40):
+            L = rng.uniform(0.1, 2.0)
+            tt, tb = np.exp(rng.uniform(np.log(2e-4), np.log(5e-3), 2))
+            c = np.exp(rng.uniform(np.log(3e-3), np.log(0.06)))
+            E = np.exp(rng.uniform(np.log(5e6), np.log(500e6))); g = rng.uniform(0.25, 0.45)
+            rho = rng.uniform(30, 300); eta = rng.uniform(0, 0.5)
+            n = int(rng.integers(1, 13)); top, bot = rng.choice(names, 2)
+            b = make(f"r{i}", (L, top, tt, (E, g * E, 0.3, rho, eta), c, bot, tb))
+            mesh = mr.default_mesh("q9", n, b, SS)
+            ef, ee, dt, s = errors(b, n, mesh)
+            print(f"r{i} L={L:.2f} {top} {tt * 1e3:.2f} / E={E / 1e6:.0f}MPa c={c * 1e3:.1f} / {bot} "
+                  f"{tb * 1e3:.2f} n={n} mesh={mesh} df={np.abs(ef).max():.1e} "
+                  f"deta={np.abs(ee).max():.1e}", flush=True)
