@@ -8,7 +8,7 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 import sys, time, math, json
 import numpy as np
 import fem
-from cases.model import Beam, Layer, Material
+from sandwich.model import Beam, Layer, Material
 from fem.exact import simply_supported_modes
 from fem import meshrule as mr
 

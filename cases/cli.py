@@ -183,6 +183,8 @@ def cmd_modes(args) -> int:
     case = load_case(args.case)
     beam = case.beam(args.beam)
     solution = solve_modes(args, beam, edges)
+    for w in solution.warnings:
+        print(f"sandwich-vv: warning: {w}", file=sys.stderr)
     if args.json:
         out = {"case": str(args.case), **solution.to_dict()}
         if args.shapes:
@@ -248,6 +250,8 @@ def format_modes_table(solution, case_name: str = "") -> str:
         f"{case_name}: beam {solution.beam.name}, edges {solution.edges[0]},{solution.edges[1]}, "
         f"model {solution.model}",
         f"  discretization: {disc}",
+        f"  {solution.completeness.sentence()}" if solution.completeness is not None else
+        "  completeness: not established",
         "",
         f"  {'#':>3}  {'frequency [Hz]':>15}  {'loss factor':>12}  {'kind':<10}  label",
     ]

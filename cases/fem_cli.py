@@ -76,7 +76,7 @@ def solve_from_args(args, beam, edges):
         check_output_dir(args.vtu, "--vtu")
     from fem.solver import default_mesh, solve
 
-    _admit(args, beam, element, default_mesh(element, args.modes))
+    _admit(args, beam, element, default_mesh(element, args.modes, beam, tuple(edges), plane))
     try:
         solution = solve(beam, edges, args.modes, element=element, plane=plane, nx=args.nx,
                          ny_skin=args.ny_skin, ny_core=args.ny_core, core=core)

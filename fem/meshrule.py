@@ -122,7 +122,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
-from cases.model import Beam
+from sandwich.model import Beam
 
 from .constitutive import PLANES, LayerModuli
 from .elements import ELEMENTS
@@ -187,7 +187,7 @@ def shear_lag_length(beam: Beam) -> float:
 
     Examples
     --------
-    >>> from cases.model import Beam, Layer, Material
+    >>> from sandwich.model import Beam, Layer, Material
     >>> gc = Material("gc", 36e9, 0.3, 4400.0); pvc = Material("pvc", 50e6, 0.25, 52.06, G=20e6)
     >>> b = Beam("b", 0.3, 0.02, Layer(gc, 5e-4), Layer(pvc, 0.01905), Layer(gc, 5e-4))
     >>> round(b.length / shear_lag_length(b), 2)
@@ -346,7 +346,7 @@ def wave_estimate(beam: Beam, n_modes: int, edges=("free", "free"),
 
     Examples
     --------
-    >>> from cases.model import Beam, Layer, Material
+    >>> from sandwich.model import Beam, Layer, Material
     >>> gc = Material("gc", 36e9, 0.3, 4400.0); pvc = Material("pvc", 50e6, 0.25, 52.06, G=20e6)
     >>> b = Beam("b", 0.3, 0.02, Layer(gc, 5e-4), Layer(pvc, 0.01905), Layer(gc, 5e-4))
     >>> w = wave_estimate(b, 1, ("simply-supported", "simply-supported"))
@@ -526,7 +526,7 @@ def default_mesh(element: str, n_modes: int, beam: Beam, edges=("free", "free"),
 
     Examples
     --------
-    >>> from cases.model import Beam, Layer, Material
+    >>> from sandwich.model import Beam, Layer, Material
     >>> gc = Material("gc", 36e9, 0.3, 4400.0); pvc = Material("pvc", 50e6, 0.25, 52.06, G=20e6)
     >>> b = Beam("b", 0.3, 0.02, Layer(gc, 5e-4), Layer(pvc, 0.01905), Layer(gc, 5e-4))
     >>> default_mesh("q9", 10, b)
@@ -562,7 +562,7 @@ def adequacy(element: str, nx: int, ny_skin: int, ny_core: int, beam: Beam, *,
 
     Examples
     --------
-    >>> from cases.model import Beam, Layer, Material
+    >>> from sandwich.model import Beam, Layer, Material
     >>> gc = Material("gc", 36e9, 0.3, 4400.0); pvc = Material("pvc", 50e6, 0.25, 52.06, G=20e6)
     >>> b = Beam("b", 100.0, 0.02, Layer(gc, 5e-4), Layer(pvc, 0.01905), Layer(gc, 5e-4))
     >>> for w in adequacy("q9", 144, 1, 8, b, n_modes=10):

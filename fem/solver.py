@@ -23,6 +23,7 @@ import numpy as np
 from sandwich.modal import classify, negative_loss_warnings, orientation_signs, skin_lever
 from sandwich.model import EDGE_CONDITIONS, Beam
 
+from . import meshrule
 from .assembly import assemble
 from .constitutive import PLANES
 from .edges import admissible_rigid_modes, held_dofs, rigid_motions
@@ -34,32 +35,34 @@ from .solution import FemSolution
 __all__ = ["solve", "default_mesh"]
 
 
-def default_mesh(element: str, n_modes: int) -> tuple[int, int, int]:
-    """(nx, ny_skin, ny_core) for the lowest ``n_modes`` elastic modes.
+def default_mesh(element: str, n_modes: int, beam: Beam, edges: tuple[str, str] = ("free", "free"),
+                 plane: str = "strain") -> tuple[int, int, int]:
+    """(nx, ny_skin, ny_core) for the lowest ``n_modes`` elastic modes of ``beam``.
 
-    For q9: ``nx = max(40, 12 (n_modes + 2))`` elements along the span, one
-    through each skin, and 4 (up to 12 modes), 6 (up to 24) or 8 through the
-    core. The span direction dominates the error: in the 0.5 mm skins of the
-    Appendix B beam q9 is still pre-asymptotic (its error falls like about
-    h^3 until the elements are as short as the skins are thick). With these
-    meshes the lowest 10 and 20 frequencies of that beam, simply supported,
-    lie within 1e-4 of the exact plane-elasticity solution
-    (:mod:`fem.exact`); clamped ends, where the stress is singular at the
-    corners, converge more slowly and keep a few 1e-4
-    (``tests/test_fem_convergence.py``).
+    Component by component the larger of two rules:
 
-    The bilinear elements get twice as many elements in every direction (the
-    same number of nodes as q9): a fair mesh, not a converged one: q4 and
-    q4-bbar lock in shear in thin skins (errors of a few per cent at the
-    tenth mode), q4i is within about 1e-3.
+    * the rule that follows the beam (:func:`fem.meshrule.default_mesh`):
+      elements per half-wavelength of the shortest wave at the highest mode
+      asked, per shear-lag length, and per skin thickness, calibrated so that
+      q9 holds every requested frequency within 1e-3 and loss factor within
+      1e-2 of exact plane elasticity over the documented ranges of beams;
+    * the span-only rule of earlier versions, ``nx = max(40, 12 (n_modes + 2))``
+      and 4 (up to 12 modes), 6 (up to 24) or 8 layers through the core for q9
+      (twice as many in every direction for the bilinear elements), which
+      holds the Appendix B beam within 1e-4 of exact
+      (``tests/test_fem_convergence.py``), so that no default got coarser.
+
+    A mesh that still cannot resolve the modes asked (a very slender beam, the
+    dof cap) is reported by :func:`fem.meshrule.adequacy`, whose warnings
+    :func:`solve` attaches to the solution.
     """
     if element not in ELEMENTS:
         raise ValueError(f"unknown element {element!r}; choose from {', '.join(ELEMENTS)}")
     nx = max(40, 12 * (n_modes + 2))
     nc = 4 if n_modes <= 12 else 6 if n_modes <= 24 else 8
-    if element == "q9":
-        return nx, 1, nc
-    return 2 * nx, 2, 2 * nc
+    span_only = (nx, 1, nc) if element == "q9" else (2 * nx, 2, 2 * nc)
+    follows = meshrule.default_mesh(element, n_modes, beam, tuple(edges), plane)
+    return tuple(max(a, b) for a, b in zip(span_only, follows))
 
 
 def solve(beam: Beam, edges: tuple[str, str] = ("free", "free"), n_modes: int = 10, *,
@@ -115,7 +118,7 @@ def solve(beam: Beam, edges: tuple[str, str] = ("free", "free"), n_modes: int = 
         raise ValueError(f"unknown plane {plane!r}; choose from {', '.join(PLANES)}")
     if n_modes < 1:
         raise ValueError("n_modes must be at least 1")
-    dnx, dns, dnc = default_mesh(element, n_modes)
+    dnx, dns, dnc = default_mesh(element, n_modes, beam, tuple(edges), plane)
     smesh = SandwichMesh.of(beam, dnx if nx is None else nx, dns if ny_skin is None else ny_skin,
                             dnc if ny_core is None else ny_core)
     lm = assemble(smesh, element, plane, core=core)
@@ -149,7 +152,9 @@ def solve(beam: Beam, edges: tuple[str, str] = ("free", "free"), n_modes: int = 
         eigenvalues=np.concatenate([np.zeros(n_rigid), lam]).astype(complex),
         labels=[], discretization=_discretization(lm, free.size), matrices=lm, vectors=vectors)
     sol.completeness = completeness
-    sol.warnings = negative_loss_warnings(sol)
+    sol.warnings = negative_loss_warnings(sol) + meshrule.adequacy(
+        element, smesh.nx, smesh.ny_skin, smesh.ny_core, beam, n_modes=n_modes,
+        edges=tuple(edges), plane=plane)
     if core == "antiplane":
         sol.warnings.append("antiplane core: a diagnostic whose discrete spectrum accumulates "
                             "(spurious core modes); completeness is not established, pair its "

@@ -96,7 +96,7 @@ def default_mesh(stage: BeamStage, fmax_hz: float, *, element: str = DEFAULT_ELE
         f = np.sqrt(np.clip(np.asarray(sol.eigenvalues).real, 0, None)) / (2 * np.pi)
         elastic = f[np.asarray(sol.kinds) != "rigid"]
         n = max(1, int(np.sum(elastic < MODE_MARGIN * fmax_hz)))
-    nx, ns, nc = modal_mesh(element, n)
+    nx, ns, nc = modal_mesh(element, n, stage.beam, tuple(stage.edges))
     per_patch = 2 if element == "q9" else 4
     nx = max(nx, math.ceil(per_patch * stage.beam.length / patch - 1e-9))
     return nx, ns, nc

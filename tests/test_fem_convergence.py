@@ -119,7 +119,7 @@ def test_default_q9_mesh_is_converged_to_1e_4(beam_b, n_modes):
     f = sol.frequency_hz[sol.elastic]
     f_exact = np.array([m.frequency_hz for m in exact[:n_modes]])
     err = f / f_exact - 1
-    print(f"\ndefault mesh {fem.default_mesh('q9', n_modes)}: largest error {np.abs(err).max():.1e}")
+    print(f"\ndefault mesh {fem.default_mesh('q9', n_modes, beam_b, SS)}: largest error {np.abs(err).max():.1e}")
     assert np.all(np.abs(err) < 1e-4)
 
 
@@ -127,7 +127,7 @@ def test_default_q9_mesh_with_clamped_ends(beam_b):
     """Clamped ends: the default mesh is within 3e-4 of a mesh twice as fine in
     every direction (with the order of about 2 that the corners allow, its own
     error is then below about 4e-4)."""
-    nx, ns, nc = fem.default_mesh("q9", 10)
+    nx, ns, nc = fem.default_mesh("q9", 10, beam_b, ("clamped", "clamped"))
     edges = ("clamped", "clamped")
     coarse = fem.solve(beam_b, edges, 10)
     fine = fem.solve(beam_b, edges, 10, nx=2 * nx, ny_skin=2 * ns, ny_core=2 * nc)

@@ -16,7 +16,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 import fem
-from cases.model import Beam, Layer, Material
+from sandwich.model import Beam, Layer, Material
 from fem import meshrule as mr
 from fem.exact import simply_supported_modes
 
