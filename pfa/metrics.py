@@ -7,7 +7,6 @@ Every function takes frequencies [Hz] and powers [W] on the same grid
 from __future__ import annotations
 
 import numpy as np
-from scipy.signal import find_peaks
 
 __all__ = ["level_db", "band_mask", "band_power", "band_change_db", "spread_db",
            "max_spread_db", "mean_spread_db", "peak_frequencies", "peak_levels_db",
@@ -79,6 +78,8 @@ def peak_frequencies(f: np.ndarray, p: np.ndarray, band: tuple[float, float] | N
     array([10.])
     """
     L = level_db(p)
+    from scipy.signal import find_peaks  # 3 s to import: only when peaks are asked for
+
     idx, _ = find_peaks(L, prominence=prominence_db)
     out = f[idx]
     if band is not None:

@@ -1,9 +1,7 @@
-"""What is analysed, below every solver: modal spectra and the proofs of their completeness.
+"""What is analysed, below every solver: materials, layers, beams, edge conditions,
+systems of stages, modal solutions (kinds, MAC, pairing), errors, and the proofs
+that a list of modes is complete (:mod:`sandwich.spectrum`).
 
-Imports only numpy and scipy. (Materials, beams, systems and modal solutions
-move here from ``cases`` with the layers redesign.)
+Imports only numpy and scipy, and each module only when it is used: reading a
+case file (``sandwich.model``, ``sandwich.errors``) loads no linear algebra.
 """
-
-from .spectrum import Completeness, IncompleteSpectrum, certify, lowest_complete, negative_count
-
-__all__ = ["Completeness", "IncompleteSpectrum", "certify", "lowest_complete", "negative_count"]
