@@ -57,6 +57,14 @@ def compare(h, f, n_flexural=10):
     return rows
 
 
+#: The q9 mesh these comparisons were designed on (the span-only default for 16
+#: modes, within 1e-4 of exact plane elasticity on the Appendix B beam); fixed
+#: here so that the antiplane diagnostic, whose spurious core modes fall like
+#: 1/nx (about 2.9 kHz on it), keeps the same mesh when the default follows
+#: the beam.
+MESH = {"nx": 216, "ny_skin": 1, "ny_core": 6}
+
+
 @pytest.fixture(scope="module")
 def solutions(request):
     cache = {}
@@ -65,7 +73,7 @@ def solutions(request):
         key = (beam.name, bc)
         if key not in cache:
             cache[key] = (hsapt.solve(beam, (bc, bc), 16),
-                          fem.solve(beam, (bc, bc), 16, plane="stress"))
+                          fem.solve(beam, (bc, bc), 16, plane="stress", **MESH))
         return cache[key]
     return get
 
