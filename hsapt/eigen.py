@@ -169,8 +169,12 @@ def _dense_condensed(K, M, Ke, dd, t, k, n_zero, sigma, eta_max):
         # the wanted: the largest theta = 1/(lambda - sigma) after the n_zero rigid
         # ones (theta = -1/sigma, by far the largest); theta decreases with lambda
         def solve(m):
-            theta, Y = sla.eigh(Mdd, Ksh, subset_by_index=[n - n_zero - m, n - n_zero - 1],
-                                driver="gvx" if m < n // 2 else "gv")
+            lo, hi = n - n_zero - m, n - n_zero - 1
+            if m < n // 2:
+                theta, Y = sla.eigh(Mdd, Ksh, subset_by_index=[lo, hi], driver="gvx")
+            else:  # "gv" computes every eigenpair (it takes no subset): keep the wanted
+                theta, Y = sla.eigh(Mdd, Ksh, driver="gv")
+                theta, Y = theta[lo:hi + 1], Y[:, lo:hi + 1]
             lam = (sigma + 1.0 / theta).astype(complex)
             order = np.argsort(lam.real)
             return lam[order], Y[:, order]
