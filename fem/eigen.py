@@ -227,6 +227,12 @@ def lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int, *, sigma: float,
     v0 = deflated(F.solve((M @ np.ones(n)).astype(K.dtype)))
 
     def solve(m):
+        try:
+            return _solve(m)
+        except spla.ArpackError as exc:  # e.g. a Krylov space invariant before m modes
+            raise IncompleteSpectrum(f"ARPACK failed: {exc}") from exc
+
+    def _solve(m):
         ncv = min(n - n_rigid - 1, max(2 * m + 1, 20))
         if is_complex:
             op = spla.LinearOperator((n, n), matvec=lambda v: deflated(F.solve(M @ v)),
