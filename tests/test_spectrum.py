@@ -1,0 +1,308 @@
+"""The completeness proofs of :mod:`sandwich.spectrum` as properties over synthetic
+pencils, and the regression of the bug that made them necessary.
+
+The original bug: on the lossy Appendix B beam simply supported, ``--modes 10``
+listed the axial mode at 4306.61 Hz as the 10th elastic mode and lost the
+flexural one at 4301.65 Hz (two modes 0.12 % apart; a Krylov solve converged
+on the wrong one of them). A check that cannot miss a mode must hold for
+every pencil, so it is stated here over random ones: Sylvester's count
+against ``eigvalsh``, the crossing bound of the continuation against dense
+``scipy.linalg.eig``, the projection count against dense counts, the driver
+against an eigensolver that drops modes on purpose.
+"""
+
+import json
+
+import numpy as np
+import pytest
+import scipy.linalg as sla
+import scipy.sparse as sp
+from hypothesis import assume, event, example, given, settings
+from hypothesis import strategies as st
+
+import fem.eigen
+import hsapt
+import hsapt.eigen
+from cases.cli import main
+from cases.loader import CASES_DIR
+from strategies import budget
+from sandwich.spectrum import (IncompleteSpectrum, check_eigenpairs, crossing_bound,
+                               lowest_complete, negative_count, projection_count)
+
+SEEDS = st.integers(0, 2 ** 32 - 1)
+CASE = CASES_DIR / "appendix_b.toml"
+SS = ("simply-supported", "simply-supported")
+
+
+# ------------------------------------------------------------- pencils
+def hysteretic_pencil(seed, n, layers, eta_max, rank_deficient=False):
+    """``K_R = sum K_l``, ``K_I = sum eta_l K_l``, ``K_l = B_l B_l^T`` (PSD, of
+    random rank), M SPD; one layer carries ``eta_max`` exactly."""
+    rng = np.random.default_rng(seed)
+    Ks, etas = [], []
+    for l in range(layers):
+        r = int(rng.integers(1, n + 1))
+        B = rng.normal(size=(n, r)) * rng.uniform(0.2, 3.0)
+        Ks.append(B @ B.T)
+        etas.append(eta_max if l == 0 else float(rng.uniform(0.0, eta_max)))
+    KR = sum(Ks)
+    if not rank_deficient:
+        C = rng.normal(size=(n, n))
+        KR = KR + 0.05 * C @ C.T  # an elastic (loss-free) layer of full rank
+    KI = sum(e * K for e, K in zip(etas, Ks))
+    A = rng.normal(size=(n, n))
+    M = A @ A.T / n + np.eye(n)
+    return 0.5 * (KR + KR.T), 0.5 * (KI + KI.T), M
+
+
+def elastic_spectrum(KR, M):
+    lam, Phi = sla.eigh(KR, M)
+    return lam, Phi
+
+
+# ------------------------------------------------------ Sylvester count
+@settings(deadline=None, max_examples=budget(60))
+@given(seed=SEEDS, n=st.integers(1, 40), sparse=st.booleans(), band=st.integers(0, 5))
+def test_negative_count_equals_the_negative_eigenvalues(seed, n, sparse, band):
+    """The inertia by LDL^T (dense Bunch-Kaufman, sparse SuperLU with diagonal
+    pivots) against the eigenvalues of ``K - mu M`` (K PSD banded, M SPD
+    diagonal, mu random): the Sturm count the proofs rest on."""
+    rng = np.random.default_rng(seed)
+    band = min(band, n - 1)
+    diags = [rng.normal(size=n - abs(o)) for o in range(-band, band + 1)]
+    B = sp.diags(diags, list(range(-band, band + 1)), shape=(n, n)).toarray()
+    K = B @ B.T
+    M = np.diag(rng.uniform(0.5, 2.0, n))
+    lam = sla.eigvalsh(K, M)
+    mu = float(rng.uniform(-0.1, 1.1) * (lam.max() + 1.0))
+    A = K - mu * M
+    ev = np.linalg.eigvalsh(A)
+    assume(np.min(np.abs(ev)) > 1e-9 * max(1.0, np.abs(ev).max()))  # not singular at the cut
+    expected = int(np.count_nonzero(ev < 0))
+    got = negative_count(sp.csc_matrix(A) if sparse else A)
+    assert got == expected
+    # and the count of the pencil below the cut
+    assert got == int(np.count_nonzero(lam < mu))
+
+
+def test_negative_count_of_a_sparse_indefinite_matrix_needing_off_diagonal_pivots():
+    """[[0, 1], [1, 0]] has no diagonal pivot: the sparse path must not read
+    inertia from an off-diagonal factorization (it falls back to dense)."""
+    A = sp.csc_matrix(np.array([[0.0, 1.0], [1.0, 0.0]]))
+    assert negative_count(A) == 1
+    assert negative_count(sp.csc_matrix(np.array([[1e-20, 1.0], [1.0, 1e-20]]))) == 1
+
+
+# ----------------------------------------------------------- continuation
+@settings(deadline=None, max_examples=budget(80))
+@given(seed=SEEDS, n=st.integers(2, 14), layers=st.integers(1, 4),
+       eta=st.floats(0.0, 0.5), j=st.integers(0, 13), where=st.floats(0.01, 0.99),
+       rank_deficient=st.booleans())
+@example(seed=0, n=6, layers=2, eta=0.5, j=2, where=0.5, rank_deficient=True)
+def test_crossing_bound_is_never_violated(seed, n, layers, eta, j, where, rank_deficient):
+    """Wherever ``crossing_bound(a, b, mu, eta_max) < 1`` on an elastic gap
+    ``(a, b)`` (no elastic eigenvalue inside), the lossy pencil has exactly as
+    many eigenvalues with ``Re lambda < mu`` as the elastic one; dense
+    ``scipy.linalg.eig`` counts. Cuts among the round-off zero eigenvalues of
+    a rank-deficient K_R are excluded (no gap there)."""
+    KR, KI, M = hysteretic_pencil(seed, n, layers, eta, rank_deficient)
+    lam, _ = elastic_spectrum(KR, M)
+    assume(j < n - 1)
+    scale = np.abs(lam).max()
+    a, b = float(lam[j]), float(lam[j + 1])
+    assume(a > 1e-8 * scale)                          # not among the zero eigenvalues
+    assume(b - a > 1e-6 * scale)
+    mu = a + where * (b - a)
+    bound = crossing_bound(a, b, mu, eta)
+    assume(bound < 1.0)
+    z = sla.eigvals(KR + 1j * KI, M)
+    assume(np.min(np.abs(z.real - mu)) > 1e-9 * scale)  # not on the cut to round-off
+    lossy = int(np.count_nonzero(z.real < mu))
+    assert lossy == j + 1, (bound, lam, z)
+    # and the sector bound the argument rests on
+    assert np.all(z.imag >= -1e-9 * scale)
+    assert np.all(z.imag <= eta * z.real + 1e-9 * scale)
+
+
+def test_crossing_bound_is_sharp_enough_to_be_useful_and_refuses_cuts_outside():
+    # a relative gap of about eta / 2 each side suffices
+    assert crossing_bound(0.8, 1.25, 1.0, 0.05) < 1.0
+    assert crossing_bound(0.99, 1.01, 1.0, 0.5) > 1.0
+    with pytest.raises(ValueError):
+        crossing_bound(1.0, 2.0, 3.0, 0.1)
+
+
+# ------------------------------------------------------------- projection
+@settings(deadline=None, max_examples=budget(60))
+@given(seed=SEEDS, n=st.integers(3, 16), layers=st.integers(1, 3), eta=st.floats(0.0, 0.5),
+       j=st.integers(0, 15), where=st.floats(0.05, 0.95))
+def test_projection_count_equals_the_dense_count(seed, n, layers, eta, j, where):
+    """The projection on every elastic mode below ``2 mu`` counts, where it does
+    not refuse, what dense ``eig`` of the whole lossy pencil counts below mu."""
+    KR, KI, M = hysteretic_pencil(seed, n, layers, eta)
+    lam, Phi = elastic_spectrum(KR, M)
+    assume(j < n - 1)
+    scale = lam.max()
+    mu = float(lam[j] + where * (lam[j + 1] - lam[j]))
+    cut = 2.0 * mu
+    assume(np.min(np.abs(lam - cut)) > 1e-6 * scale)
+    inside = lam < cut
+    Phi1 = Phi[:, inside]
+    P11 = Phi1.T @ (KR + 1j * KI) @ Phi1
+    z = sla.eigvals(KR + 1j * KI, M)
+    assume(np.min(np.abs(z.real - mu)) > 1e-9 * scale)
+    lam_next = float(lam[~inside][0]) if np.any(~inside) else 10.0 * cut
+    try:
+        count, detail = projection_count(P11, lam[inside], mu, eta, min(cut, lam_next))
+    except IncompleteSpectrum:
+        event("projection refused")
+        return  # refused: the bound could not be shown below 1 (a permitted answer)
+    event("projection counted")
+    assert count == int(np.count_nonzero(z.real < mu)), detail
+    assert detail["projection_bound"] < 0.8
+
+
+# ----------------------------------------------------------------- driver
+def diagonal_solver(values, drop=(), duplicate=None):
+    """``solve(m)``: the m lowest eigenpairs of ``diag(values)`` (M = I), ascending,
+    except those at the indices ``drop`` (skipped, their place taken by the next
+    ones) and, with ``duplicate``, that index's vector returned twice."""
+    values = np.asarray(values, float)
+    order = np.argsort(values)
+
+    def solve(m):
+        keep = [i for i in order if i not in set(drop)]
+        if duplicate is not None:
+            keep = sorted(keep + [duplicate], key=lambda i: values[i])
+        keep = keep[:m]
+        X = np.eye(values.size)[:, keep]
+        return values[keep].astype(complex), X
+
+    return solve
+
+
+@settings(deadline=None, max_examples=budget(80))
+@given(seed=SEEDS, n=st.integers(6, 40), k=st.integers(1, 20), drops=st.lists(
+    st.integers(0, 39), min_size=1, max_size=3, unique=True), repeat=st.booleans())
+@example(seed=0, n=12, k=9, drops=[9], repeat=False)       # the 10th mode lost (the bug)
+@example(seed=0, n=12, k=9, drops=[8], repeat=False)
+def test_lowest_complete_never_returns_a_gap(seed, n, k, drops, repeat):
+    """An eigensolver that silently drops modes: the driver raises
+    IncompleteSpectrum or returns exactly the k lowest, never a list with a
+    gap. Repeated values (``repeat``) must be counted with multiplicity."""
+    rng = np.random.default_rng(seed)
+    values = np.sort(rng.uniform(1.0, 100.0, n))
+    if repeat:
+        values[1::3] = values[0::3][: values[1::3].size]   # double eigenvalues
+        values = np.sort(values)
+    assume(k < n - 1)
+    drops = [d for d in drops if d < n]
+    assume(drops)
+
+    def count_below(mu):
+        return negative_count(np.diag(values - mu))
+
+    try:
+        lam, X, c = lowest_complete(diagonal_solver(values, drops), k, count_below=count_below,
+                                    eta_max=0.0, n_rigid=0, available=n)
+    except IncompleteSpectrum:
+        event("refused")
+        return  # refusing is always allowed
+    event(f"returned by {c.method}")
+    np.testing.assert_array_equal(lam.real, np.sort(values)[:k])
+    assert c.count == c.found and c.returned == k
+
+
+def test_lowest_complete_reports_the_lost_tenth_mode():
+    values = np.arange(1.0, 20.0) ** 2
+    with pytest.raises(IncompleteSpectrum, match="Sturm count"):
+        lowest_complete(diagonal_solver(values, drop=[9]), 10,
+                        count_below=lambda mu: negative_count(np.diag(values - mu)),
+                        eta_max=0.0, n_rigid=0, available=values.size, max_solves=1)
+
+
+@settings(deadline=None, max_examples=budget(30))
+@given(seed=SEEDS, n=st.integers(8, 30), k=st.integers(1, 12), mult=st.integers(2, 3))
+def test_double_eigenvalues_are_kept_as_often_as_they_occur(seed, n, k, mult):
+    """Diagonal pencils with repeated values, through both solvers'
+    ``lowest_modes`` (fem: ARPACK, whose Krylov space sees a multiple
+    eigenvalue once, then the Sturm count; hsapt: the dense condensed path)."""
+    rng = np.random.default_rng(seed)
+    distinct = np.sort(rng.uniform(1.0, 50.0, n))
+    values = np.sort(np.repeat(distinct, mult))[: max(n, 3 * mult + 4)]
+    N = values.size
+    assume(k < N - 3)
+    K = sp.diags(values).tocsr()
+    M = sp.identity(N, format="csr")
+    expected = np.sort(values)[:k]
+    lam, X, c = fem.eigen.lowest_modes(K, M, k, sigma=-0.5)
+    np.testing.assert_allclose(lam.real, expected, rtol=1e-9)
+    assert c.count == c.found >= k
+    lam, X, c = hsapt.eigen.lowest_modes(K.tocsc(), M.tocsc(), k, np.array([], int), sigma=-0.5)
+    np.testing.assert_allclose(lam.real, expected, rtol=1e-9)
+    assert c.count == c.found >= k
+
+
+def test_check_eigenpairs_refuses_a_duplicated_vector():
+    K = np.diag([1.0, 4.0, 9.0])
+    M = np.eye(3)
+    X = np.eye(3)[:, [0, 1, 1]]
+    with pytest.raises(IncompleteSpectrum, match="same mode"):
+        check_eigenpairs(K, M, np.array([1.0, 4.0, 4.0]), X)
+    # a nearly duplicated one too, and a spurious pair by its residual
+    Y = np.eye(3)[:, [0, 1, 1]] + np.array([0, 0, 1e-6])[:, None] * np.array([0, 0, 1])
+    with pytest.raises(IncompleteSpectrum):
+        check_eigenpairs(K, M, np.array([1.0, 4.0, 4.0]), Y)
+    with pytest.raises(IncompleteSpectrum, match="residual"):
+        check_eigenpairs(K, M, np.array([1.0, 4.0, 5.0]), np.eye(3))
+    check_eigenpairs(K, M, np.array([1.0, 4.0, 9.0]), np.eye(3))  # the true pairs pass
+
+
+def test_a_duplicated_vector_cannot_close_the_count():
+    """A solver that drops the 3rd mode and returns the 2nd twice: without
+    check_eigenpairs the count would close falsely; with it, refused."""
+    values = np.arange(1.0, 12.0) ** 2
+    base = diagonal_solver(values, drop=[2], duplicate=1)
+
+    def solve(m):
+        lam, X = base(m)
+        check_eigenpairs(np.diag(values), np.eye(values.size), lam, X)
+        return lam, X
+
+    with pytest.raises(IncompleteSpectrum):
+        lowest_complete(solve, 4, count_below=lambda mu: negative_count(np.diag(values - mu)),
+                        eta_max=0.0, n_rigid=0, available=values.size)
+
+
+# ------------------------------------------------- the original bug
+def test_lossy_appendix_b_simply_supported_10_modes_by_solve():
+    """Its 10th elastic mode is the flexural one at 4301.65 Hz; the axial one at
+    4306.61 Hz is the 11th, 0.12 % above."""
+    from cases.loader import load_case
+
+    beam = load_case(CASE).beams["appendix_b_lossy"]
+    s10 = hsapt.solve(beam, SS, 10)
+    e = s10.elastic
+    assert len(e) == 10
+    assert abs(s10.frequency_hz[e[-1]] - 4301.65) < 0.01
+    assert s10.kinds[e[-1]] == "flexural"
+    assert s10.completeness.complete and s10.completeness.count == s10.completeness.found
+    s11 = hsapt.solve(beam, SS, 11)
+    assert abs(s11.frequency_hz[s11.elastic[-1]] - 4306.61) < 0.01
+    assert s11.kinds[s11.elastic[-1]] == "axial"
+    np.testing.assert_allclose(s11.frequency_hz[:11], s10.frequency_hz, rtol=1e-8)
+
+
+def test_lossy_appendix_b_simply_supported_10_modes_by_the_cli(capsys):
+    code = main(["modes", str(CASE), "--beam", "appendix_b_lossy", "--bc", "simply-supported",
+                 "--modes", "10", "--json"])
+    out, err = capsys.readouterr()
+    assert code == 0, err
+    data = json.loads(out)
+    modes = data["modes"]
+    assert len(modes) == 11 and modes[0]["kind"] == "rigid"
+    assert abs(modes[-1]["frequency_hz"] - 4301.65) < 0.01 and modes[-1]["kind"] == "flexural"
+    assert all(abs(m["frequency_hz"] - 4306.61) > 1.0 for m in modes)
+    c = data["completeness"]
+    assert c["complete"] and c["count_below_cut"] == c["found_below_cut"]
+    assert c["returned"] == 11 <= c["found_below_cut"]
