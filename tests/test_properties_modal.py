@@ -1,0 +1,287 @@
+"""What the modal solvers promise for every beam a user may bring, as properties.
+
+Beams are drawn from :mod:`strategies` (skins 0.2-5 mm of five materials,
+top and bottom independent; cores 3-60 mm, E 5-500 MPa, an independent G,
+rho 30-300 kg/m^3, eta 0-0.5; lengths 0.1-2 m; every edge pair; 1-40 modes).
+The default profile runs a few examples of each (the whole file in well under
+a minute); ``HYPOTHESIS_PROFILE=nightly`` a thousand.
+"""
+
+import math
+
+import numpy as np
+import scipy.linalg as sla
+import scipy.sparse as sp
+from hypothesis import assume, example, given, settings
+from hypothesis import strategies as st
+
+import fem
+import hsapt
+import hsapt.eigen
+from hsapt.navier import navier_modes
+from hsapt.section import Section
+from hsapt.solver import _elastic_twin, _first_bending_estimate, _rigid_modes
+from sandwich.modal import mac_matrix, pair_modes
+from sandwich.model import Beam, Layer, Material
+
+from strategies import EDGE_PAIRS, beams, budget, describe, edge_pairs, rigid_count
+
+SS = ("simply-supported", "simply-supported")
+
+
+def matrices(sol):
+    """(K, M, free) of the solution's own mesh, the edges applied."""
+    K, M = sol.mesh.assemble(sol.section)
+    fixed = sol.mesh.fixed_dofs(*sol.edges)
+    free = np.setdiff1d(np.arange(sol.mesh.n_dofs), fixed)
+    return K, M, free
+
+
+def condensed_elastic_spectrum(sol):
+    """Every eigenvalue of the elastic condensed pencil of the solution's mesh,
+    by a dense shift-inverted ``eigh`` of the whole of it (not the solver's
+    subset driver, not its LDL^T count)."""
+    beam = _elastic_twin(sol.beam)
+    K, M = sol.mesh.assemble(Section.of(beam))
+    fixed = sol.mesh.fixed_dofs(*sol.edges)
+    free = np.setdiff1d(np.arange(sol.mesh.n_dofs), fixed)
+    K, M = K[free][:, free].toarray().real, M[free][:, free].toarray()
+    t = np.flatnonzero(np.isin(free, sol.mesh.field_dofs("tau")))
+    d = np.setdiff1d(np.arange(free.size), t)
+    s = 1.0 / np.sqrt(np.abs(np.diag(K)) + np.abs(np.diag(M)) * 1.0)
+    K, M = K * s[:, None] * s[None, :], M * s[:, None] * s[None, :]
+    Kc = K[np.ix_(d, d)] - K[np.ix_(d, t)] @ np.linalg.solve(K[np.ix_(t, t)], K[np.ix_(t, d)])
+    sigma = -0.01 * _first_bending_estimate(sol.section)
+    theta = sla.eigh(M[np.ix_(d, d)], 0.5 * (Kc + Kc.T) - sigma * M[np.ix_(d, d)],
+                     eigvals_only=True)
+    return np.sort(sigma + 1.0 / theta)
+
+
+# ------------------------------------------------------------ the modal list
+@settings(deadline=None, max_examples=budget(4))
+@given(beam=beams(), edges=edge_pairs(), n=st.integers(1, 40))
+@example(beam=Beam("appendix_b_lossy", 0.3, 0.02,
+                   Layer(Material("gc", 36e9, 0.3, 4400.0), 5e-4),
+                   Layer(Material("pvc", 50e6, 0.25, 52.06, G=20e6, eta=0.05), 0.01905),
+                   Layer(Material("gc", 36e9, 0.3, 4400.0), 5e-4)), edges=SS, n=10)
+@example(beam=Beam("generated", 1.0, 0.01, Layer(Material("aluminium", 70e9, 0.33, 2700.0),
+                                                 0.00390625),
+                   Layer(Material("core", 5e6, 0.0, 30.0, G=2.5e6, eta=4.805279747695841e-29),
+                         0.046875),
+                   Layer(Material("aluminium", 70e9, 0.33, 2700.0), 0.00390625)),
+         edges=("free", "free"), n=3)
+def test_every_modal_list_is_ordered_complete_and_orthonormal(beam, edges, n):
+    """For any beam, edges and number of modes: the rigid modes the edges admit
+    first, then n elastic ones in ascending frequency; the count at the cut
+    equals the pairs found there and at least as many as returned; unconjugated
+    ``X^T M X = I`` to 1e-10; loss factors in ``[0, max layer eta]``, exactly 0
+    for an elastic beam."""
+    sol = hsapt.solve(beam, edges, n)
+    why = describe(beam) + f" {edges} n={n}"
+    r = rigid_count(edges)
+    assert sol.n_modes == n + r, why
+    assert sol.kinds[:r] == ["rigid"] * r and "rigid" not in sol.kinds[r:], why
+    assert np.all(sol.eigenvalues[:r] == 0)
+    lam = sol.eigenvalues[r:]
+    assert np.all(np.diff(lam.real) >= 0), why
+    assert np.all(lam.real > 0), why
+    c = sol.completeness
+    assert c.complete and c.count == c.found and c.returned == n + r <= c.found, (why, c)
+    # unconjugated mass-orthonormality (the receptance expansion rests on it)
+    _, M, _ = matrices(sol)
+    G = sol.vectors.T @ (M @ sol.vectors)
+    assert np.max(np.abs(G - np.eye(sol.n_modes))) < 1e-10, why
+    eta = sol.loss_factor
+    eta_max = max(l.material.eta for l in beam.layers)
+    if not beam.is_lossy:
+        assert np.all(lam.imag == 0.0) and np.all(eta == 0.0), why
+        assert c.method == "sturm", c
+    else:
+        # round-off of a dense complex solve: 1e-12 absolute (a beam whose loss
+        # factor is 5e-29 has modes at -5e-29 and -3e-28: read as 0)
+        assert np.all(eta[r:] >= -1e-12), (why, eta)
+        assert np.all(eta[r:] <= eta_max * (1 + 1e-9) + 1e-12), (why, eta)
+
+
+@settings(deadline=None, max_examples=budget(4))
+@given(beam=beams(lossy=False), edges=edge_pairs(), n=st.integers(1, 40))
+def test_the_sturm_count_is_the_number_of_eigenvalues_below_the_cut(beam, edges, n):
+    """Elastic beams: the count at the cut equals the eigenvalues of the whole
+    condensed pencil below it (every one computed, densely), and the list is the
+    lowest of them. (Meshes up to 16 elements, about 1200 unknowns: the dense
+    check of every eigenvalue is cubic in their number.)"""
+    assume(hsapt.default_mesh(n, beam)[0] <= 16)
+    sol = hsapt.solve(beam, edges, n)
+    c = sol.completeness
+    assert c.method == "sturm"
+    every = condensed_elastic_spectrum(sol)
+    r = rigid_count(edges)
+    assert int(np.count_nonzero(every < c.cut)) == c.count
+    lam = sol.eigenvalues[r:].real
+    np.testing.assert_allclose(lam, every[r:r + n], rtol=1e-7,
+                               err_msg=describe(beam) + f" {edges}")
+
+
+@settings(deadline=None, max_examples=budget(3))
+@given(beam=beams(), edges=edge_pairs(), n=st.integers(1, 30), more=st.integers(1, 10))
+def test_prefix_stability(beam, edges, n, more):
+    """The first N modes of ``--modes N+k`` are those of ``--modes N``: on the
+    same mesh to 1e-9 (a skipped or duplicated mode would shift every later one
+    by a whole spacing); on the default meshes of each (which differ) within
+    the meshes' accuracy, 1e-5."""
+    big = hsapt.solve(beam, edges, n + more)
+    ne, p = big.discretization["elements"], big.discretization["degree_w"]
+    same = hsapt.solve(beam, edges, n, elements=ne, degree=p)
+    r = rigid_count(edges)
+    a, b = same.eigenvalues[r:], big.eigenvalues[r:r + n]
+    assert np.max(np.abs(a - b) / np.abs(b)) < 1e-9, describe(beam)
+    small = hsapt.solve(beam, edges, n)
+    a = small.eigenvalues[r:]
+    assert np.max(np.abs(a - b) / np.abs(b)) < 1e-5, describe(beam)
+
+
+@settings(deadline=None, max_examples=budget(4))
+@given(beam=beams(), n=st.integers(1, 40))
+def test_simply_supported_equals_navier(beam, n):
+    """Both ends simply supported: the discretized HSAPT pencil against the
+    Navier solution of the same functional, every eigenvalue to 1e-9."""
+    sol = hsapt.solve(beam, SS, n)
+    every = navier_modes(beam, 4 * n + 8)
+    zero = min((t for t in every if t[2] == 0), key=lambda t: abs(t[1]))  # the rigid axial
+    exact = np.array([v for t in every if t is not zero for v in [t[1]]])
+    exact = exact[np.argsort(exact.real)][:n]
+    lam = sol.eigenvalues[1:]
+    assert sol.labels[0] == "rigid-axial"
+    rel = np.abs(lam - exact) / np.abs(exact)
+    assert rel.max() < 1e-9, (describe(beam), rel.max())
+
+
+@settings(deadline=None, max_examples=budget(3))
+@given(beam=beams(core_eta_max=0.3), edges=edge_pairs(), n=st.integers(1, 12))
+def test_double_eigenvalues_are_kept_twice(beam, edges, n):
+    """Two copies of a beam's pencil side by side (``K + K``, ``M + M``): every
+    eigenvalue double. ``hsapt.eigen.lowest_modes`` must list each twice and
+    count both."""
+    sol = hsapt.solve(beam, edges, n)
+    K, M, free = matrices(sol)
+    Kf, Mf = K[free][:, free], M[free][:, free]
+    r = rigid_count(edges)
+    massless = np.flatnonzero(np.isin(free, sol.mesh.field_dofs("tau")))
+    R = _rigid_modes(sol.mesh, sol.section, M, sol.mesh.fixed_dofs(*edges))[0][free]
+    K2, M2 = sp.block_diag([Kf, Kf]).tocsc(), sp.block_diag([Mf, Mf]).tocsc()
+    Ke = None
+    if beam.is_lossy:
+        Kel, _ = sol.mesh.assemble(Section.of(_elastic_twin(beam)))
+        Kel = Kel[free][:, free]
+        Ke = sp.block_diag([Kel, Kel]).tocsc()
+    eta_max = max(l.material.eta for l in beam.layers)
+    lam, X, c = hsapt.eigen.lowest_modes(
+        K2, M2, 2 * n, np.concatenate([massless, massless + free.size]),
+        sigma=-0.01 * _first_bending_estimate(sol.section), n_zero=2 * r,
+        deflate=sla.block_diag(R, R), K_elastic=Ke, eta_max=eta_max)
+    single = sol.eigenvalues[r:]
+    np.testing.assert_allclose(lam[0::2], single, rtol=1e-8)
+    np.testing.assert_allclose(lam[1::2], single, rtol=1e-8)
+    assert c.count == c.found >= 2 * (n + r)
+
+
+def test_rigid_mode_count_of_every_edge_pair():
+    """free-free: axial, translation, rotation; simply supported and free:
+    axial and the rotation about the support; both simply supported: axial;
+    any clamped end: none; in both models."""
+    gc = Material("gc", 36e9, 0.3, 4400.0)
+    pvc = Material("pvc", 50e6, 0.25, 52.06, G=20e6)
+    b = Beam("b", 0.3, 0.02, Layer(gc, 5e-4), Layer(pvc, 0.01905), Layer(gc, 1e-3))
+    for edges in EDGE_PAIRS:
+        h = hsapt.solve(b, edges, 2)
+        f = fem.solve(b, edges, 2, nx=40, ny_skin=1, ny_core=2)
+        assert h.kinds.count("rigid") == rigid_count(edges), edges
+        assert f.kinds.count("rigid") == rigid_count(edges), edges
+    assert rigid_count(("free", "free")) == 3 and rigid_count(SS) == 1
+    assert rigid_count(("clamped", "free")) == 0
+
+
+# ------------------------------------------------ HSAPT against the plane FE model
+def cross_model_bound(beam: Beam, k: float, omega: float) -> float:
+    """The relative frequency difference allowed between HSAPT and the plane
+    FE model with HSAPT's (antiplane) core, plane stress, q9, at wavenumber k.
+
+    Derivation (written before any comparison was run). With the antiplane
+    core (sigma_xx = 0, sigma_yy = E_c eps_yy, tau = G_c gamma in the core)
+    and plane stress (a skin's axial modulus is E, as in a beam), the two
+    models share the core's constitutive law and the skins' axial stiffness;
+    they differ by
+
+    1. the skins' own bending: Euler-Bernoulli in HSAPT, a plane body in the
+       FE model, so the FE skin adds its transverse shear flexibility and its
+       rotary inertia. For a skin of thickness d bending at wavenumber k,
+       Timoshenko's correction of omega^2 is ``(k d)^2 / 12 (1 + E / (kappa
+       G))`` with kappa = 5/6, at most ``(k d)^2 (1 + 2.4 (1 + nu)) / 12``,
+       i.e. below ``0.35 (k d)^2`` for nu <= 0.33; weighted by the skin's share
+       of the flexural stiffness (<= 1): half of it in frequency. Bound:
+       ``0.2 (k d_max)^2``.
+    2. the core's kinematics: HSAPT takes the core's vertical displacement
+       quadratic and its axial displacement cubic through the depth (from a
+       uniform shear stress), and its *inertia* with linear-through-depth
+       displacements; the 2D core has neither restriction. The difference is
+       the core's inertia against its transverse stiffness: the relative
+       error of a linear interpolant's kinetic energy of a field varying over
+       the depth like the quasi-static one, of order ``omega^2 rho_c c^2 /
+       (10 G_c)`` for the axial (shear) motion and ``omega^2 rho_c c^2 / (10
+       E_c)`` for the vertical, weighted by the core's share of the mass
+       ``m_c / m`` (<= 1): in frequency half of ``(omega^2 rho_c c^2 / 10)
+       (1 / G_c + 1 / E_c) m_c / m``.
+    3. the FE mesh: the default q9 mesh of :mod:`fem.meshrule` is calibrated
+       to 1e-3 in frequency (``TARGET``) against exact plane elasticity; the
+       antiplane core, not elliptic, is not covered by that study: allow
+       twice, 2e-3.
+
+    The bound is the sum of the three, with the frequency omega of the mode.
+    It is meaningful only where the sum is small (a thin-skinned, long-wave
+    mode); the property compares the modes where it is below 3 %.
+    """
+    d = max(beam.top.thickness, beam.bottom.thickness)
+    skins = 0.2 * (k * d) ** 2
+    c = beam.core
+    mc = c.material.rho * c.thickness
+    m = sum(l.material.rho * l.thickness for l in beam.layers)
+    core = 0.5 * (omega ** 2 * c.material.rho * c.thickness ** 2 / 10.0) * (
+        1.0 / c.material.G + 1.0 / c.material.E) * mc / m
+    return 2e-3 + skins + core
+
+
+@settings(deadline=None, max_examples=budget(2))
+@given(beam=beams(L_min=0.3, L_max=1.0, skin_t_max=2e-3, core_t_max=30e-3, core_eta_max=0.3),
+       edges=edge_pairs(), n=st.integers(1, 6))
+def test_hsapt_against_the_plane_model_with_the_antiplane_core(beam, edges, n):
+    """The flexural modes that pair by MAC (>= 0.99 on the deflections) agree
+    in frequency within :func:`cross_model_bound`. Affordable: lengths 0.3-1 m,
+    skins up to 2 mm, cores up to 30 mm, at most 6 modes (the q9 mesh of the
+    default rule grows with the wavenumbers asked and the slenderness; this
+    keeps it to a few thousand unknowns and a few seconds a beam)."""
+    h = hsapt.solve(beam, edges, n + 4)
+    nx, ns, nc = fem.solver.default_mesh("q9", n, beam, edges, "stress")
+    assume(fem.meshrule.dofs("q9", nx, ns, nc) < 12000)
+    f = fem.solve(beam, edges, n + 4, plane="stress", core="antiplane", nx=nx, ny_skin=ns,
+                  ny_core=nc)
+    x = h.sample_points()
+    wh = h.skin_shapes(x).stacked(("w_t", "w_b"))
+    wf = f.skin_shapes(x).stacked(("w_t", "w_b"))
+    compared = 0
+    flex = 0
+    for p in pair_modes(h, f):
+        if h.kinds[p.i] != "flexural":
+            continue
+        flex += 1
+        if p.i - rigid_count(edges) >= n:
+            continue
+        if float(mac_matrix(wh[p.i], wf[p.j])[0, 0]) < 0.99:
+            continue
+        fh, ff = h.frequency_hz[p.i], f.frequency_hz[p.j]
+        omega = 2 * math.pi * fh
+        k = (flex + 1) * math.pi / beam.length      # at most (j + 1) half waves
+        bound = cross_model_bound(beam, k, omega)
+        if bound > 0.03:
+            continue
+        compared += 1
+        assert abs(ff / fh - 1) < bound, (describe(beam), edges, p, fh, ff, bound)
