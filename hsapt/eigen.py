@@ -50,8 +50,8 @@ DENSE_LIMIT = (2000, 700)
 
 def lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int, massless: np.ndarray, *,
                  sigma: float, n_zero: int = 0, deflate: np.ndarray | None = None,
-                 K_elastic: sp.spmatrix | None = None, eta_max: float = 0.0
-                 ) -> tuple[np.ndarray, np.ndarray, Completeness]:
+                 K_elastic: sp.spmatrix | None = None, eta_max: float = 0.0,
+                 prove: bool = True) -> tuple[np.ndarray, np.ndarray, Completeness]:
     """The ``k`` lowest eigenpairs above the ``n_zero`` rigid-body modes, shown complete.
 
     "Lowest" is by ``Re lambda`` (frequency): the k elastic modes of smallest
@@ -84,6 +84,10 @@ def lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int, massless: np.ndarray, *
     eta_max : float
         The largest loss factor of a layer (``Im K <= eta_max Re K`` in the
         sense of :mod:`sandwich.spectrum`).
+    prove : bool
+        False only to measure what the proof costs (``benchmarks/completeness_bench.py``):
+        the k candidates nearest the shift, no count, completeness ``none``
+        (a dense complex solve computes every eigenvalue either way).
 
     Returns
     -------
@@ -108,7 +112,12 @@ def lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int, massless: np.ndarray, *
     k = min(k, available)
     limit = DENSE_LIMIT[1] if is_complex else DENSE_LIMIT[0]
     if dd.size <= limit:
-        lam, X, cert = _dense_condensed(Ks, Ms, Ke, dd, t, k, n_zero, sigma, eta_max)
+        lam, X, cert = _dense_condensed(Ks, Ms, Ke, dd, t, k, n_zero, sigma, eta_max, prove)
+    elif not prove:
+        R = None if deflate is None or deflate.shape[1] == 0 else deflate / d[:, None]
+        lam, X = _Sparse(Ks, Ms, sigma, R)(k)
+        lam, X = lam[:k], X[:, :k]
+        cert = Completeness("none", float(lam.real[-1]), 0, k + n_zero, k + n_zero)
     else:
         R = None if deflate is None or deflate.shape[1] == 0 else deflate / d[:, None]
 
@@ -161,7 +170,7 @@ def _condense(K, M, dd, t):
     return 0.5 * (Kc + Kc.T), Mdd, S  # symmetric to round-off
 
 
-def _dense_condensed(K, M, Ke, dd, t, k, n_zero, sigma, eta_max):
+def _dense_condensed(K, M, Ke, dd, t, k, n_zero, sigma, eta_max, prove=True):
     Kc, Mdd, S = _condense(K, M, dd, t)
     n = dd.size
     Ksh = Kc - sigma * Mdd
@@ -182,8 +191,12 @@ def _dense_condensed(K, M, Ke, dd, t, k, n_zero, sigma, eta_max):
         def count_below(mu):
             return negative_count(Kc - mu * Mdd)
 
-        lam, Y, cert = lowest_complete(solve, k, count_below=count_below, eta_max=0.0,
-                                       n_rigid=n_zero, available=n - n_zero)
+        if prove:
+            lam, Y, cert = lowest_complete(solve, k, count_below=count_below, eta_max=0.0,
+                                           n_rigid=n_zero, available=n - n_zero)
+        else:
+            lam, Y = solve(k)
+            cert = Completeness("none", float(lam.real[-1]), 0, k + n_zero, k + n_zero)
     else:
         B = sla.solve(Ksh, Mdd, assume_a="sym", check_finite=False)
         theta, Z = sla.eig(B, overwrite_a=True, check_finite=False)
