@@ -101,3 +101,68 @@ def budget(n: int) -> int:
     if os.environ.get("HYPOTHESIS_PROFILE", "default") == "default":
         return n
     return settings.default.max_examples
+
+
+# ------------------------------------------------------------- power-flow chains
+@st.composite
+def machine_sets(draw, max_machines=4):
+    from sandwich.systems import MachineSet
+
+    n = draw(st.integers(1, max_machines))
+    masses = tuple(draw(_unit(1.0, 100.0)) for _ in range(n))
+    inertias = tuple(m * draw(_unit(1e-4, 2e-2)) for m in masses)
+    mounts = tuple(tuple(draw(_unit(-0.1, 0.1)) for _ in range(draw(st.integers(1, 2))))
+                   for _ in range(n))
+    forces = tuple(draw(_unit(-0.05, 0.05)) for _ in range(n))
+    return MachineSet("machines", masses, inertias, mounts, force_offsets=forces)
+
+
+@st.composite
+def isolator_sets(draw, count, name="isolators", eta_min=0.0):
+    from sandwich.systems import IsolatorSet
+
+    return IsolatorSet(name, count, stiffness=draw(_unit(1e3, 1e6)), mass=draw(_unit(0.05, 2.0)),
+                       loss_factor=draw(_unit(eta_min, 0.3)))
+
+
+@st.composite
+def ports(draw, n, length):
+    from sandwich.systems import Ports
+
+    return Ports(draw(st.sampled_from(["top", "bottom"])),
+                 tuple(draw(_unit(0.0, length)) for _ in range(n)))
+
+
+@st.composite
+def chains(draw, beam_strategy=None, shapes=("beam", "beam-beam", "beam-ground"),
+           edges=None, n_modes=(6, 16), isolator_eta_min=0.0):
+    """A chain: machines (1-4, each on 1-2 mounts) on isolators on a beam, then
+    either nothing, isolators on a second beam, or isolators on rigid ground;
+    ports anywhere on either skin. Returns (System, shape)."""
+    from sandwich.systems import BeamStage, Excitation, FrequencyGrid, System
+
+    if beam_strategy is None:
+        beam_strategy = beams(L_min=0.2, L_max=2.0, core_eta_max=0.3)
+    shape = draw(st.sampled_from(shapes))
+    ms = draw(machine_sets())
+    stages = [ms, draw(isolator_sets(ms.n_outputs, "upper", isolator_eta_min))]
+    raft = draw(beam_strategy)
+    e1 = edges or draw(edge_pairs())
+    inp = draw(ports(ms.n_outputs, raft.length))
+    if shape == "beam":
+        stages.append(BeamStage("raft", raft, e1, inp))
+    else:
+        q = draw(st.integers(1, 4))
+        out = draw(ports(q, raft.length))
+        stages.append(BeamStage("raft", raft, e1, inp, out))
+        stages.append(draw(isolator_sets(q, "lower", isolator_eta_min)))
+        if shape == "beam-beam":
+            base = draw(beam_strategy)
+            stages.append(BeamStage("base", base, edges or draw(edge_pairs()),
+                                    draw(ports(q, base.length))))
+    forces = tuple(complex(draw(_unit(-2.0, 2.0)), draw(_unit(-2.0, 2.0))) or 1.0
+                   for _ in range(ms.n_machines))
+    n = draw(st.integers(*n_modes))
+    system = System("generated", tuple(stages), Excitation(forces), FrequencyGrid(1.0, 2000.0, 40),
+                    n_modes=n)
+    return system, shape

@@ -1,0 +1,163 @@
+"""What the modal completeness proof costs: a solve with it against one without.
+
+Target (issue 9): the proof (:mod:`sandwich.spectrum`: Sturm counts, the
+extra candidate modes past the N wanted, re-solves) costs at most 10 % of a
+solve.
+
+The solvers have no switch to skip the proof for users; for this benchmark
+``fem.eigen.lowest_modes`` and ``hsapt.eigen.lowest_modes`` take
+``prove=False`` (the k candidates nearest the shift, no count). The
+benchmark runs the whole ``fem.solve`` / ``hsapt.solve`` (mesh, assembly,
+eigensolution, shapes, kinds) with the eigensolver as is and with
+``prove=False`` forced in, the two alternating in one process
+(:func:`_timing.alternating`), and reports
+
+* ``fraction``: ``(t_proved - t_unproved) / t_proved`` from the medians;
+* ``counts_s``: the time spent inside :func:`sandwich.spectrum.negative_count`
+  (the Sturm counts) during one proved solve, and its share of that solve
+  (the rest of the cost is the extra candidates and any re-solve).
+
+Cases, all on the Appendix B beam free-free (elastic and with the lossy core):
+HSAPT 20, 60, 150 modes on the default mesh (dense condensed path; 150 lossy
+modes exceed the dense complex limit and take the sparse path), HSAPT 20 and
+60 modes with the sparse path forced; fem q4 on the paper's mesh (150 x 12),
+30 modes; fem q9 on its default mesh, 20 modes.
+
+Run: ``python benchmarks/completeness_bench.py [--rounds N] [--quick]``
+(last line: JSON, seconds).
+"""
+
+from __future__ import annotations
+
+import argparse
+import functools
+import time
+
+from _timing import alternating, emit  # first: sets OPENBLAS_NUM_THREADS=1 before numpy loads
+
+import fem
+import fem.eigen
+import fem.solver
+import hsapt
+import hsapt.eigen
+import hsapt.solver
+import sandwich.spectrum
+from cases.loader import CASES_DIR, load_case
+
+TARGET = 0.10
+
+
+class _CountTimer:
+    """Wraps negative_count in the solvers' namespaces and sums its time."""
+
+    def __init__(self):
+        self.seconds = 0.0
+        self.calls = 0
+
+    def __enter__(self):
+        real = sandwich.spectrum.negative_count
+
+        @functools.wraps(real)
+        def timed(*a, **kw):
+            t = time.perf_counter()
+            try:
+                return real(*a, **kw)
+            finally:
+                self.seconds += time.perf_counter() - t
+                self.calls += 1
+
+        self._saved = (hsapt.eigen.negative_count, fem.eigen.negative_count)
+        hsapt.eigen.negative_count = fem.eigen.negative_count = timed
+        return self
+
+    def __exit__(self, *exc):
+        hsapt.eigen.negative_count, fem.eigen.negative_count = self._saved
+
+
+def _unproved(module, real):
+    """``module.lowest_modes`` with prove=False forced (for one call)."""
+    def run(*a, **kw):
+        kw["prove"] = False
+        return real(*a, **kw)
+    return run
+
+
+def _case(model, beam, n, mesh=None, sparse=False):
+    """(proved, unproved) callables for one case."""
+    if model == "hsapt":
+        solver, mod = hsapt.solver, hsapt.eigen
+
+        def solve():
+            if sparse:
+                saved = mod.DENSE_LIMIT
+                mod.DENSE_LIMIT = (0, 0)
+                try:
+                    return hsapt.solve(beam, ("free", "free"), n)
+                finally:
+                    mod.DENSE_LIMIT = saved
+            return hsapt.solve(beam, ("free", "free"), n)
+    else:
+        solver = fem.solver
+
+        def solve():
+            return fem.solve(beam, ("free", "free"), n, **(mesh or {}))
+
+    real = solver.lowest_modes
+
+    def unproved():
+        solver.lowest_modes = _unproved(solver, real)
+        try:
+            return solve()
+        finally:
+            solver.lowest_modes = real
+
+    return solve, unproved
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--rounds", type=int, default=3)
+    ap.add_argument("--quick", action="store_true", help="the small cases only")
+    args = ap.parse_args(argv)
+    case = load_case(CASES_DIR / "appendix_b.toml")
+    beams = {"elastic": case.beams["appendix_b"], "lossy": case.beams["appendix_b_lossy"]}
+    cases = []
+    for kind, beam in beams.items():
+        for n in ((20, 60) if args.quick else (20, 60, 150)):
+            cases.append((f"hsapt_{kind}_{n}modes", "hsapt", beam, n, None, False))
+        for n in ((20,) if args.quick else (20, 60)):
+            cases.append((f"hsapt_sparse_{kind}_{n}modes", "hsapt", beam, n, None, True))
+        cases.append((f"fem_q4_paper_mesh_{kind}_30modes", "fem", beam, 30,
+                      dict(element="q4", nx=150, ny_skin=1, ny_core=10), False))
+        if not args.quick:
+            cases.append((f"fem_q9_default_{kind}_20modes", "fem", beam, 20,
+                          dict(element="q9"), False))
+    out = {}
+    print(f"{'case':40s} {'proved s':>9s} {'unproved s':>10s} {'fraction':>8s} "
+          f"{'counts s':>8s} {'share':>6s}  method")
+    for name, model, beam, n, mesh, sparse in cases:
+        proved, unproved = _case(model, beam, n, mesh, sparse)
+        t = alternating({"proved": proved, "unproved": unproved}, repeat=args.rounds, warmup=1)
+        with _CountTimer() as ct:
+            t0 = time.perf_counter()
+            sol = proved()
+            t_one = time.perf_counter() - t0
+        tp, tu = t["proved"]["median_s"], t["unproved"]["median_s"]
+        frac = (tp - tu) / tp
+        share = ct.seconds / t_one
+        method = sol.completeness.method
+        print(f"{name:40s} {tp:9.3f} {tu:10.3f} {frac:8.1%} {ct.seconds:8.3f} {share:6.1%}  "
+              f"{method} ({ct.calls} counts, {sol.completeness.solves} solves)"
+              + ("" if frac <= TARGET else "  ABOVE TARGET"))
+        out[name] = {"proved_s": tp, "unproved_s": tu, "fraction": frac,
+                     "counts_s": ct.seconds, "method": method}
+    worst = max(out, key=lambda k: out[k]["fraction"])
+    print(f"target: the proof at most {TARGET:.0%} of a solve; worst {worst} "
+          f"{out[worst]['fraction']:.1%}")
+    emit({k: {"proved_s": v["proved_s"], "unproved_s": v["unproved_s"], "counts_s": v["counts_s"]}
+          for k, v in out.items()})
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
