@@ -12,10 +12,12 @@ import math
 import numpy as np
 import scipy.linalg as sla
 import scipy.sparse as sp
-from hypothesis import assume, example, given, settings
+from hypothesis import assume, event, example, given, settings
 from hypothesis import strategies as st
 
 import fem
+import fem.meshrule
+import fem.solver
 import hsapt
 import hsapt.eigen
 from hsapt.navier import navier_modes
@@ -285,3 +287,6 @@ def test_hsapt_against_the_plane_model_with_the_antiplane_core(beam, edges, n):
             continue
         compared += 1
         assert abs(ff / fh - 1) < bound, (describe(beam), edges, p, fh, ff, bound)
+        event(f"worst share of the bound used: {abs(ff / fh - 1) / bound:.1f}")
+    event(f"flexural modes compared: {compared}")
+    assert compared >= 1 or flex == 0, (describe(beam), edges)
