@@ -149,11 +149,23 @@ def lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int, massless: np.ndarray, *
         try:
             lam, X, cert = lowest_complete(solve, k, count_below=count_below, eta_max=eta_max,
                                            n_rigid=n_zero, available=available, fallback=fallback)
+            if is_complex:
+                lam, X = _ritz(Ks, Ms, lam, X)
         except IncompleteSpectrum:
             # loss factors too large for any gap of the spectrum (a core with eta = 0.5):
             # the whole condensed pencil, densely, is complete by construction
             lam, X, cert = _dense_condensed(Ks, Ms, Ke, dd, t, k, n_zero, sigma, eta_max)
     return lam, X * d[:, None], cert
+
+
+def _ritz(K, M, lam, X):
+    """Rayleigh-Ritz in span(X) with the pencil itself: ARPACK's eigenvectors of
+    the non-normal shift-inverted operator are M-orthogonal (unconjugated) only
+    to about 1e-10; those of the small complex symmetric pencil, to round-off
+    (as on the dense path)."""
+    mu, W = sla.eig(X.T @ (K @ X), X.T @ (M @ X), check_finite=False)
+    order = np.argsort(mu.real)
+    return mu[order].astype(complex), X @ W[:, order]
 
 
 def _condense(K, M, dd, t):
