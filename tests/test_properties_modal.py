@@ -72,6 +72,14 @@ def condensed_elastic_spectrum(sol):
                          0.046875),
                    Layer(Material("aluminium", 70e9, 0.33, 2700.0), 0.00390625)),
          edges=("free", "free"), n=3)
+@example(beam=Beam("generated", 1.864430244742361, 0.03402751160405118,
+                   Layer(Material("cfrp", 120e9, 0.3, 1600.0), 0.003506504223687257),
+                   Layer(Material("core", 246675779.3495404, 1e-09, 255.4777930310857,
+                                  G=40208284.60866916, eta=0.22378659209147195),
+                         0.013002726925548595),
+                   Layer(Material("glass_epoxy", 25e9, 0.28, 1900.0, eta=0.002),
+                         0.0005712747980022578)),
+         edges=("free", "clamped"), n=33)  # sparse lossy path: X^T M X off by 1.6e-10 (fixed)
 def test_every_modal_list_is_ordered_complete_and_orthonormal(beam, edges, n):
     """For any beam, edges and number of modes: the rigid modes the edges admit
     first, then n elastic ones in ascending frequency; the count at the cut
