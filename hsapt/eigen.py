@@ -117,6 +117,8 @@ def lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int, massless: np.ndarray, *
         R = None if deflate is None or deflate.shape[1] == 0 else deflate / d[:, None]
         lam, X = _Sparse(Ks, Ms, sigma, R)(k)
         lam, X = lam[:k], X[:, :k]
+        if is_complex:
+            lam, X = _ritz(Ks, Ms, lam, X)
         cert = Completeness("none", float(lam.real[-1]), 0, k + n_zero, k + n_zero)
     else:
         R = None if deflate is None or deflate.shape[1] == 0 else deflate / d[:, None]
