@@ -27,7 +27,7 @@ _SYSTEM_KEYS = ("title", "description", "n_modes", "frequency_hz", "excitation",
 _STAGE_KEYS = {
     "machines": ("kind", "name", "masses", "inertias", "mount_offsets", "force_offsets", "centres"),
     "isolators": ("kind", "name", "count", "stiffness", "mass", "loss_factor"),
-    "beam": ("kind", "name", "beam", "edges", "inputs", "outputs", "n_modes"),
+    "beam": ("kind", "name", "beam", "edges", "inputs", "outputs", "n_modes", "patch"),
 }
 
 
@@ -139,7 +139,13 @@ def _beam_stage(name: str, t: Table, case: Case) -> BeamStage:
     inputs = _ports(t.table("inputs"), beam)
     outputs = _ports(t.table("outputs"), beam) if t.has("outputs") else None
     n_modes = t.integer("n_modes", minimum=1) if t.has("n_modes") else None
-    return BeamStage(name, beam, edges, inputs, outputs, n_modes)
+    patch = None
+    if t.has("patch"):
+        patch = t.number("patch", positive=True)
+        t.check("patch", patch <= beam.length,
+                f"the contact footprint must not be longer than the beam "
+                f"({beam.length:g} m), got {patch:g} m")
+    return BeamStage(name, beam, edges, inputs, outputs, n_modes, patch)
 
 
 def _ports(t: Table, beam: Beam) -> Ports:

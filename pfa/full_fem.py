@@ -50,7 +50,7 @@ from .power import PowerResult
 __all__ = ["solve", "default_mesh", "build", "FeSystem", "METHOD", "DEFAULT_ELEMENT",
            "DEFAULT_PLANE", "DEFAULT_PATCH", "BANDS", "band_powers", "compare_progressive",
            "patch_study", "power_balance", "hsapt_port_receptance", "fig5_study",
-           "solve_port_direct"]
+           "solve_port_direct", "stage_patch", "hsapt_patch_system"]
 
 #: The method name in results and JSON.
 METHOD = "full-fem"
@@ -63,8 +63,17 @@ BANDS = ((1.0, 50.0), (50.0, 300.0), (300.0, 1000.0))
 MODE_MARGIN = 2.0
 
 
+def stage_patch(stage: BeamStage, patch: float | None = None) -> float:
+    """The contact footprint of a beam's ports [m]: ``patch`` when given (a
+    command-line override), else the stage's case-file key ``patch``, else
+    :data:`DEFAULT_PATCH`."""
+    if patch is not None:
+        return float(patch)
+    return float(stage.patch) if stage.patch is not None else DEFAULT_PATCH
+
+
 def default_mesh(stage: BeamStage, fmax_hz: float, *, element: str = DEFAULT_ELEMENT,
-                 patch: float = DEFAULT_PATCH) -> tuple[int, int, int]:
+                 patch: float | None = None) -> tuple[int, int, int]:
     """(nx, ny_skin, ny_core) converged for the power flow up to ``fmax_hz``.
 
     The rule:
@@ -98,7 +107,7 @@ def default_mesh(stage: BeamStage, fmax_hz: float, *, element: str = DEFAULT_ELE
         n = max(1, int(np.sum(elastic < MODE_MARGIN * fmax_hz)))
     nx, ns, nc = modal_mesh(element, n, stage.beam, tuple(stage.edges))
     per_patch = 2 if element == "q9" else 4
-    nx = max(nx, math.ceil(per_patch * stage.beam.length / patch - 1e-9))
+    nx = max(nx, math.ceil(per_patch * stage.beam.length / stage_patch(stage, patch) - 1e-9))
     return nx, ns, nc
 
 
@@ -139,10 +148,10 @@ class FeSystem:
 
 def build(system: System, fmax_hz: float, *, element: str = DEFAULT_ELEMENT,
           plane: str = DEFAULT_PLANE, nx: int | None = None, ny_skin: int | None = None,
-          ny_core: int | None = None, patch: float = DEFAULT_PATCH,
+          ny_core: int | None = None, patch: float | None = None,
           core: str = "plane") -> FeSystem:
     """The plane FE model of every beam of a system (meshes by :func:`default_mesh`
-    for ``fmax_hz`` where not given)."""
+    for ``fmax_hz`` where not given; footprints by :func:`stage_patch`)."""
     from fem.ports import fe_beam
 
     beams = {}
@@ -151,14 +160,16 @@ def build(system: System, fmax_hz: float, *, element: str = DEFAULT_ELEMENT,
             dnx, dns, dnc = default_mesh(stage, fmax_hz, element=element, patch=patch)
             beams[stage.name] = fe_beam(
                 stage, element=element, plane=plane, nx=nx or dnx, ny_skin=ny_skin or dns,
-                ny_core=ny_core or dnc, patch=patch, core=core)
-    return FeSystem(system, beams, {"element": element, "plane": plane, "patch": patch,
+                ny_core=ny_core or dnc, patch=stage_patch(stage, patch), core=core)
+    patches = sorted({fb.patch for fb in beams.values()})
+    return FeSystem(system, beams, {"element": element, "plane": plane,
+                                    "patch": patches[0] if len(patches) == 1 else patches,
                                     "core": core})
 
 
 def solve(system: System, frequency_hz=None, *, element: str = DEFAULT_ELEMENT,
           plane: str = DEFAULT_PLANE, nx: int | None = None, ny_skin: int | None = None,
-          ny_core: int | None = None, patch: float = DEFAULT_PATCH, core: str = "plane",
+          ny_core: int | None = None, patch: float | None = None, core: str = "plane",
           fast: bool = True, tol: float = 1e-12, fe: FeSystem | None = None) -> PowerResult:
     """Power flow of a system with its beams as plane FE models.
 
@@ -174,8 +185,10 @@ def solve(system: System, frequency_hz=None, *, element: str = DEFAULT_ELEMENT,
     nx, ny_skin, ny_core : int, optional
         The beams' meshes (every beam alike); default :func:`default_mesh` of
         each beam for the highest frequency asked.
-    patch : float
-        Contact footprint of every port [m].
+    patch : float, optional
+        Contact footprint of every port [m], overriding the case file's
+        ``patch`` keys (default: each beam stage's key, else
+        :data:`DEFAULT_PATCH`).
     fast : bool
         The reduced (Krylov) beams, or the direct sparse solve per frequency.
     tol : float
@@ -488,3 +501,41 @@ def fig5_study(system: System, frequency_hz=None, *, patches=(0.005, 0.010, 0.02
     out["patch"]["band_rel"] = {str(p): v for p, v in ps["band_rel"].items()}
     out["model_result"] = base["fe"]
     return out
+
+
+def hsapt_patch_system(system: System, frequency_hz, *, patch: float | None = None,
+                       point: bool = False) -> PowerResult:
+    """The system with its beams as HSAPT models *without modal truncation* and
+    their ports on the same contact patches as the FE model's
+    (:func:`hsapt_port_receptance`; footprints by :func:`stage_patch`), or on
+    points (``point=True``), coupled by the dual assembly of :mod:`pfa.direct`.
+
+    The pair answers, with HSAPT alone, what the footprint changes: the FE
+    system against the patch one differs only by the plane model (the core's
+    in-plane stiffness, the skins' thickness) and its mesh; the patch one
+    against the point one is the footprint's effect.
+    """
+    from .direct import direct
+    from .power import _dissipation, stage_mobility
+    from .twoport import TwoPort
+
+    f = np.asarray(frequency_hz, float)
+    omega = 2.0 * np.pi * f
+    blocks, used = [], {}
+    for stage in system.stages:
+        if isinstance(stage, BeamStage):
+            a = None if point else stage_patch(stage, patch)
+            used[stage.name] = a
+            H = hsapt_port_receptance(stage, f, patch=a)
+            blocks.append(TwoPort.from_full(1j * omega[:, None, None] * H, stage.n_inputs))
+        else:
+            blocks.append(stage_mobility(stage, omega, 0))
+    resp = direct(blocks, system.excitation.vector())
+    diss = _dissipation(system, omega, resp)
+    power = {f"P{i + 1}": resp.input_power(i) for i in range(system.n_stages)}
+    name = "hsapt-point-direct" if point else "hsapt-patch-direct"
+    return PowerResult(system.name, name, f, tuple(s.name for s in system.stages),
+                       tuple(s.kind for s in system.stages), power,
+                       {f"S{i + 1}": d for i, d in enumerate(diss)},
+                       {s.name: None for s in system.stages if isinstance(s, BeamStage)},
+                       {"patch_m": used}, resp)

@@ -42,6 +42,8 @@ The case-file section, read by :func:`cases.systems.read_systems`::
     edges = "free"
     inputs = { skin = "top", x = [0.05, 0.10, 0.20, 0.25] }
     outputs = { skin = "bottom", x = [0.075, 0.15, 0.225] }   # omit on the last beam
+    patch = 0.010                       # optional: contact footprint of every port [m],
+                                        # used by the plane FE model (method full-fem) only
 
 Examples
 --------
@@ -207,6 +209,11 @@ class BeamStage:
         None for the last beam of a chain (no further substructure).
     n_modes : int, optional
         Elastic modes of this beam; the system's ``n_modes`` when None.
+    patch : float, optional
+        Contact footprint of every port along the span [m], for the plane FE
+        model (:mod:`fem.ports`; a plane model cannot take a point load). None:
+        :data:`fem.ports.DEFAULT_PATCH` (10 mm, the reason given there). The
+        beam models of :mod:`pfa` (HSAPT) take point ports and ignore it.
     """
 
     name: str
@@ -215,6 +222,7 @@ class BeamStage:
     inputs: Ports
     outputs: Ports | None = None
     n_modes: int | None = None
+    patch: float | None = None
     kind: str = field(default="beam", init=False)
 
     @property
