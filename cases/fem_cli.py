@@ -12,51 +12,50 @@ import argparse
 
 from sandwich.errors import option_error
 
-__all__ = ["add_arguments", "solve_from_args", "check_model_options", "FEM_OPTIONS"]
+__all__ = ["add_arguments", "check_fem_options", "solve_from_args", "check_model_options",
+           "FEM_OPTIONS", "MESH_OPTIONS"]
 
 #: (attribute, option) of the fem-only options.
 FEM_OPTIONS = (("element", "--element"), ("plane", "--plane"), ("nx", "--nx"),
                ("ny_skin", "--ny-skin"), ("ny_core", "--ny-core"), ("core", "--core"),
                ("vtu", "--vtu"))
 _HSAPT_OPTIONS = (("elements", "--elements"), ("degree", "--degree"))
+#: The fem options that the ``power`` subcommand shares (no ``--vtu``).
+MESH_OPTIONS = FEM_OPTIONS[:-1]
 
 
-def add_arguments(parser: argparse.ArgumentParser) -> None:
-    """Add the fem option group to the ``modes`` parser."""
-    g = parser.add_argument_group("fem discretization (--model fem)")
+def add_arguments(parser: argparse.ArgumentParser, *, title: str = "fem discretization (--model fem)",
+                  plane_default: str = "strain", nx_help: str | None = None,
+                  vtu: bool = True) -> argparse._ArgumentGroup:
+    """Add the fem option group to a parser (``modes``; ``power`` reuses it
+    with its own title and defaults, and without ``--vtu``)."""
+    g = parser.add_argument_group(title)
     g.add_argument("--element", metavar="E",
                    help="q4 | q4-bbar | q4i | q9 (default q9): bilinear with full "
                         "integration (CalculiX CPE4), with B-bar (Abaqus CPE4), with "
                         "incompatible modes (CPE4I), or biquadratic")
-    g.add_argument("--plane", metavar="P", help="strain | stress (default strain)")
-    g.add_argument("--nx", type=int, metavar="N", help="elements along the span "
+    g.add_argument("--plane", metavar="P", help=f"strain | stress (default {plane_default})")
+    g.add_argument("--nx", type=int, metavar="N", help=nx_help or "elements along the span "
                    "(default: converged for --modes; the paper's mesh is 150 1 10)")
     g.add_argument("--ny-skin", type=int, metavar="N", help="element layers through each skin")
     g.add_argument("--ny-core", type=int, metavar="N", help="element layers through the core")
     g.add_argument("--core", metavar="C", help="plane | antiplane (default plane): the core as "
                    "a plane elastic body, or with HSAPT's idealisation (no in-plane normal "
                    "stress), a diagnostic of what HSAPT leaves out")
-    g.add_argument("--vtu", metavar="DIR", help="write the mesh and the mode shapes to "
-                   "DIR/*.vtu (ParaView)")
+    if vtu:
+        g.add_argument("--vtu", metavar="DIR", help="write the mesh and the mode shapes to "
+                       "DIR/*.vtu (ParaView)")
+    return g
 
 
-def check_model_options(args) -> None:
-    """Refuse an option that belongs to the other model."""
-    own, other = ((_HSAPT_OPTIONS, FEM_OPTIONS) if args.model == "hsapt"
-                  else (FEM_OPTIONS, _HSAPT_OPTIONS))
-    for attr, option in other:
-        if getattr(args, attr, None) is not None:
-            raise option_error(option, f"is not an option of --model {args.model}")
-
-
-def solve_from_args(args, beam, edges):
-    """Validate the fem options, solve, and write ``--vtu`` if asked."""
+def check_fem_options(args, *, plane_default: str = "strain") -> tuple[str, str, str]:
+    """(element, plane, core) of the fem options, each checked; ``--nx``,
+    ``--ny-skin``, ``--ny-core`` at least 1."""
     from fem.constitutive import PLANES, check_core
     from fem.elements import ELEMENTS
 
-    check_model_options(args)
     element = args.element or "q9"
-    plane = args.plane or "strain"
+    plane = args.plane or plane_default
     if element not in ELEMENTS:
         raise option_error("--element", f"unknown element {element!r}; choose from {', '.join(ELEMENTS)}")
     if plane not in PLANES:
@@ -70,6 +69,22 @@ def solve_from_args(args, beam, edges):
         value = getattr(args, attr)
         if value is not None and value < 1:
             raise option_error(option, f"must be at least 1, got {value}")
+    return element, plane, core
+
+
+def check_model_options(args) -> None:
+    """Refuse an option that belongs to the other model."""
+    own, other = ((_HSAPT_OPTIONS, FEM_OPTIONS) if args.model == "hsapt"
+                  else (FEM_OPTIONS, _HSAPT_OPTIONS))
+    for attr, option in other:
+        if getattr(args, attr, None) is not None:
+            raise option_error(option, f"is not an option of --model {args.model}")
+
+
+def solve_from_args(args, beam, edges):
+    """Validate the fem options, solve, and write ``--vtu`` if asked."""
+    check_model_options(args)
+    element, plane, core = check_fem_options(args)
     if args.vtu:
         from cases.outputs import check_output_dir
 

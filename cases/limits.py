@@ -33,7 +33,10 @@ power flow (:func:`power_estimate`), ``F`` frequencies, ``m`` modes per beam
     memory = 16 F (2 sum_beams m + 6 sum_stages P^2 [+ 3 N^2, direct]) + HSAPT of each beam
 
 and for the full model, per frequency, a sparse complex LU of the coupled
-HSAPT matrices: ``4 * 16 n_tot n_l + 16 F N * 10``.
+HSAPT matrices: ``4 * 16 n_tot n_l + 16 F N * 10``; for the full-fem model,
+each beam's plane FE estimate (complex, 100 "modes" for its reduced basis
+and the few factorizations at its expansion frequencies) plus the
+coupled ports, ``16 F (6 sum P^2 + 3 N^2)``.
 
 Time is estimated from the same counts with constants measured on the 2-core
 reference machine (a few 1e-9 s per multiply-add), good to a factor of a few.
@@ -194,11 +197,17 @@ def _ports(stage) -> int:
 
 
 def power_estimate(system, n_points: int, n_modes: int | None, method: str, *,
-                   elements: int | None = None, degree: int | None = None) -> Estimate:
+                   elements: int | None = None, degree: int | None = None,
+                   fmax_hz: float | None = None, element: str = "q9", nx: int | None = None,
+                   ny_skin: int | None = None, ny_core: int | None = None,
+                   patch: float | None = None) -> Estimate:
     """Memory and time of a power-flow request (formula in the module docstring).
 
     ``n_modes`` overrides the modes per beam (None: each stage's or the
-    system's); ``elements`` and ``degree`` are the full model's.
+    system's); ``elements`` and ``degree`` are the full model's; ``element``,
+    ``nx``, ``ny_skin``, ``ny_core``, ``patch`` the full-fem model's (meshes
+    not given: :func:`pfa.full_fem.default_mesh` for ``fmax_hz``, default the
+    system's highest frequency).
     """
     from hsapt.solver import default_mesh
 
@@ -206,6 +215,20 @@ def power_estimate(system, n_points: int, n_modes: int | None, method: str, *,
     P2 = sum(_ports(s) ** 2 for s in system.stages)
     N = sum(_ports(s) for s in system.stages)
     beams = _beam_stages(system)
+    if method == "full-fem":
+        from pfa.full_fem import default_mesh as fe_mesh
+
+        fmax = system.frequency.fmax if fmax_hz is None else fmax_hz
+        total = Estimate(16.0 * F * (6 * P2 + 3 * N * N), F * N ** 3 * 4 * _FLOP)
+        for s in beams:
+            dnx, dns, dnc = ((None, None, None) if nx and ny_skin and ny_core
+                             else fe_mesh(s, fmax, element=element, patch=patch))
+            # the FE beam: its assembly, a complex factor (one alive at a time)
+            # and the reduced basis (a few hundred vectors: fem_estimate's
+            # ARPACK term with 100 "modes"; its time counts the factorizations)
+            one = fem_estimate(element, nx or dnx, ny_skin or dns, ny_core or dnc, 100, True)
+            total = total + one
+        return total
     if method == "full":
         from pfa.full import DEFAULT_DEGREE, DEFAULT_ELEMENTS
 

@@ -6,6 +6,8 @@ power flow's options live with the power flow.
 ``--json`` prints one object, ``{"frequency_hz": [...], "power_w": {"P1": [...],
 ...}, "dissipated_w": {"S1": [...], ...}, "stages": [...], ...}``, P<i> the
 time-averaged power into substructure i [W], frequencies log-spaced [Hz].
+With ``--method full-fem`` (every beam a plane FE model, :mod:`pfa.full_fem`)
+the object also has ``"mesh"``: each beam's FE discretization.
 """
 
 from __future__ import annotations
@@ -18,11 +20,15 @@ from pathlib import Path
 from sandwich.errors import CaseError, option_error
 from cases.limits import add_max_memory_option, admit, max_memory, power_estimate
 from cases.outputs import atomic_file, check_output_file, plot_formats
+from cases.fem_cli import MESH_OPTIONS
 from cases.schema import MAGNITUDE
 
 __all__ = ["add_power_parser", "cmd_power", "select_system", "format_power_table", "write_csv"]
 
-METHOD_CHOICES = ("progressive", "direct", "full")
+METHOD_CHOICES = ("progressive", "direct", "full", "full-fem")
+#: (attribute, option) of the full-fem options: the fem mesh options of
+#: :mod:`cases.fem_cli` (the same definitions) and the footprint.
+FEM_POWER_OPTIONS = MESH_OPTIONS + (("patch", "--patch"),)
 
 
 def add_power_parser(sub) -> argparse.ArgumentParser:
@@ -35,8 +41,10 @@ def add_power_parser(sub) -> argparse.ArgumentParser:
     p.add_argument("case", type=Path, help="case file (TOML)")
     p.add_argument("--system", help="system name in the case (default: the only system)")
     p.add_argument("--method", default="progressive", choices=METHOD_CHOICES,
-                   help="progressive (Eq. 2), direct (coupled solve of the same mobilities) "
-                        "or full (no modal truncation); default progressive")
+                   help="progressive (Eq. 2), direct (coupled solve of the same mobilities), "
+                        "full (no modal truncation) or full-fem (no modal truncation, every "
+                        "beam a plane finite element model, its ports contact patches); "
+                        "default progressive")
     g = p.add_argument_group("frequencies (default: the case's grid), log-spaced")
     g.add_argument("--fmin", type=float, metavar="F", help="lowest frequency [Hz]")
     g.add_argument("--fmax", type=float, metavar="F", help="highest frequency [Hz]")
@@ -48,6 +56,15 @@ def add_power_parser(sub) -> argparse.ArgumentParser:
                    help="at least N elements over the span, nodes at every port (default 12)")
     f.add_argument("--degree", type=int, metavar="P",
                    help="degree of the deflections, >= 3 (default 10)")
+    from cases import fem_cli
+
+    g = fem_cli.add_arguments(
+        p, title="full-fem model (--method full-fem), every beam alike", plane_default="stress",
+        nx_help="elements along the span at least (default: per beam, converged for the "
+                "highest frequency asked, pfa.full_fem.default_mesh)", vtu=False)
+    g.add_argument("--patch", type=float, metavar="M",
+                   help="contact footprint of every port [m], overriding the case's "
+                        "'patch' keys (default: the key, else 0.010)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.add_argument("--csv", type=Path, metavar="FILE", help="write the spectra as CSV")
     p.add_argument("--plot", type=Path, metavar="FILE.png",
@@ -111,6 +128,21 @@ def cmd_power(args) -> int:
     if args.method != "full" and (args.elements or args.degree):
         raise option_error("--elements" if args.elements else "--degree",
                             "applies to --method full only")
+    fem_given = [opt for attr, opt in FEM_POWER_OPTIONS if getattr(args, attr) is not None]
+    if args.method != "full-fem" and fem_given:
+        raise option_error(fem_given[0], "applies to --method full-fem only")
+    fem = None
+    if args.method == "full-fem":
+        from cases.fem_cli import check_fem_options
+
+        if args.modes is not None:
+            raise option_error("--modes", "does not apply to --method full-fem (no modal "
+                                          "truncation)")
+        element, plane, core = check_fem_options(args, plane_default="stress")
+        if args.patch is not None and not (args.patch > 0 and np.isfinite(args.patch)):
+            raise option_error("--patch", f"must be a positive length in m, got {args.patch:g}")
+        fem = {"element": element, "plane": plane, "core": core, "nx": args.nx,
+               "ny_skin": args.ny_skin, "ny_core": args.ny_core, "patch": args.patch}
     if args.csv:
         check_output_file(args.csv, "--csv")
     if args.plot:
@@ -118,7 +150,12 @@ def cmd_power(args) -> int:
     case = load_case(args.case)
     system = select_system(case, args.system)
     fmin, fmax, points = _frequencies(args, system)
-    _admit(args, system, points)
+    if fem is not None:
+        for stage in system.stages:
+            if stage.kind == "beam" and args.patch is not None and args.patch > stage.beam.length:
+                raise option_error("--patch", f"is longer than beam {stage.name!r} "
+                                              f"({stage.beam.length:g} m): {args.patch:g} m")
+    _admit(args, system, points, fmax, fem)
     f = np.geomspace(fmin, fmax, points)
     options = {}
     if args.elements:
@@ -126,7 +163,12 @@ def cmd_power(args) -> int:
     if args.degree:
         options["degree"] = args.degree
     try:
-        result = power_flow(system, f, method=args.method, n_modes=args.modes, **options)
+        if fem is not None:
+            from pfa import full_fem
+
+            result = full_fem.solve(system, f, **fem)
+        else:
+            result = power_flow(system, f, method=args.method, n_modes=args.modes, **options)
     except ValueError as exc:   # e.g. more modes than a beam's mesh has
         raise option_error("--modes" if args.modes else "--method", str(exc)) from None
     if args.csv:
@@ -138,30 +180,41 @@ def cmd_power(args) -> int:
             plot_power({args.method: result}, tmp,
                        title=f"{system.title or system.name} ({args.method})")
     if args.json:
-        json.dump({"case": str(args.case), **result.to_dict()}, sys.stdout)
+        out = {"case": str(args.case), **result.to_dict()}
+        if fem is not None:
+            out["mesh"] = result.discretization["beams"]
+        json.dump(out, sys.stdout)
         sys.stdout.write("\n")
     else:
         print(format_power_table(result, case_name=str(args.case)))
     return 0
 
 
-def _admit(args, system, n_points: int) -> None:
+def _admit(args, system, n_points: int, fmax: float, fem: dict | None = None) -> None:
     """Refuse a request that cannot fit in ``--max-memory`` (:func:`cases.limits.power_estimate`),
     naming the option whose size costs most."""
-    def estimate(points=2, modes=None, elements=None, degree=None):
-        return power_estimate(system, points, modes, args.method, elements=elements,
-                              degree=degree)
+    fem = fem or {}
+    mesh_keys = ("nx", "ny_skin", "ny_core", "patch")
 
-    est = estimate(n_points, args.modes, args.elements, args.degree)
+    def estimate(points=2, modes=None, elements=None, degree=None, **mesh):
+        opts = {"element": fem.get("element", "q9"), **mesh} if args.method == "full-fem" else {}
+        return power_estimate(system, points, modes, args.method, elements=elements,
+                              degree=degree, fmax_hz=fmax, **opts)
+
+    est = estimate(n_points, args.modes, args.elements, args.degree,
+                   **{k: fem.get(k) for k in mesh_keys})
     alone = {"--points": estimate(points=n_points) if args.points else None,
              "--modes": estimate(modes=args.modes) if args.modes else None,
              "--elements": estimate(elements=args.elements) if args.elements else None,
              "--degree": estimate(degree=args.degree) if args.degree else None}
+    for k in mesh_keys:
+        if fem.get(k) is not None:
+            alone["--" + k.replace("_", "-")] = estimate(**{k: fem[k]})
     given = {k: e.bytes for k, e in alone.items() if e is not None}
     key = max(given, key=given.get) if given else "--method"
     modes = args.modes or system.n_modes
     what = (f"{args.method} power flow at {n_points} frequencies"
-            + ("" if args.method == "full" else f" with {modes} modes per beam"))
+            + ("" if args.method in ("full", "full-fem") else f" with {modes} modes per beam"))
     admit(est, max_memory(args), what, key=key)
 
 
@@ -193,7 +246,12 @@ def format_power_table(result, case_name: str = "") -> str:
     ]
     if result.n_modes and any(v is not None for v in result.n_modes.values()):
         lines.append("  modes per beam: " + ", ".join(f"{k} {v}" for k, v in result.n_modes.items()))
-    if result.discretization:
+    if result.method == "full-fem":
+        lines.append("  plane FE beams: " + "; ".join(
+            f"{k} {d['element']} {d['nx']} x ({d['ny_skin']}+{d['ny_core']}+{d['ny_skin']}), "
+            f"plane {d['plane']}, core {d['core']}, patch {1000 * d['patch_m']:g} mm"
+            for k, d in result.discretization["beams"].items()))
+    elif result.discretization:
         lines.append("  full model: " + "; ".join(
             f"{k} {d['elements']} elements of degree {d['degree_w']}"
             for k, d in result.discretization.items()))

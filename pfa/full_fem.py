@@ -50,7 +50,7 @@ from .power import PowerResult
 __all__ = ["solve", "default_mesh", "build", "FeSystem", "METHOD", "DEFAULT_ELEMENT",
            "DEFAULT_PLANE", "DEFAULT_PATCH", "BANDS", "band_powers", "compare_progressive",
            "patch_study", "power_balance", "hsapt_port_receptance", "fig5_study",
-           "solve_port_direct", "stage_patch", "hsapt_patch_system"]
+           "solve_port_direct", "stage_patch", "hsapt_patch_system", "power_report", "band_rel"]
 
 #: The method name in results and JSON.
 METHOD = "full-fem"
@@ -539,3 +539,89 @@ def hsapt_patch_system(system: System, frequency_hz, *, patch: float | None = No
                        {f"S{i + 1}": d for i, d in enumerate(diss)},
                        {s.name: None for s in system.stages if isinstance(s, BeamStage)},
                        {"patch_m": used}, resp)
+
+
+def _keys(result: PowerResult) -> list[str]:
+    """P1, P3, P5 (those the system has) and every stage that dissipates."""
+    ps = [k for k in ("P1", "P3", "P5") if k in result.power_w]
+    return ps + [k for k in result.dissipated_w if np.any(result.dissipated_w[k] != 0)]
+
+
+def _value(result: PowerResult, key: str) -> np.ndarray:
+    return result.power_w[key] if key in result.power_w else result.dissipated_w[key]
+
+
+def band_rel(a: PowerResult, b: PowerResult, keys, bands=BANDS) -> dict:
+    """``{key: [a / b - 1 of the band integral, per band]}``."""
+    ba, bb = band_powers(a, bands), band_powers(b, bands)
+    return {k: [ba[k][j] / bb[k][j] - 1 for j in range(len(bands))] for k in keys}
+
+
+def power_report(system: System, frequency_hz, *, variants: bool = True,
+                 patches=(0.005, 0.020), bands=BANDS, patch: float | None = None) -> dict:
+    """Everything the ``power_report`` study checks: the FE full system (:func:`solve`,
+    defaults) against the HSAPT progressive method, and the computations that
+    explain where they differ.
+
+    Returns
+    -------
+    dict
+        ``fe``, ``progressive``, ``hsapt_patch``, ``hsapt_point``: the results
+        (the two HSAPT ones by :func:`hsapt_patch_system`, no modal truncation);
+        ``keys``; ``bands``; ``power_balance`` (of the FE system);
+        ``vs_progressive``, ``vs_hsapt_patch``, ``footprint`` (HSAPT patch /
+        point), ``truncation`` (HSAPT point / progressive): band ratios - 1 by
+        key; ``pointwise_db``: largest |10 log10(FE / progressive)| per band;
+        ``p5_pairs``: the P5 peaks paired (:func:`compare_progressive`);
+        with ``variants``: ``antiplane`` (FE with HSAPT's core idealisation
+        against the HSAPT patch system, band ratios - 1) and
+        ``plane_strain_pairs`` (its P5 peaks against the progressive ones);
+        with ``patches``: ``patch[a]``: per key and band, the FE's band power
+        at footprint ``a`` over that at the system's own, minus the same ratio
+        of the HSAPT patch systems (the FE's footprint effect beyond HSAPT's).
+    """
+    f = np.asarray(frequency_hz, float)
+    cmp = compare_progressive(system, f, bands=bands, patch=patch)
+    fe, prog = cmp["fe"], cmp["progressive"]
+    keys = _keys(fe)
+    hp = hsapt_patch_system(system, f, patch=patch)
+    hq = hsapt_patch_system(system, f, point=True)
+    out = {"fe": fe, "progressive": prog, "hsapt_patch": hp, "hsapt_point": hq,
+           "keys": keys, "bands": [list(b) for b in bands],
+           "power_balance": cmp["power_balance"],
+           "vs_progressive": band_rel(fe, prog, keys, bands),
+           "vs_hsapt_patch": band_rel(fe, hp, keys, bands),
+           "footprint": band_rel(hp, hq, keys, bands),
+           "truncation": band_rel(hq, prog, keys, bands),
+           "pointwise_db": {k: cmp["pointwise_db"][k] for k in keys if k.startswith("P")},
+           "p5_pairs": cmp["p5_peaks"]["pairs"]}
+    if variants:
+        anti = solve(system, f, core="antiplane", patch=patch)
+        out["antiplane"] = band_rel(anti, hp, keys, bands)
+        out["antiplane_result"] = anti
+        strain = compare_progressive(system, f, bands=bands, plane="strain", patch=patch)
+        out["plane_strain_pairs"] = strain["p5_peaks"]["pairs"]
+        out["plane_strain_vs_progressive"] = band_rel(strain["fe"], prog, keys, bands)
+    if patches:
+        beams = [s for s in system.stages if isinstance(s, BeamStage)]
+        own = {s.name: stage_patch(s, patch) for s in beams}
+        if len(set(own.values())) != 1:
+            raise ValueError("the patch study needs one footprint for every beam")
+        ref = next(iter(own.values()))
+        every = sorted(set(float(p) for p in patches) | {ref})
+        meshes = [default_mesh(s, float(f.max()), patch=min(every)) for s in beams]
+        mesh = {"nx": max(m[0] for m in meshes), "ny_skin": max(m[1] for m in meshes),
+                "ny_core": max(m[2] for m in meshes)}
+        fes = {a: solve(system, f, patch=a, **mesh) for a in every}
+        hs = {a: (hp if a == ref else hsapt_patch_system(system, f, patch=a)) for a in every}
+        out["patch"] = {}
+        out["patch_fe"], out["patch_hsapt"] = {}, {}
+        for a in every:
+            if a == ref:
+                continue
+            rf, rh = band_rel(fes[a], fes[ref], keys, bands), band_rel(hs[a], hs[ref], keys, bands)
+            out["patch_fe"][a], out["patch_hsapt"][a] = rf, rh
+            out["patch"][a] = {k: [rf[k][j] - rh[k][j] for j in range(len(bands))] for k in keys}
+        out["patch_reference"] = ref
+        out["patch_mesh"] = mesh
+    return out
