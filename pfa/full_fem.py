@@ -542,13 +542,11 @@ def hsapt_patch_system(system: System, frequency_hz, *, patch: float | None = No
 
 
 def _keys(result: PowerResult) -> list[str]:
-    """P1, P3, P5 (those the system has) and every stage that dissipates."""
-    ps = [k for k in ("P1", "P3", "P5") if k in result.power_w]
+    """P1, the power into every beam stage, and every stage that dissipates
+    (for Section 4: P1, P3, P5, S2 ... S5)."""
+    ps = ["P1"] + [f"P{i + 1}" for i, kind in enumerate(result.stage_kinds)
+                   if kind == "beam" and i > 0]
     return ps + [k for k in result.dissipated_w if np.any(result.dissipated_w[k] != 0)]
-
-
-def _value(result: PowerResult, key: str) -> np.ndarray:
-    return result.power_w[key] if key in result.power_w else result.dissipated_w[key]
 
 
 def band_rel(a: PowerResult, b: PowerResult, keys, bands=BANDS) -> dict:
@@ -557,71 +555,101 @@ def band_rel(a: PowerResult, b: PowerResult, keys, bands=BANDS) -> dict:
     return {k: [ba[k][j] / bb[k][j] - 1 for j in range(len(bands))] for k in keys}
 
 
+def _pointwise_db(a: PowerResult, b: PowerResult, keys, bands) -> dict:
+    f = a.frequency_hz
+    out = {}
+    for k in keys:
+        va = a.power_w.get(k, a.dissipated_w.get(k))
+        vb = b.power_w.get(k, b.dissipated_w.get(k))
+        db = np.abs(10 * np.log10(va / vb))
+        out[k] = [float(db[(f >= lo) & (f <= hi)].max()) for lo, hi in bands]
+    return out
+
+
+def _pairs(a: PowerResult, b: PowerResult, key: str) -> list:
+    """The peaks of ``key`` of ``b`` (prominence 3 dB, refined), each paired with
+    the nearest (in log f) peak of ``a``: frequency ratio a / b, level a - b [dB]."""
+    f = a.frequency_hz
+    fa, da = _peaks(f, a.power_w[key])
+    fb, db = _peaks(f, b.power_w[key])
+    pairs = []
+    for fp, dp in zip(fb, db):
+        if fa.size:
+            j = int(np.argmin(np.abs(np.log(fa / fp))))
+            pairs.append({"reference_hz": float(fp), "hz": float(fa[j]),
+                          "frequency_ratio": float(fa[j] / fp), "level_db": float(da[j] - dp)})
+    return pairs
+
+
 def power_report(system: System, frequency_hz, *, variants: bool = True,
                  patches=(0.005, 0.020), bands=BANDS, patch: float | None = None) -> dict:
-    """Everything the ``power_report`` study checks: the FE full system (:func:`solve`,
-    defaults) against the HSAPT progressive method, and the computations that
-    explain where they differ.
+    """Everything the ``power_report`` study checks: the FE full system
+    (:func:`solve`, defaults) against the HSAPT progressive method, and the
+    computations that explain where they differ.
 
     Returns
     -------
     dict
         ``fe``, ``progressive``, ``hsapt_patch``, ``hsapt_point``: the results
         (the two HSAPT ones by :func:`hsapt_patch_system`, no modal truncation);
-        ``keys``; ``bands``; ``power_balance`` (of the FE system);
+        ``keys`` (:func:`_keys`); ``peak_key``: the power into the last stage;
+        ``bands``; ``power_balance`` (of the FE system);
         ``vs_progressive``, ``vs_hsapt_patch``, ``footprint`` (HSAPT patch /
         point), ``truncation`` (HSAPT point / progressive): band ratios - 1 by
-        key; ``pointwise_db``: largest |10 log10(FE / progressive)| per band;
-        ``p5_pairs``: the P5 peaks paired (:func:`compare_progressive`);
-        with ``variants``: ``antiplane`` (FE with HSAPT's core idealisation
-        against the HSAPT patch system, band ratios - 1) and
-        ``plane_strain_pairs`` (its P5 peaks against the progressive ones);
-        with ``patches``: ``patch[a]``: per key and band, the FE's band power
-        at footprint ``a`` over that at the system's own, minus the same ratio
-        of the HSAPT patch systems (the FE's footprint effect beyond HSAPT's).
+        key; ``pointwise_db``: largest |10 log10(FE / progressive)| per band,
+        the P keys; ``pairs``: the peaks of ``peak_key``, progressive, paired
+        with the FE's; with ``variants``: ``antiplane`` (FE with HSAPT's core
+        idealisation against the HSAPT patch system, band ratios - 1),
+        ``plane_strain_pairs`` (its peaks against the progressive ones) and
+        ``plane_strain_vs_progressive``; with ``patches``: ``patch_fe[a]``,
+        ``patch_hsapt[a]``: per key and band the band power at footprint ``a``
+        over that at the system's own footprint, - 1, of the FE and of the
+        HSAPT patch systems, and ``patch[a]`` their difference (the FE's
+        footprint effect beyond HSAPT's); the FE meshes are then the default
+        mesh for the smallest footprint, the same for all.
     """
+    from .power import power_flow
+
     f = np.asarray(frequency_hz, float)
-    cmp = compare_progressive(system, f, bands=bands, patch=patch)
-    fe, prog = cmp["fe"], cmp["progressive"]
+    fe = solve(system, f, patch=patch)
+    prog = power_flow(system, f, method="progressive")
     keys = _keys(fe)
+    peak_key = f"P{system.n_stages}"
     hp = hsapt_patch_system(system, f, patch=patch)
     hq = hsapt_patch_system(system, f, point=True)
     out = {"fe": fe, "progressive": prog, "hsapt_patch": hp, "hsapt_point": hq,
-           "keys": keys, "bands": [list(b) for b in bands],
-           "power_balance": cmp["power_balance"],
+           "keys": keys, "peak_key": peak_key, "bands": [list(b) for b in bands],
+           "power_balance": power_balance(fe),
            "vs_progressive": band_rel(fe, prog, keys, bands),
            "vs_hsapt_patch": band_rel(fe, hp, keys, bands),
            "footprint": band_rel(hp, hq, keys, bands),
            "truncation": band_rel(hq, prog, keys, bands),
-           "pointwise_db": {k: cmp["pointwise_db"][k] for k in keys if k.startswith("P")},
-           "p5_pairs": cmp["p5_peaks"]["pairs"]}
+           "pointwise_db": _pointwise_db(fe, prog, [k for k in keys if k[0] == "P"], bands),
+           "pairs": _pairs(fe, prog, peak_key)}
     if variants:
         anti = solve(system, f, core="antiplane", patch=patch)
         out["antiplane"] = band_rel(anti, hp, keys, bands)
-        out["antiplane_result"] = anti
-        strain = compare_progressive(system, f, bands=bands, plane="strain", patch=patch)
-        out["plane_strain_pairs"] = strain["p5_peaks"]["pairs"]
-        out["plane_strain_vs_progressive"] = band_rel(strain["fe"], prog, keys, bands)
+        out["antiplane_pairs"] = _pairs(anti, prog, peak_key)
+        strain = solve(system, f, plane="strain", patch=patch)
+        out["plane_strain_pairs"] = _pairs(strain, prog, peak_key)
+        out["plane_strain_vs_progressive"] = band_rel(strain, prog, keys, bands)
     if patches:
         beams = [s for s in system.stages if isinstance(s, BeamStage)]
-        own = {s.name: stage_patch(s, patch) for s in beams}
-        if len(set(own.values())) != 1:
+        own = {stage_patch(s, patch) for s in beams}
+        if len(own) != 1:
             raise ValueError("the patch study needs one footprint for every beam")
-        ref = next(iter(own.values()))
+        ref = own.pop()
         every = sorted(set(float(p) for p in patches) | {ref})
         meshes = [default_mesh(s, float(f.max()), patch=min(every)) for s in beams]
         mesh = {"nx": max(m[0] for m in meshes), "ny_skin": max(m[1] for m in meshes),
                 "ny_core": max(m[2] for m in meshes)}
         fes = {a: solve(system, f, patch=a, **mesh) for a in every}
         hs = {a: (hp if a == ref else hsapt_patch_system(system, f, patch=a)) for a in every}
-        out["patch"] = {}
-        out["patch_fe"], out["patch_hsapt"] = {}, {}
+        out.update(patch={}, patch_fe={}, patch_hsapt={}, patch_reference=ref, patch_mesh=mesh)
         for a in every:
             if a == ref:
                 continue
             rf, rh = band_rel(fes[a], fes[ref], keys, bands), band_rel(hs[a], hs[ref], keys, bands)
             out["patch_fe"][a], out["patch_hsapt"][a] = rf, rh
             out["patch"][a] = {k: [rf[k][j] - rh[k][j] for j in range(len(bands))] for k in keys}
-        out["patch_reference"] = ref
-        out["patch_mesh"] = mesh
     return out

@@ -1,5 +1,6 @@
-"""Power-flow study types: Fig. 5 with the method checks, and Figs 6-10 with the
-paper's Section 4 claims."""
+"""Power-flow study types: Fig. 5 with the method checks (and, with a ``full_fem``
+table, the FE full system against them), Figs 6-10 with the paper's Section 4
+claims, and ``power_report``: the FE full-system check of any system."""
 
 from __future__ import annotations
 
@@ -12,7 +13,7 @@ from ..results import ResultFigure, ResultTable, RunContext, StudyResult
 from ..schema import Table
 from .base import StudyType
 
-__all__ = ["PowerSpectra", "PowerClaims"]
+__all__ = ["PowerSpectra", "PowerClaims", "PowerReport"]
 
 
 def _read_system(t: Table, case: Case) -> str:
@@ -57,6 +58,7 @@ class SpectraParams:
     system: str
     grid: Grid
     full_grid: Grid
+    fe: "FeParams | None" = None
 
 
 class PowerSpectra(StudyType):
@@ -70,13 +72,19 @@ class PowerSpectra(StudyType):
     def read_params(self, t: Table, case: Case) -> SpectraParams:
         name = _read_system(t, case)
         system = case.sections["systems"][name]
+        fe = None
+        if t.has("full_fem"):
+            ft = t.table("full_fem")
+            fe = _read_fe(ft, system)
+            ft.finish()
         return SpectraParams(name, _read_grid(t, "frequencies", system, 400),
-                             _read_grid(t, "full_model_frequencies", system, 100))
+                             _read_grid(t, "full_model_frequencies", system, 100), fe)
 
     def quantities(self, p) -> frozenset[str]:
-        return frozenset({"progressive_vs_direct.max_rel", "power_balance.max_rel",
-                          "full_vs_progressive.P1_band_rel", "full_vs_progressive.P5_band_rel",
-                          "band_power", "truncation.pointwise_ratio"})
+        own = frozenset({"progressive_vs_direct.max_rel", "power_balance.max_rel",
+                         "full_vs_progressive.P1_band_rel", "full_vs_progressive.P5_band_rel",
+                         "band_power", "truncation.pointwise_ratio"})
+        return own | FE_QUANTITIES if p.fe is not None else own
 
     def run(self, case: Case, spec, ctx: RunContext) -> StudyResult:
         import pandas as pd  # (loaded when a study runs, not when a case is read)
@@ -172,6 +180,8 @@ class PowerSpectra(StudyType):
         res.figures.append(ResultFigure("Progressive method against the full model", relp,
                                         "The full model has no modal truncation: HSAPT p-elements "
                                         "for both beams, lumped machines and isolators."))
+        if p.fe is not None:
+            _fe_comparison(system, p.fe, ctx, res, spec.name)
         return res
 
 
@@ -245,4 +255,185 @@ class PowerClaims(StudyType):
             spectra_plot(path, f, s.spectra("P5"), title=f"{s.title}: P5")
             res.figures.append(ResultFigure(s.title, relp, f"Power into the base, P5. Varied: "
                                             f"{s.parameter}. {sspec.assumption}".strip()))
+        return res
+
+
+# ====================================================================== FE full system
+@dataclass(frozen=True)
+class FeParams:
+    """The FE full-system comparison: its grid, and the explanatory computations
+    (variants of the FE model, other footprints) with whether quick runs do them."""
+
+    grid: Grid
+    variants: bool
+    patches: tuple
+    quick_extras: bool
+
+
+#: The quantities of the FE comparison (``fe.`` prefix).
+FE_QUANTITIES = frozenset({
+    "fe.power_balance", "fe.vs_progressive.band_rel", "fe.vs_hsapt_patch.band_rel",
+    "fe.footprint.band_rel", "fe.truncation.band_rel", "fe.vs_progressive.pointwise_db",
+    "fe.peaks.frequency_rel", "fe.peaks.level_db", "fe.antiplane.band_rel",
+    "fe.antiplane.peaks.frequency_rel", "fe.plane_strain.peaks.frequency_rel",
+    "fe.plane_strain.band_rel", "fe.patch.band_rel", "fe.patch.hsapt_band_rel",
+    "fe.patch.excess_rel", "fe.band_power"})
+
+
+def _read_fe(t: Table, system) -> FeParams:
+    grid = _read_grid(t, "frequencies", system, 400)
+    variants = t.boolean("variants", default=True)
+    patches = t.numbers("patches", default=[0.005, 0.020], positive=True)
+    for i, a in enumerate(patches):
+        for s in system.stages:
+            if s.kind == "beam":
+                t.check("patches", a <= s.beam.length,
+                        f"patches[{i}] = {a:g} m is longer than beam {s.name!r} "
+                        f"({s.beam.length:g} m)")
+    quick_extras = t.boolean("quick_extras", default=False)
+    return FeParams(grid, variants, tuple(float(a) for a in patches), quick_extras)
+
+
+def _fe_comparison(system, fp: FeParams, ctx: RunContext, res: StudyResult, stem: str) -> None:
+    """The FE full system against the HSAPT progressive method, and why they differ:
+    the quantities ``fe.*``, their table and a figure (:func:`pfa.full_fem.power_report`)."""
+    import pandas as pd
+    from pfa import full_fem
+    from reports.figures import spectra_plot
+
+    f = fp.grid.values(system, ctx.quick)
+    extras = fp.quick_extras or not ctx.quick
+    r = full_fem.power_report(system, f, variants=fp.variants and extras,
+                              patches=fp.patches if extras else ())
+    bands = [tuple(b) for b in r["bands"]]
+    keys = r["keys"]
+    blabel = [f"{lo:g}-{hi:g} Hz" for lo, hi in bands]
+    rows = [(k, j) for k in keys for j in range(len(bands))]
+    labels = [f"{k} {blabel[j]}" for k, j in rows]
+
+    def flat(d):
+        return [d[k][j] for k, j in rows]
+
+    nan = [float("nan")] * len(rows)
+    res.add("fe.power_balance", [r["power_balance"]], ["all stages, all f"])
+    for name in ("vs_progressive", "vs_hsapt_patch", "footprint", "truncation"):
+        res.add(f"fe.{name}.band_rel", flat(r[name]), labels)
+    pk = [k for k in keys if k[0] == "P"]
+    res.add("fe.vs_progressive.pointwise_db",
+            [r["pointwise_db"][k][j] for k in pk for j in range(len(bands))],
+            [f"{k} {blabel[j]}" for k in pk for j in range(len(bands))], "dB")
+    plabels = [f"{r['peak_key']} {p['reference_hz']:.1f} Hz" for p in r["pairs"]]
+    res.add("fe.peaks.frequency_rel", [p["frequency_ratio"] - 1 for p in r["pairs"]], plabels)
+    res.add("fe.peaks.level_db", [p["level_db"] for p in r["pairs"]], plabels, "dB")
+    fb = full_fem.band_powers(r["fe"], bands)
+    res.add("fe.band_power", flat(fb), labels, "W Hz")
+    # the explanations; NaN where not computed (their checks are quick = false)
+    if "antiplane" in r:
+        res.add("fe.antiplane.band_rel", flat(r["antiplane"]), labels)
+        res.add("fe.antiplane.peaks.frequency_rel",
+                [p["frequency_ratio"] - 1 for p in r["antiplane_pairs"]],
+                [f"{r['peak_key']} {p['reference_hz']:.1f} Hz" for p in r["antiplane_pairs"]])
+        res.add("fe.plane_strain.peaks.frequency_rel",
+                [p["frequency_ratio"] - 1 for p in r["plane_strain_pairs"]],
+                [f"{r['peak_key']} {p['reference_hz']:.1f} Hz" for p in r["plane_strain_pairs"]])
+        res.add("fe.plane_strain.band_rel", flat(r["plane_strain_vs_progressive"]), labels)
+    else:
+        for name in ("fe.antiplane.band_rel", "fe.plane_strain.band_rel"):
+            res.add(name, nan, labels)
+        for name in ("fe.antiplane.peaks.frequency_rel", "fe.plane_strain.peaks.frequency_rel"):
+            res.add(name, [float("nan")] * len(plabels), plabels)
+    others = [a for a in sorted(set(fp.patches)) if a != full_fem.stage_patch(
+        next(s for s in system.stages if s.kind == "beam"))]
+    plab = [f"{k} {1000 * a:g} mm {blabel[j]}" for a in others for k, j in rows]
+    if r.get("patch"):
+        for name, src in (("band_rel", "patch_fe"), ("hsapt_band_rel", "patch_hsapt"),
+                          ("excess_rel", "patch")):
+            res.add(f"fe.patch.{name}", [r[src][a][k][j] for a in others for k, j in rows], plab)
+    else:
+        for name in ("band_rel", "hsapt_band_rel", "excess_rel"):
+            res.add(f"fe.patch.{name}", [float("nan")] * len(plab), plab)
+
+    table = []
+    for k, j in rows:
+        row = {"power": k, "band": blabel[j], "FE [W Hz]": fb[k][j],
+               "FE / progressive - 1": r["vs_progressive"][k][j],
+               "FE / HSAPT patch - 1": r["vs_hsapt_patch"][k][j],
+               "HSAPT patch / point - 1 (footprint)": r["footprint"][k][j],
+               "HSAPT point / progressive - 1 (truncation)": r["truncation"][k][j]}
+        if "antiplane" in r:
+            row["FE antiplane core / HSAPT patch - 1"] = r["antiplane"][k][j]
+            row["FE plane strain / progressive - 1"] = r["plane_strain_vs_progressive"][k][j]
+        for a in others if r.get("patch") else ():
+            row[f"FE {1000 * a:g} mm / own - 1"] = r["patch_fe"][a][k][j]
+            row[f"HSAPT {1000 * a:g} mm / own - 1"] = r["patch_hsapt"][a][k][j]
+        table.append(row)
+    mesh = "; ".join(f"{n}: {d['element']} {d['nx']} x ({d['ny_skin']}+{d['ny_core']}+"
+                     f"{d['ny_skin']}), plane {d['plane']}, patch {1000 * d['patch_m']:g} mm, "
+                     f"{d['dofs']} dofs reduced to {d.get('reduced_dofs')}"
+                     for n, d in r["fe"].discretization["beams"].items())
+    res.tables.append(ResultTable(
+        "FE full system against the HSAPT progressive method: band powers", pd.DataFrame(table),
+        f"{stem}_fe_bands",
+        note=f"{f.size} log-spaced frequencies. FE: every beam a plane finite element model with "
+             f"its ports on contact patches (pfa.full_fem; {mesh}). HSAPT patch / point: the "
+             f"beams as HSAPT models without modal truncation, ports on the same patches or on "
+             f"points (pfa.full_fem.hsapt_patch_system): their ratio is the footprint's effect "
+             f"by HSAPT itself, and 'HSAPT point / progressive' the progressive method's modal "
+             f"truncation; FE / progressive - 1 is (to first order) their sum plus what the "
+             f"plane model adds (the core's in-plane stiffness: the antiplane column removes "
+             f"it). Power balance of the FE system: {r['power_balance']:.2e} of max P1."))
+    peak_rows = [{"peak of": r["peak_key"], "progressive [Hz]": p["reference_hz"],
+                  "FE [Hz]": p["hz"], "FE / progressive - 1": p["frequency_ratio"] - 1,
+                  "level FE - progressive [dB]": p["level_db"]} for p in r["pairs"]]
+    if "antiplane" in r:
+        for row, pa, ps in zip(peak_rows, r["antiplane_pairs"], r["plane_strain_pairs"]):
+            row["FE antiplane / progressive - 1"] = pa["frequency_ratio"] - 1
+            row["FE plane strain / progressive - 1"] = ps["frequency_ratio"] - 1
+    res.tables.append(ResultTable(
+        f"FE full system against the HSAPT progressive method: peaks of {r['peak_key']}",
+        pd.DataFrame(peak_rows), f"{stem}_fe_peaks",
+        note="Peaks of prominence >= 3 dB, each refined between grid points by the parabola "
+             "through the three highest points in (log f, dB); each progressive peak paired "
+             "with the nearest FE peak."))
+    path, relp = ctx.figure_path(f"{stem}_fe.png")
+    series = {}
+    for k in pk:
+        series[f"{k} progressive"] = r["progressive"].power_w[k]
+        series[f"{k} FE"] = r["fe"].power_w[k]
+    spectra_plot(path, f, series, title="HSAPT progressive against the FE full system")
+    res.figures.append(ResultFigure("HSAPT progressive method against the FE full system", relp,
+                                    f"The FE full system: {mesh}."))
+
+
+@dataclass(frozen=True)
+class ReportParams:
+    system: str
+    fe: FeParams
+
+
+class PowerReport(StudyType):
+    """The independent power-flow check of any system: the FE full system
+    (every beam a plane FE model, no modal truncation) against the HSAPT
+    progressive method, with the computations that explain the differences
+    (HSAPT with the same contact patches; the FE model with HSAPT's core
+    idealisation and in plane strain; other footprints). Parameters: ``system``;
+    optional ``frequencies = { points, quick_points }`` (default 400, 400),
+    ``variants`` (default true), ``patches`` [m] (default [0.005, 0.020]),
+    ``quick_extras`` (the variants and footprints also in ``--quick`` runs;
+    default false)."""
+
+    name = "power_report"
+
+    def read_params(self, t: Table, case: Case) -> ReportParams:
+        name = _read_system(t, case)
+        return ReportParams(name, _read_fe(t, case.sections["systems"][name]))
+
+    def quantities(self, p) -> frozenset[str]:
+        return FE_QUANTITIES
+
+    def run(self, case: Case, spec, ctx: RunContext) -> StudyResult:
+        p: ReportParams = spec.params
+        system = case.sections["systems"][p.system]
+        res = StudyResult(spec.id, spec.title, spec.description)
+        _fe_comparison(system, p.fe, ctx, res, spec.name)
         return res
