@@ -542,11 +542,16 @@ def hsapt_patch_system(system: System, frequency_hz, *, patch: float | None = No
 
 
 def _keys(result: PowerResult) -> list[str]:
-    """P1, the power into every beam stage, and every stage that dissipates
-    (for Section 4: P1, P3, P5, S2 ... S5)."""
+    """P1, the power into every beam stage, and every stage's dissipation (for
+    Section 4: P1, P3, P5, S2 ... S5), leaving out a power that is zero to
+    round-off (below 1e-9 of max P1: the power into an undamped last beam,
+    the dissipation of rigid machines), whose ratios would be noise."""
+    floor = 1e-9 * float(np.max(np.abs(result.power_w["P1"])))
     ps = ["P1"] + [f"P{i + 1}" for i, kind in enumerate(result.stage_kinds)
                    if kind == "beam" and i > 0]
-    return ps + [k for k in result.dissipated_w if np.any(result.dissipated_w[k] != 0)]
+    ds = list(result.dissipated_w)
+    return ([k for k in ps if np.max(np.abs(result.power_w[k])) > floor]
+            + [k for k in ds if np.max(np.abs(result.dissipated_w[k])) > floor])
 
 
 def band_rel(a: PowerResult, b: PowerResult, keys, bands=BANDS) -> dict:
@@ -592,7 +597,8 @@ def power_report(system: System, frequency_hz, *, variants: bool = True,
     dict
         ``fe``, ``progressive``, ``hsapt_patch``, ``hsapt_point``: the results
         (the two HSAPT ones by :func:`hsapt_patch_system`, no modal truncation);
-        ``keys`` (:func:`_keys`); ``peak_key``: the power into the last stage;
+        ``keys`` (:func:`_keys`); ``peak_key``: the last power of ``keys``
+        (P5 for Section 4);
         ``bands``; ``power_balance`` (of the FE system);
         ``vs_progressive``, ``vs_hsapt_patch``, ``footprint`` (HSAPT patch /
         point), ``truncation`` (HSAPT point / progressive): band ratios - 1 by
@@ -614,7 +620,7 @@ def power_report(system: System, frequency_hz, *, variants: bool = True,
     fe = solve(system, f, patch=patch)
     prog = power_flow(system, f, method="progressive")
     keys = _keys(fe)
-    peak_key = f"P{system.n_stages}"
+    peak_key = [k for k in keys if k[0] == "P"][-1]
     hp = hsapt_patch_system(system, f, patch=patch)
     hq = hsapt_patch_system(system, f, point=True)
     out = {"fe": fe, "progressive": prog, "hsapt_patch": hp, "hsapt_point": hq,

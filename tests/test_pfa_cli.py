@@ -143,7 +143,7 @@ def test_section4_case_states_every_value_and_assumption():
     assert s.excitation.forces == (1.0, 2.0)
     # every value the paper leaves open is an explicit assumption with its reason
     assert set(s.assumptions) == {"inertias", "machine_positions", "lower_isolator_positions",
-                                  "frequency_range", "n_modes"}
+                                  "frequency_range", "n_modes", "patch"}
     assert np.allclose(machines.inertias, [50 * 0.005 / 12, 30 * 0.005 / 12], rtol=1e-15)
     assert "ASSUMPTION" in GOOD
 
