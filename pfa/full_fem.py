@@ -50,7 +50,7 @@ from .power import PowerResult
 __all__ = ["solve", "default_mesh", "build", "FeSystem", "METHOD", "DEFAULT_ELEMENT",
            "DEFAULT_PLANE", "DEFAULT_PATCH", "BANDS", "band_powers", "compare_progressive",
            "patch_study", "power_balance", "hsapt_port_receptance", "fig5_study",
-           "solve_port_direct"]
+           "solve_port_direct", "stage_patch", "hsapt_patch_system", "power_report", "band_rel"]
 
 #: The method name in results and JSON.
 METHOD = "full-fem"
@@ -63,8 +63,17 @@ BANDS = ((1.0, 50.0), (50.0, 300.0), (300.0, 1000.0))
 MODE_MARGIN = 2.0
 
 
+def stage_patch(stage: BeamStage, patch: float | None = None) -> float:
+    """The contact footprint of a beam's ports [m]: ``patch`` when given (a
+    command-line override), else the stage's case-file key ``patch``, else
+    :data:`DEFAULT_PATCH`."""
+    if patch is not None:
+        return float(patch)
+    return float(stage.patch) if stage.patch is not None else DEFAULT_PATCH
+
+
 def default_mesh(stage: BeamStage, fmax_hz: float, *, element: str = DEFAULT_ELEMENT,
-                 patch: float = DEFAULT_PATCH) -> tuple[int, int, int]:
+                 patch: float | None = None) -> tuple[int, int, int]:
     """(nx, ny_skin, ny_core) converged for the power flow up to ``fmax_hz``.
 
     The rule:
@@ -98,7 +107,7 @@ def default_mesh(stage: BeamStage, fmax_hz: float, *, element: str = DEFAULT_ELE
         n = max(1, int(np.sum(elastic < MODE_MARGIN * fmax_hz)))
     nx, ns, nc = modal_mesh(element, n, stage.beam, tuple(stage.edges))
     per_patch = 2 if element == "q9" else 4
-    nx = max(nx, math.ceil(per_patch * stage.beam.length / patch - 1e-9))
+    nx = max(nx, math.ceil(per_patch * stage.beam.length / stage_patch(stage, patch) - 1e-9))
     return nx, ns, nc
 
 
@@ -139,10 +148,10 @@ class FeSystem:
 
 def build(system: System, fmax_hz: float, *, element: str = DEFAULT_ELEMENT,
           plane: str = DEFAULT_PLANE, nx: int | None = None, ny_skin: int | None = None,
-          ny_core: int | None = None, patch: float = DEFAULT_PATCH,
+          ny_core: int | None = None, patch: float | None = None,
           core: str = "plane") -> FeSystem:
     """The plane FE model of every beam of a system (meshes by :func:`default_mesh`
-    for ``fmax_hz`` where not given)."""
+    for ``fmax_hz`` where not given; footprints by :func:`stage_patch`)."""
     from fem.ports import fe_beam
 
     beams = {}
@@ -151,14 +160,16 @@ def build(system: System, fmax_hz: float, *, element: str = DEFAULT_ELEMENT,
             dnx, dns, dnc = default_mesh(stage, fmax_hz, element=element, patch=patch)
             beams[stage.name] = fe_beam(
                 stage, element=element, plane=plane, nx=nx or dnx, ny_skin=ny_skin or dns,
-                ny_core=ny_core or dnc, patch=patch, core=core)
-    return FeSystem(system, beams, {"element": element, "plane": plane, "patch": patch,
+                ny_core=ny_core or dnc, patch=stage_patch(stage, patch), core=core)
+    patches = sorted({fb.patch for fb in beams.values()})
+    return FeSystem(system, beams, {"element": element, "plane": plane,
+                                    "patch": patches[0] if len(patches) == 1 else patches,
                                     "core": core})
 
 
 def solve(system: System, frequency_hz=None, *, element: str = DEFAULT_ELEMENT,
           plane: str = DEFAULT_PLANE, nx: int | None = None, ny_skin: int | None = None,
-          ny_core: int | None = None, patch: float = DEFAULT_PATCH, core: str = "plane",
+          ny_core: int | None = None, patch: float | None = None, core: str = "plane",
           fast: bool = True, tol: float = 1e-12, fe: FeSystem | None = None) -> PowerResult:
     """Power flow of a system with its beams as plane FE models.
 
@@ -174,8 +185,10 @@ def solve(system: System, frequency_hz=None, *, element: str = DEFAULT_ELEMENT,
     nx, ny_skin, ny_core : int, optional
         The beams' meshes (every beam alike); default :func:`default_mesh` of
         each beam for the highest frequency asked.
-    patch : float
-        Contact footprint of every port [m].
+    patch : float, optional
+        Contact footprint of every port [m], overriding the case file's
+        ``patch`` keys (default: each beam stage's key, else
+        :data:`DEFAULT_PATCH`).
     fast : bool
         The reduced (Krylov) beams, or the direct sparse solve per frequency.
     tol : float
@@ -487,4 +500,162 @@ def fig5_study(system: System, frequency_hz=None, *, patches=(0.005, 0.010, 0.02
     out["patch"]["band"] = {str(p): v for p, v in ps["band"].items()}
     out["patch"]["band_rel"] = {str(p): v for p, v in ps["band_rel"].items()}
     out["model_result"] = base["fe"]
+    return out
+
+
+def hsapt_patch_system(system: System, frequency_hz, *, patch: float | None = None,
+                       point: bool = False) -> PowerResult:
+    """The system with its beams as HSAPT models *without modal truncation* and
+    their ports on the same contact patches as the FE model's
+    (:func:`hsapt_port_receptance`; footprints by :func:`stage_patch`), or on
+    points (``point=True``), coupled by the dual assembly of :mod:`pfa.direct`.
+
+    The pair answers, with HSAPT alone, what the footprint changes: the FE
+    system against the patch one differs only by the plane model (the core's
+    in-plane stiffness, the skins' thickness) and its mesh; the patch one
+    against the point one is the footprint's effect.
+    """
+    from .direct import direct
+    from .power import _dissipation, stage_mobility
+    from .twoport import TwoPort
+
+    f = np.asarray(frequency_hz, float)
+    omega = 2.0 * np.pi * f
+    blocks, used = [], {}
+    for stage in system.stages:
+        if isinstance(stage, BeamStage):
+            a = None if point else stage_patch(stage, patch)
+            used[stage.name] = a
+            H = hsapt_port_receptance(stage, f, patch=a)
+            blocks.append(TwoPort.from_full(1j * omega[:, None, None] * H, stage.n_inputs))
+        else:
+            blocks.append(stage_mobility(stage, omega, 0))
+    resp = direct(blocks, system.excitation.vector())
+    diss = _dissipation(system, omega, resp)
+    power = {f"P{i + 1}": resp.input_power(i) for i in range(system.n_stages)}
+    name = "hsapt-point-direct" if point else "hsapt-patch-direct"
+    return PowerResult(system.name, name, f, tuple(s.name for s in system.stages),
+                       tuple(s.kind for s in system.stages), power,
+                       {f"S{i + 1}": d for i, d in enumerate(diss)},
+                       {s.name: None for s in system.stages if isinstance(s, BeamStage)},
+                       {"patch_m": used}, resp)
+
+
+def _keys(result: PowerResult) -> list[str]:
+    """P1, the power into every beam stage, and every stage's dissipation (for
+    Section 4: P1, P3, P5, S2 ... S5), leaving out a power that is zero to
+    round-off (below 1e-9 of max P1: the power into an undamped last beam,
+    the dissipation of rigid machines), whose ratios would be noise."""
+    floor = 1e-9 * float(np.max(np.abs(result.power_w["P1"])))
+    ps = ["P1"] + [f"P{i + 1}" for i, kind in enumerate(result.stage_kinds)
+                   if kind == "beam" and i > 0]
+    ds = list(result.dissipated_w)
+    return ([k for k in ps if np.max(np.abs(result.power_w[k])) > floor]
+            + [k for k in ds if np.max(np.abs(result.dissipated_w[k])) > floor])
+
+
+def band_rel(a: PowerResult, b: PowerResult, keys, bands=BANDS) -> dict:
+    """``{key: [a / b - 1 of the band integral, per band]}``."""
+    ba, bb = band_powers(a, bands), band_powers(b, bands)
+    return {k: [ba[k][j] / bb[k][j] - 1 for j in range(len(bands))] for k in keys}
+
+
+def _pointwise_db(a: PowerResult, b: PowerResult, keys, bands) -> dict:
+    f = a.frequency_hz
+    out = {}
+    for k in keys:
+        va = a.power_w.get(k, a.dissipated_w.get(k))
+        vb = b.power_w.get(k, b.dissipated_w.get(k))
+        db = np.abs(10 * np.log10(va / vb))
+        out[k] = [float(db[(f >= lo) & (f <= hi)].max()) for lo, hi in bands]
+    return out
+
+
+def _pairs(a: PowerResult, b: PowerResult, key: str) -> list:
+    """The peaks of ``key`` of ``b`` (prominence 3 dB, refined), each paired with
+    the nearest (in log f) peak of ``a``: frequency ratio a / b, level a - b [dB]."""
+    f = a.frequency_hz
+    fa, da = _peaks(f, a.power_w[key])
+    fb, db = _peaks(f, b.power_w[key])
+    pairs = []
+    for fp, dp in zip(fb, db):
+        if fa.size:
+            j = int(np.argmin(np.abs(np.log(fa / fp))))
+            pairs.append({"reference_hz": float(fp), "hz": float(fa[j]),
+                          "frequency_ratio": float(fa[j] / fp), "level_db": float(da[j] - dp)})
+    return pairs
+
+
+def power_report(system: System, frequency_hz, *, variants: bool = True,
+                 patches=(0.005, 0.020), bands=BANDS, patch: float | None = None) -> dict:
+    """Everything the ``power_report`` study checks: the FE full system
+    (:func:`solve`, defaults) against the HSAPT progressive method, and the
+    computations that explain where they differ.
+
+    Returns
+    -------
+    dict
+        ``fe``, ``progressive``, ``hsapt_patch``, ``hsapt_point``: the results
+        (the two HSAPT ones by :func:`hsapt_patch_system`, no modal truncation);
+        ``keys`` (:func:`_keys`); ``peak_key``: the last power of ``keys``
+        (P5 for Section 4);
+        ``bands``; ``power_balance`` (of the FE system);
+        ``vs_progressive``, ``vs_hsapt_patch``, ``footprint`` (HSAPT patch /
+        point), ``truncation`` (HSAPT point / progressive): band ratios - 1 by
+        key; ``pointwise_db``: largest |10 log10(FE / progressive)| per band,
+        the P keys; ``pairs``: the peaks of ``peak_key``, progressive, paired
+        with the FE's; with ``variants``: ``antiplane`` (FE with HSAPT's core
+        idealisation against the HSAPT patch system, band ratios - 1),
+        ``plane_strain_pairs`` (its peaks against the progressive ones) and
+        ``plane_strain_vs_progressive``; with ``patches``: ``patch_fe[a]``,
+        ``patch_hsapt[a]``: per key and band the band power at footprint ``a``
+        over that at the system's own footprint, - 1, of the FE and of the
+        HSAPT patch systems, and ``patch[a]`` their difference (the FE's
+        footprint effect beyond HSAPT's); the FE meshes are then the default
+        mesh for the smallest footprint, the same for all.
+    """
+    from .power import power_flow
+
+    f = np.asarray(frequency_hz, float)
+    fe = solve(system, f, patch=patch)
+    prog = power_flow(system, f, method="progressive")
+    keys = _keys(fe)
+    peak_key = [k for k in keys if k[0] == "P"][-1]
+    hp = hsapt_patch_system(system, f, patch=patch)
+    hq = hsapt_patch_system(system, f, point=True)
+    out = {"fe": fe, "progressive": prog, "hsapt_patch": hp, "hsapt_point": hq,
+           "keys": keys, "peak_key": peak_key, "bands": [list(b) for b in bands],
+           "power_balance": power_balance(fe),
+           "vs_progressive": band_rel(fe, prog, keys, bands),
+           "vs_hsapt_patch": band_rel(fe, hp, keys, bands),
+           "footprint": band_rel(hp, hq, keys, bands),
+           "truncation": band_rel(hq, prog, keys, bands),
+           "pointwise_db": _pointwise_db(fe, prog, [k for k in keys if k[0] == "P"], bands),
+           "pairs": _pairs(fe, prog, peak_key)}
+    if variants:
+        anti = solve(system, f, core="antiplane", patch=patch)
+        out["antiplane"] = band_rel(anti, hp, keys, bands)
+        out["antiplane_pairs"] = _pairs(anti, prog, peak_key)
+        strain = solve(system, f, plane="strain", patch=patch)
+        out["plane_strain_pairs"] = _pairs(strain, prog, peak_key)
+        out["plane_strain_vs_progressive"] = band_rel(strain, prog, keys, bands)
+    if patches:
+        beams = [s for s in system.stages if isinstance(s, BeamStage)]
+        own = {stage_patch(s, patch) for s in beams}
+        if len(own) != 1:
+            raise ValueError("the patch study needs one footprint for every beam")
+        ref = own.pop()
+        every = sorted(set(float(p) for p in patches) | {ref})
+        meshes = [default_mesh(s, float(f.max()), patch=min(every)) for s in beams]
+        mesh = {"nx": max(m[0] for m in meshes), "ny_skin": max(m[1] for m in meshes),
+                "ny_core": max(m[2] for m in meshes)}
+        fes = {a: solve(system, f, patch=a, **mesh) for a in every}
+        hs = {a: (hp if a == ref else hsapt_patch_system(system, f, patch=a)) for a in every}
+        out.update(patch={}, patch_fe={}, patch_hsapt={}, patch_reference=ref, patch_mesh=mesh)
+        for a in every:
+            if a == ref:
+                continue
+            rf, rh = band_rel(fes[a], fes[ref], keys, bands), band_rel(hs[a], hs[ref], keys, bands)
+            out["patch_fe"][a], out["patch_hsapt"][a] = rf, rh
+            out["patch"][a] = {k: [rf[k][j] - rh[k][j] for j in range(len(bands))] for k in keys}
     return out
