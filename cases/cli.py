@@ -102,9 +102,15 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--regen-gold", action="store_true",
                    help="rewrite the non-regression gold values of the cases named, from this "
                         "run, on purpose")
-    r.add_argument("--no-progress", action="store_true", help="no progress lines on stderr")
+    r.add_argument("--no-progress", action="store_true",
+                   help="no progress on stderr (default: a progress bar on a terminal, "
+                        "one line a study otherwise)")
     add_max_memory_option(r)
+    from .history.cli import add_db_arguments, add_parsers
+
+    add_db_arguments(r, allow_skip=True)
     r.set_defaults(func=cmd_run)
+    add_parsers(sub)  # history, compare
     return parser
 
 
@@ -151,9 +157,17 @@ def cmd_run(args) -> int:
     argv = sys.argv[1:] if sys.argv and "sandwich-vv" in Path(sys.argv[0]).name else None
     from reports.provenance import collect
 
-    outcome = run(args.cases, args.out, quick=args.quick, jobs=args.jobs,
-                  regen_gold=args.regen_gold, provenance=collect(argv),
-                  progress=not args.no_progress, max_memory=max_memory(args))
+    history = _open_run_history(args)  # a bad --db: exit 2 before anything is computed
+    try:
+        outcome = run(args.cases, args.out, quick=args.quick, jobs=args.jobs,
+                      regen_gold=args.regen_gold, provenance=collect(argv),
+                      progress=not args.no_progress, max_memory=max_memory(args),
+                      report_extras=_history_sections(history) if history else None)
+        if history is not None:
+            _record(history, outcome)
+    finally:
+        if history is not None:
+            history.close()
     s = outcome.summary
     print(f"{s['checks']} checks: {s['pass']} pass, {s['fail']} fail, {s['known']} known "
           f"disagreements, {s['skip']} skipped; report in {outcome.out}/")
@@ -163,6 +177,56 @@ def cmd_run(args) -> int:
     if outcome.evaluated == 0:
         return _fail("no checks ran: the cases declare none, or every one is skipped", 1)
     return 1 if outcome.failed else 0
+
+
+def _open_run_history(args):
+    """The history database ``run`` records into (None with ``--no-db``).
+
+    Raises
+    ------
+    HistoryError
+        A bad ``--db`` / ``SANDWICH_VV_DB``: exit 2, before any computation.
+    """
+    if getattr(args, "no_db", False):
+        return None
+    from .history import open_history
+    from .history.cli import db_from_args
+
+    return open_history(db_from_args(args))
+
+
+def _warn(message: str) -> None:
+    print(f"sandwich-vv: warning: {' '.join(message.split())}", file=sys.stderr, flush=True)
+
+
+def _history_sections(history):
+    """The report's "since the last run" section and headline trends, queried before the
+    report is rendered (the run itself is recorded after it is written)."""
+    from .history import HistoryError
+    from .history.compare import since_previous
+
+    def extras(summary: dict) -> dict:
+        try:
+            since, trend = since_previous(history, summary)
+        except HistoryError as exc:
+            _warn(f"the report has no 'since the last run' section: {exc}")
+            return {}
+        return {"since": since, "trend": trend}
+
+    return extras
+
+
+def _record(history, outcome) -> None:
+    """Record the written run; a database failure warns (the report is written)."""
+    from .history import HistoryError, record_run
+
+    try:
+        run_id = record_run(outcome.out, db=history,
+                            study_seconds={r.study_id: r.seconds for r in outcome.results})
+    except (HistoryError, OSError) as exc:
+        _warn(f"the run was not recorded in the history: {exc}")
+        return
+    print(f"recorded as run {run_id} in {history.url}", file=sys.stderr, flush=True)
 
 
 # ---------------------------------------------------------------- modes

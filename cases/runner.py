@@ -34,7 +34,7 @@ from .interrupt import worker_init
 from .limits import (Estimate, admit, default_max_memory, fem_estimate, hsapt_estimate,
                      power_estimate)
 from .loader import Case, load_case, shipped_cases
-from .outputs import check_report_dir, staging_dir
+from .outputs import check_report_dir, staging_dir, write_manifest
 from .results import RunContext, StudyResult
 
 __all__ = ["run", "RunOutcome", "CaseInfo", "gold_path"]
@@ -98,24 +98,63 @@ def _run_study(case_path: str, study_name: str, quick: bool, figure_dir: str) ->
 
 
 class _Progress:
-    def __init__(self, total: int, stream=sys.stderr):
-        self.total, self.done, self.stream = total, 0, stream
+    """Progress of the studies on stderr: on a terminal a bar (tqdm) with the studies
+    done, running and left and an ETA; otherwise (a log, a pipe) one line a study."""
+
+    def __init__(self, total: int, stream=None, *, jobs: int = 1, bar: bool | None = None):
+        self.total, self.done, self.stream = total, 0, stream or sys.stderr
+        self.jobs = max(1, jobs)
         self.t0 = time.perf_counter()
+        self.bar = None
+        if bar is None:
+            bar = bool(getattr(self.stream, "isatty", lambda: False)())
+        self._want_bar = bar
+
+    def _running(self) -> int:
+        return min(self.jobs, self.total - self.done)
+
+    def _postfix(self) -> str:
+        return f"running {self._running()}, left {self.total - self.done - self._running()}"
 
     def start(self, names: list[str]) -> None:
+        if self._want_bar:
+            try:
+                from tqdm import tqdm
+            except ImportError:  # pragma: no cover - tqdm is a dependency
+                tqdm = None
+            if tqdm is not None:
+                self.bar = tqdm(total=self.total, file=self.stream, unit="study",
+                                desc="sandwich-vv run", dynamic_ncols=True, leave=True,
+                                bar_format="{desc}: {n_fmt}/{total_fmt} studies done, "
+                                           "{postfix} |{bar}| {elapsed} elapsed, ETA {remaining}")
+                self.bar.set_postfix_str(self._postfix(), refresh=True)
+                return
         print(f"sandwich-vv run: {self.total} studies", file=self.stream, flush=True)
 
     def finished(self, res: StudyResult) -> None:
         self.done += 1
         state = "FAILED" if res.error else "ok"
+        if self.bar is not None:
+            if res.error:
+                self.bar.write(f"  {res.study_id}: FAILED", file=self.stream)
+            self.bar.set_postfix_str(self._postfix(), refresh=False)
+            self.bar.update(1)
+            if self.done == self.total:
+                self.bar.close()
+            return
         print(f"  [{self.done:>{len(str(self.total))}}/{self.total}] {res.study_id:<42} {state:<6} "
               f"{res.seconds:6.1f} s  (elapsed {time.perf_counter() - self.t0:6.1f} s)",
               file=self.stream, flush=True)
 
+    def close(self) -> None:
+        if self.bar is not None:
+            self.bar.close()
+
 
 def run(paths: list[str | Path] | None = None, out: str | Path = "report", *, quick: bool = False,
         jobs: int = 1, regen_gold: bool = False, provenance: dict | None = None,
-        progress: bool = True, max_memory: int | None = None) -> RunOutcome:
+        progress: bool = True, max_memory: int | None = None,
+        report_extras=None) -> RunOutcome:
     """Run the studies of the given case files (default: every shipped case).
 
     Parameters
@@ -137,6 +176,11 @@ def run(paths: list[str | Path] | None = None, out: str | Path = "report", *, qu
     max_memory : int, optional
         Bytes one study may take (times ``jobs``); default
         :func:`cases.limits.default_max_memory`.
+    report_extras : callable, optional
+        Called with the run's summary dict (:func:`reports.writer.summary_dict`)
+        before the report is rendered; returns keyword arguments of
+        :func:`reports.write_report` (``since``, ``trend``: the history's
+        "since the last run" section).
 
     Returns
     -------
@@ -185,8 +229,11 @@ def run(paths: list[str | Path] | None = None, out: str | Path = "report", *, qu
             results=ordered, rows=rows, summary=summarize(rows), provenance=provenance,
             quick=quick, seconds=time.perf_counter() - t0, out=out)
         from reports import write_report
+        from reports.writer import summary_dict
 
-        write_report(outcome, staging)
+        extras = report_extras(summary_dict(outcome)) if report_extras is not None else {}
+        write_report(outcome, staging, **(extras or {}))
+        write_manifest(staging)  # last: only a folder carrying it is ever replaced
         _replace_dir(staging, out)
     except BaseException:
         shutil.rmtree(staging, ignore_errors=True)
@@ -197,7 +244,7 @@ def run(paths: list[str | Path] | None = None, out: str | Path = "report", *, qu
 def _run_all(work, quick: bool, jobs: int, fig_dir: str, progress: bool
              ) -> dict[tuple[str, str], StudyResult]:
     """Every study of ``work``, in this process or in ``jobs`` worker processes."""
-    prog = _Progress(len(work)) if progress else None
+    prog = _Progress(len(work), jobs=1 if len(work) <= 1 else jobs) if progress else None
     if prog:
         prog.start([f"{c.name}.{n}" for c, n in work])
     results: dict[tuple[str, str], StudyResult] = {}

@@ -132,6 +132,7 @@ def _since_context(since: dict, trend: dict | None) -> dict:
     ctx = _context(since)
     ctx["trends"] = (trend or {}).get("series") or {}
     ctx["runs"] = (trend or {}).get("runs") or []
+    ctx["trend_note"] = (trend or {}).get("note") or ""
     return ctx
 
 

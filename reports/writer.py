@@ -3,28 +3,32 @@
 from __future__ import annotations
 
 import base64
-import html
 import json
 import math
 import re
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
-import numpy as np
 import pandas as pd
+from jinja2 import Environment, PackageLoader, StrictUndefined
+from markupsafe import Markup
 
-__all__ = ["write_report", "render_markdown", "render_html", "render_junit", "summary_dict"]
+from .document import Document, build_document
+from .markdown import md_table, md_text
 
-# the same status words in every output (summary.json, checks.csv, junit.xml, report)
-_STATUS_MARK = {"PASS": "PASS", "FAIL": "FAIL", "KNOWN": "KNOWN", "SKIP": "SKIP"}
+__all__ = ["write_report", "render_markdown", "render_html", "render_junit", "summary_dict",
+           "gfm_slug"]
 
 
-def write_report(outcome, directory: str | Path) -> None:
-    """All report files into ``directory`` (which already holds ``figures/``), and last the
-    manifest that marks it as a report (:data:`cases.outputs.MANIFEST`: only a folder
-    carrying it is ever replaced by a later run)."""
-    from cases.outputs import write_manifest
+def write_report(outcome, directory: str | Path, *, since: dict | None = None,
+                 trend: dict | None = None) -> None:
+    """All report files into ``directory`` (which already holds ``figures/``).
 
+    ``outcome`` is the run as plain data (see :func:`reports.document.build_document`);
+    ``since`` and ``trend`` the history's "since the last run" comparison and the
+    headline checks' trends (None without a history). The caller writes the
+    manifest that marks the folder as a report, last.
+    """
     d = Path(directory)
     d.mkdir(parents=True, exist_ok=True)
     (d / "tables").mkdir(exist_ok=True)
@@ -35,9 +39,9 @@ def write_report(outcome, directory: str | Path) -> None:
     (d / "summary.json").write_text(json.dumps(summary_dict(outcome), indent=1, allow_nan=False) + "\n")
     (d / "provenance.json").write_text(json.dumps(outcome.provenance, indent=1) + "\n")
     (d / "junit.xml").write_text(render_junit(outcome))
-    (d / "report.md").write_text(render_markdown(outcome))
-    (d / "index.html").write_text(render_html(outcome, d))
-    write_manifest(d)
+    doc = build_document(outcome, since=since, trend=trend)
+    (d / "report.md").write_text(render_markdown(doc))
+    (d / "index.html").write_text(render_html(doc, d))
 
 
 def summary_dict(outcome) -> dict:
@@ -85,8 +89,8 @@ def render_junit(outcome) -> str:
     return '<?xml version="1.0" encoding="UTF-8"?>\n' + ET.tostring(suites, encoding="unicode") + "\n"
 
 
-# ------------------------------------------------------------------ markdown
 def _fmt(v, digits=6):
+    """A value in junit.xml's text (unchanged: nightly scripts read it)."""
     if v is None:
         return "—"
     if isinstance(v, float):
@@ -94,181 +98,6 @@ def _fmt(v, digits=6):
             return "—"
         return f"{v:.{digits}g}"
     return str(v)
-
-
-def _err(r):
-    if r.error is None or not math.isfinite(r.error):
-        return "—"
-    if r.tolerance.get("rel") is not None:
-        return f"{100 * r.error:+.3f} %"
-    return f"{r.error:+.3g}"
-
-
-def _checks_md(rows) -> str:
-    out = ["| status | reference kind | check | reference | computed | error | tolerance |",
-           "|---|---|---|---|---|---|---|"]
-    for r in rows:
-        tol = _tol(r.tolerance)
-        out.append(f"| {_STATUS_MARK[r.status]} | {r.reference_kind} | `{r.check}` {r.label} | "
-                   f"{_fmt(r.reference)} | {_fmt(r.computed)} | {_err(r)} | {tol} |")
-    return "\n".join(out)
-
-
-def _table_md(frame: pd.DataFrame) -> str:
-    cols = list(frame.columns)
-    out = ["| " + " | ".join(str(c) for c in cols) + " |", "|" + "---|" * len(cols)]
-    for row in frame.itertuples(index=False):  # itertuples keeps each column's type
-        cells = []
-        for v in row:
-            if isinstance(v, (float, np.floating)):
-                cells.append("—" if not math.isfinite(v) else
-                             (f"{v:.2f}" if abs(v) >= 1 or v == 0 else f"{v:.4g}"))
-            else:
-                cells.append(str(v))
-        out.append("| " + " | ".join(cells) + " |")
-    return "\n".join(out)
-
-
-def render_markdown(outcome) -> str:
-    s = outcome.summary
-    prov = outcome.provenance
-    lines = [
-        "# sandwich-vv validation report",
-        "",
-        f"{'Quick (CI-sized)' if outcome.quick else 'Full'} run of {prov.get('date_utc')}, "
-        f"commit `{(prov.get('git_commit') or 'unknown')[:12]}`"
-        f"{' (uncommitted changes)' if prov.get('git_dirty') else ''}, "
-        f"{outcome.seconds:.1f} s.",
-        "",
-        f"**{s['checks']} checks: {s['pass']} pass, {s['fail']} fail, {s['known']} known "
-        f"disagreements, {s['skip']} skipped.**",
-        "",
-        "Reference kinds: *closed-form* (an exact solution), *published* (the paper), "
-        "*cross-model* (another of our models, another discretization of the same model, or "
-        "CalculiX), *non-regression* (our own gold value). "
-        "PASS within tolerance; FAIL outside it (these fail the run); KNOWN a declared "
-        "disagreement with the paper, shown with its size and explained by the check it "
-        "names, or a claim of the paper our computation does not support, with the reason "
-        "(it does not fail the run); SKIP not checked in a quick run.",
-        "",
-    ]
-    fails = [r for r in outcome.rows if r.status == "FAIL"]
-    if fails:
-        lines += ["## Failures", ""]
-        lines += [f"- `{r.id}`: {r.message}" for r in fails]
-        lines.append("")
-    known = [r for r in outcome.rows if r.status == "KNOWN"]
-    if known:
-        lines += ["## Known disagreements", ""]
-        lines += [f"- `{r.id}`: {r.message}" for r in known]
-        lines.append("")
-    for info in outcome.case_infos:
-        lines += [f"## {info.title}", "", f"Case file `{info.path}`. {info.description}", ""]
-        for res in [r for r in outcome.results if r.study_id.split(".")[0] == info.name]:
-            lines += [f"### {res.title}", ""]
-            if res.description:
-                lines += [res.description, ""]
-            if res.error:
-                lines += [f"**The study failed:** `{res.error}`", ""]
-            for t in res.tables:
-                lines += [f"**{t.title}**", "", _table_md(t.frame), ""]
-                if t.note:
-                    lines += [t.note, ""]
-            for f in res.figures:
-                lines += [f"![{f.title}]({f.file})", ""]
-                if f.caption:
-                    lines += [f"*{f.caption}*", ""]
-            for n in res.notes:
-                lines += [n, ""]
-            rows = [r for r in outcome.rows if f"{r.case}.{r.study}" == res.study_id]
-            if rows:
-                lines += ["Checks:", "", _checks_md(rows), ""]
-                notes = {r.check: r.note for r in rows if r.note}
-                for cid, note in notes.items():
-                    lines.append(f"- `{cid}`: {note}")
-                lines.append("")
-            lines += [f"*({res.seconds:.1f} s)*", ""]
-    lines += ["## Provenance", "", "```json", json.dumps(prov, indent=1), "```", ""]
-    return "\n".join(lines)
-
-
-# ------------------------------------------------------------------ html
-_CSS = """
-body{font-family:system-ui,Segoe UI,Helvetica,Arial,sans-serif;max-width:1100px;margin:2em auto;
-padding:0 1em;color:#222;line-height:1.45}
-table{border-collapse:collapse;margin:0.6em 0;font-size:0.88em}
-th,td{border:1px solid #ccc;padding:0.2em 0.5em;text-align:right}
-th{background:#f2f2f2} td:first-child,th:first-child{text-align:left}
-.PASS{background:#e5f5e5}.FAIL{background:#fbe0e0;font-weight:bold}.KNOWN{background:#fff3d6}
-.SKIP{background:#eee;color:#777} img{max-width:100%} code{background:#f5f5f5;padding:0 0.2em}
-pre{background:#f7f7f7;padding:0.5em;overflow:auto}
-"""
-
-
-def _img(path: Path) -> str:
-    data = base64.b64encode(path.read_bytes()).decode()
-    return f'<img alt="{html.escape(path.name)}" src="data:image/png;base64,{data}">'
-
-
-def render_html(outcome, directory: Path) -> str:
-    esc = html.escape
-    s = outcome.summary
-    prov = outcome.provenance
-    parts = [f"<!doctype html><html><head><meta charset='utf-8'><title>sandwich-vv report</title>"
-             f"<style>{_CSS}</style></head><body>",
-             "<h1>sandwich-vv validation report</h1>",
-             f"<p>{'Quick (CI-sized)' if outcome.quick else 'Full'} run of {esc(str(prov.get('date_utc')))}, "
-             f"commit <code>{esc((prov.get('git_commit') or 'unknown')[:12])}</code>, "
-             f"{outcome.seconds:.1f} s.</p>",
-             f"<p><b>{s['checks']} checks: {s['pass']} pass, {s['fail']} fail, {s['known']} known "
-             f"disagreements, {s['skip']} skipped.</b></p>"]
-    fails = [r for r in outcome.rows if r.status == "FAIL"]
-    if fails:
-        parts.append("<h2>Failures</h2><ul>" + "".join(
-            f"<li><code>{esc(r.id)}</code>: {esc(r.message)}</li>" for r in fails) + "</ul>")
-    known = [r for r in outcome.rows if r.status == "KNOWN"]
-    if known:
-        parts.append("<h2>Known disagreements</h2><ul>" + "".join(
-            f"<li><code>{esc(r.id)}</code>: {esc(r.message)}</li>" for r in known) + "</ul>")
-    for info in outcome.case_infos:
-        parts.append(f"<h2>{esc(info.title)}</h2><p>Case file <code>{esc(str(info.path))}</code>. "
-                     f"{esc(info.description)}</p>")
-        for res in [r for r in outcome.results if r.study_id.split(".")[0] == info.name]:
-            parts.append(f"<h3>{esc(res.title)}</h3>")
-            if res.description:
-                parts.append(f"<p>{esc(res.description)}</p>")
-            if res.error:
-                parts.append(f"<p class='FAIL'>The study failed: <code>{esc(res.error)}</code></p>")
-            for t in res.tables:
-                parts.append(f"<p><b>{esc(t.title)}</b></p>")
-                parts.append(t.frame.to_html(index=False, float_format=lambda v: f"{v:.6g}",
-                                             na_rep="—", border=0))
-                if t.note:
-                    parts.append(f"<p>{esc(t.note)}</p>")
-            for f in res.figures:
-                p = directory / f.file
-                if p.exists():
-                    parts.append(f"<figure>{_img(p)}<figcaption>{esc(f.title)}"
-                                 f"{(': ' + esc(f.caption)) if f.caption else ''}</figcaption></figure>")
-            for n in res.notes:
-                parts.append(f"<p>{esc(n)}</p>")
-            rows = [r for r in outcome.rows if f"{r.case}.{r.study}" == res.study_id]
-            if rows:
-                parts.append("<table><tr><th>status</th><th>reference kind</th><th>check</th>"
-                             "<th>reference</th><th>computed</th><th>error</th><th>tolerance</th>"
-                             "<th>message</th></tr>")
-                for r in rows:
-                    tol = _tol(r.tolerance)
-                    mark = _STATUS_MARK[r.status]
-                    parts.append(f"<tr class='{mark}'><td>{mark}</td><td>{esc(r.reference_kind)}</td>"
-                                 f"<td><code>{esc(r.check)}</code> {esc(r.label)}</td>"
-                                 f"<td>{_fmt(r.reference)}</td><td>{_fmt(r.computed)}</td>"
-                                 f"<td>{_err(r)}</td><td>{esc(tol)}</td><td>{esc(r.message)}</td></tr>")
-                parts.append("</table>")
-                for cid, note in {r.check: r.note for r in rows if r.note}.items():
-                    parts.append(f"<p><code>{esc(cid)}</code>: {esc(note)}</p>")
-    parts.append(f"<h2>Provenance</h2><pre>{esc(json.dumps(prov, indent=1))}</pre></body></html>")
-    return "\n".join(parts)
 
 
 def _tol(t: dict) -> str:
@@ -283,3 +112,92 @@ def _tol(t: dict) -> str:
 
 def _slug(s: str) -> str:
     return re.sub(r"[^A-Za-z0-9_.-]+", "_", s)
+
+
+# ------------------------------------------------------------------ the report pages
+def _env(autoescape: bool) -> Environment:
+    env = Environment(loader=PackageLoader("reports", "templates"), autoescape=autoescape,
+                      undefined=StrictUndefined, trim_blocks=True, lstrip_blocks=True,
+                      keep_trailing_newline=True)
+    env.filters.update(mdtext=md_text, mdtable=lambda cols, rows: md_table(cols, rows))
+    return env
+
+
+def gfm_slug(text: str) -> str:
+    """The anchor GitHub (and most Markdown renderers) give a heading."""
+    s = re.sub(r"[^\w\- ]", "", str(text).strip().lower())
+    return s.replace(" ", "-")
+
+
+_CHECK_COLUMNS = ["status", "reference kind", "check", "reference", "computed", "error",
+                  "tolerance"]
+
+
+def _md_checks(rows) -> str:
+    return md_table(_CHECK_COLUMNS, [[r.status, r.reference_kind, f"`{r.check}` {r.label}",
+                                      r.reference, r.computed, r.error, r.tolerance]
+                                     for r in rows])
+
+
+def _md_counts(c) -> list:
+    return [c["pass"], c["fail"], c["known"], c["skip"], c["checks"]]
+
+
+def _since_md(doc: Document) -> str:
+    if doc.since is None:
+        return ""
+    from .compare import render_since_markdown
+
+    return render_since_markdown(doc.since).strip()
+
+
+def _since_html(doc: Document) -> str:
+    if doc.since is None:
+        return ""
+    from .compare import render_since_html
+
+    return render_since_html(doc.since, doc.trend)
+
+
+def render_markdown(doc) -> str:
+    """``report.md`` of a document (:func:`reports.document.build_document`; a run's
+    outcome is turned into one first)."""
+    if not isinstance(doc, Document):
+        doc = build_document(doc)
+    headings = {"summary": "Summary", "failures": "Failures", "since-last-run":
+                "Since the last run", "known": "Known disagreements", "provenance": "Provenance"}
+    toc = []
+    for e in doc.toc:
+        if e["level"] > 2:
+            continue  # Markdown tables carry no anchors; the HTML page links every table
+        toc.append({**e, "slug": gfm_slug(headings.get(e["id"], e["title"]))})
+    summary_rows = []
+    for c in doc.cases:
+        summary_rows.append([f"**{c.title}**", *_md_counts(c.counts)])
+        summary_rows += [[f"{s.title}", *_md_counts(s.counts)] for s in c.studies]
+    summary_rows.append(["**all**", *_md_counts(doc.counts)])
+    summary_table = md_table(["case / study", "PASS", "FAIL", "KNOWN", "SKIP", "checks"],
+                             summary_rows)
+    known_table = md_table(["group", "rows", "error range", "explanation"],
+                           [[g.title, g.count, g.range, g.explanation] for g in doc.known_groups])
+    return _env(False).get_template("report.md.j2").render(
+        doc=doc, toc=toc, summary_table=summary_table, known_table=known_table,
+        checks_table=_md_checks, since_md=_since_md(doc))
+
+
+def _data_uri(path: Path) -> str | None:
+    if not path.is_file():
+        return None
+    return "data:image/png;base64," + base64.b64encode(path.read_bytes()).decode()
+
+
+def render_html(doc, directory: str | Path) -> str:
+    """``index.html`` (self-contained: figures inlined from ``directory``) of a document."""
+    if not isinstance(doc, Document):
+        doc = build_document(doc)
+    for c in doc.cases:
+        for s in c.studies:
+            for f in s.figures:
+                f.data_uri = _data_uri(Path(directory) / f.file)
+    return _env(True).get_template("report.html.j2").render(
+        doc=doc, since_html=Markup(_since_html(doc)))

@@ -47,3 +47,18 @@ def asymmetric_beam():
     foam = Material("foam", E=80e6, nu=0.3, rho=80.0, G=25e6, eta=0.08)
     return Beam("asymmetric", length=0.5, width=0.04, top=Layer(al, 1.2e-3),
                 core=Layer(foam, 0.015), bottom=Layer(gfrp, 0.6e-3))
+
+
+@pytest.fixture(autouse=True, scope="session")
+def _history_db_of_the_tests(tmp_path_factory):
+    """Every ``sandwich-vv run`` of the tests records into a database of the test session's
+    own, never into the user's data directory (tests that need another pass ``--db`` or
+    set ``SANDWICH_VV_DB`` themselves)."""
+    path = tmp_path_factory.mktemp("history") / "history.sqlite"
+    old = os.environ.get("SANDWICH_VV_DB")
+    os.environ["SANDWICH_VV_DB"] = str(path)
+    yield path
+    if old is None:
+        os.environ.pop("SANDWICH_VV_DB", None)
+    else:
+        os.environ["SANDWICH_VV_DB"] = old

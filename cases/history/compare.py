@@ -40,7 +40,8 @@ from .db import (History, HistoryError, NoHistoryError, checks, load_report_dir,
                  previous_run_id, resolve_run, run_checks, run_info, runs,
                  validate_checks, _REF, _read, check_dict)
 
-__all__ = ["compare", "load_side", "since_last_run", "trend", "is_run_ref", "DEFAULT_DRIFT",
+__all__ = ["compare", "load_side", "since_last_run", "since_previous", "headline_check_ids",
+           "HEADLINE_CHECKS", "trend", "is_run_ref", "DEFAULT_DRIFT",
            "FORMAT", "tolerance_scale"]
 
 #: Drift threshold: a passing value that moved by more than this fraction of its tolerance.
@@ -416,3 +417,82 @@ def trend(db, check_ids: list[str], *, last: int = 20, quick: bool | None = None
             series[d["id"]][k][i] = d[k]
     return {"runs": [{"id": r.id, "date_utc": r.date_utc, "git_commit": r.git_commit}
                      for r in info], "series": series}
+
+
+# ------------------------------------------------------------------ for a run not yet recorded
+#: The headline checks of a run's report, drawn as trend sparklines: the paper's
+#: Table 2 (our HSAPT and our converged FE against the paper's first mode, each edge
+#: condition), the axial mode's closed form, and the power flow's balance and the
+#: progressive recursion against the direct solve (Fig. 5).
+HEADLINE_CHECKS = ("hsapt_vs_paper", "fem_vs_abaqus", "axial_closed_form", "power_balance",
+                   "progressive_vs_direct")
+
+
+def headline_check_ids(rows) -> list[str]:
+    """The ids of a run's headline checks (:data:`HEADLINE_CHECKS`), in report order:
+    of a check with one row per mode, the row of the first mode."""
+    out, seen = [], set()
+    for r in rows:
+        key = (r["case"], r["study"], r["check"])
+        if r["check"] in HEADLINE_CHECKS and key not in seen:
+            seen.add(key)
+            out.append(r["id"])
+    return out
+
+
+def _current_side(summary) -> dict:
+    rows = validate_checks(summary.get("checks"), "summary")
+    return {"label": "this run", "run_id": None, "source": None, "quick": summary.get("quick"),
+            "seconds": summary.get("seconds"), "provenance": summary.get("provenance") or {},
+            "counts": _counts_of(rows), "checks": rows}
+
+
+def since_previous(db, summary, *, drift: float = DEFAULT_DRIFT, last: int = 20) -> tuple[dict, dict]:
+    """For a run not yet recorded: what changed since the latest recorded run of its kind
+    (quick or full), and its headline checks' trends over the recorded runs and itself.
+
+    Parameters
+    ----------
+    db : str, path-like or History
+    summary : dict
+        The run's ``summary.json`` dict (``reports.writer.summary_dict``).
+    drift : float
+        As for :func:`compare`.
+    last : int
+        The trends cover the ``last - 1`` latest recorded runs and this one.
+
+    Returns
+    -------
+    (dict, dict)
+        :func:`since_last_run`'s dict (``current_run`` None) and :func:`trend`'s,
+        with this run last (its ``id`` None) and ``note`` naming the headline checks.
+    """
+    current = _current_side(summary)
+    ids = headline_check_ids(current["checks"])
+    history = open_history(db)
+    try:
+        prev = _last_run_ids(history, 1, current["quick"])
+        since = (compare(side_from_run(history, prev[-1]), current, drift=drift) if prev
+                 else _empty_since(current, drift))
+        tr = trend(history, ids, last=max(1, last - 1), quick=current["quick"]) if ids else \
+            {"runs": [], "series": {}}
+    finally:
+        if history is not db:
+            history.close()
+    since["previous_run"] = prev[-1] if prev else None
+    since["current_run"] = None
+    prov = current["provenance"]
+    tr["runs"].append({"id": None, "date_utc": prov.get("date_utc"),
+                       "git_commit": prov.get("git_commit")})
+    by_id = {r["id"]: r for r in current["checks"]}
+    for cid in ids:
+        s = tr["series"].setdefault(cid, {k: [None] * (len(tr["runs"]) - 1)
+                                          for k in ("computed", "error", "status")})
+        for k in ("computed", "error", "status"):
+            s[k].append(by_id[cid].get(k))
+    tr["note"] = ("Headline checks: the paper's Table 2 (our HSAPT and our converged FE "
+                  "against the paper at the first mode, each edge condition), the axial mode's "
+                  "closed form, the power balance and the progressive recursion against the "
+                  "direct solve (Fig. 5); computed values over the last "
+                  f"{len(tr['runs'])} runs of this kind, this one last.")
+    return since, tr
