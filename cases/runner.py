@@ -113,8 +113,10 @@ class _Progress:
     def _running(self) -> int:
         return min(self.jobs, self.total - self.done)
 
-    def _postfix(self) -> str:
-        return f"running {self._running()}, left {self.total - self.done - self._running()}"
+    def _desc(self) -> str:
+        running = self._running()
+        return (f"sandwich-vv run: {self.done}/{self.total} studies done, running {running}, "
+                f"left {self.total - self.done - running}")
 
     def start(self, names: list[str]) -> None:
         if self._want_bar:
@@ -124,10 +126,9 @@ class _Progress:
                 tqdm = None
             if tqdm is not None:
                 self.bar = tqdm(total=self.total, file=self.stream, unit="study",
-                                desc="sandwich-vv run", dynamic_ncols=True, leave=True,
-                                bar_format="{desc}: {n_fmt}/{total_fmt} studies done, "
-                                           "{postfix} |{bar}| {elapsed} elapsed, ETA {remaining}")
-                self.bar.set_postfix_str(self._postfix(), refresh=True)
+                                desc=self._desc(), dynamic_ncols=True, leave=True,
+                                mininterval=0, bar_format="{desc} |{bar}| {elapsed} elapsed, "
+                                                          "ETA {remaining}")
                 return
         print(f"sandwich-vv run: {self.total} studies", file=self.stream, flush=True)
 
@@ -137,7 +138,7 @@ class _Progress:
         if self.bar is not None:
             if res.error:
                 self.bar.write(f"  {res.study_id}: FAILED", file=self.stream)
-            self.bar.set_postfix_str(self._postfix(), refresh=False)
+            self.bar.set_description_str(self._desc(), refresh=False)
             self.bar.update(1)
             if self.done == self.total:
                 self.bar.close()
