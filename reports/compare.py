@@ -136,9 +136,10 @@ def _since_context(since: dict, trend: dict | None) -> dict:
     return ctx
 
 
-def render_since_markdown(since: dict) -> str:
-    """The "Since the last run" section (Markdown) of ``cases.history.since_last_run``'s dict."""
-    return _env(False).get_template("since_last_run.md.j2").render(**_since_context(since, None))
+def render_since_markdown(since: dict, trend: dict | None = None) -> str:
+    """The "Since the last run" section (Markdown) of ``cases.history.since_last_run``'s dict,
+    with a table of the headline checks' ranges over ``trend``'s runs."""
+    return _env(False).get_template("since_last_run.md.j2").render(**_since_context(since, trend))
 
 
 def render_since_html(since: dict, trend: dict | None = None) -> str:

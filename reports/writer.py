@@ -148,7 +148,7 @@ def _since_md(doc: Document) -> str:
         return ""
     from .compare import render_since_markdown
 
-    return render_since_markdown(doc.since).strip()
+    return render_since_markdown(doc.since, doc.trend).strip()
 
 
 def _since_html(doc: Document) -> str:

@@ -8,7 +8,7 @@ import pytest
 
 from _history_common import row, summary, write_report_dir
 from cases.history import record_run
-from cases.history.cli import add_db_arguments, add_parsers, main_compare, main_history
+from cases.history.cli import add_db_arguments, main_compare, main_history
 
 HEADLINE = "appendix_b.table2_free.hsapt_vs_paper[mode01-flexural]"
 
@@ -170,9 +170,9 @@ def test_compare_a_run_without_a_database(db, capsys):
 def test_the_subcommands_hook_into_the_sandwich_vv_parser(three_runs, capsys):
     from cases.cli import build_parser
 
-    parser = build_parser()
+    parser = build_parser()  # build_parser registers history and compare (add_parsers)
     sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
-    add_parsers(sub)
+    assert {"history", "compare"} <= set(sub.choices)
     args = parser.parse_args(["history", "--db", str(three_runs), "--json"])
     assert args.func(args) == 0
     assert len(_json(capsys)["runs"]) == 3
