@@ -1,4 +1,10 @@
-"""Write every file of a report from a finished run."""
+"""Write every file of a report from a finished run.
+
+``summary.json``, ``checks.csv``, ``junit.xml`` and ``provenance.json`` are read
+by nightly scripts: their contents do not change. ``index.html`` and
+``report.md`` render one :class:`reports.document.Document` through the
+templates ``report.html.j2`` and ``report.md.j2``.
+"""
 
 from __future__ import annotations
 
