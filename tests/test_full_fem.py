@@ -13,10 +13,12 @@ recur:
 """
 
 import numpy as np
+
+import fem
 import pytest
 
 from _pfa_common import section4
-from cases.systems import BeamStage
+from sandwich.systems import BeamStage
 from fem.ports import fe_beam, port_x_nodes
 from pfa import full_fem
 
@@ -211,10 +213,15 @@ def test_mesh_convergence_of_p5_at_the_first_raft_and_base_resonances(system):
 def test_default_mesh_rule(system):
     raft, base = system.stage("raft"), system.stage("base")
     # Up to 1 kHz: HSAPT has 4 raft modes (599-1702 Hz) and 5 base modes
-    # (344-1799 Hz) below 2 kHz: nx = 12 (n + 2) by fem.solver.default_mesh,
-    # one element through each skin, 4 through the core.
+    # (344-1799 Hz) below 2 kHz. fem.solver.default_mesh for them: the free raft
+    # gets the span-only nx = 12 (n + 2) = 72; the clamped base gets more than
+    # 12 (n + 2) = 84, since the rule that follows the beam puts 2.2 times as
+    # many elements per half-wavelength by a clamped end (fem.meshrule); one
+    # element through each skin, 4 through the core.
     assert full_fem.default_mesh(raft, 1000.0) == (72, 1, 4)
-    assert full_fem.default_mesh(base, 1000.0) == (84, 1, 4)
+    assert full_fem.default_mesh(base, 1000.0) == fem.default_mesh("q9", 5, base.beam,
+                                                                   ("clamped", "clamped"))
+    assert full_fem.default_mesh(base, 1000.0)[0] > 84
     # Up to 100 Hz: no mode below 200 Hz, n = 1, nx = 40, raised to two q9
     # elements per 10 mm patch over the 300 mm span: 60.
     assert full_fem.default_mesh(raft, 100.0) == (60, 1, 4)
