@@ -6,7 +6,7 @@ from pathlib import Path
 
 from sandwich.errors import CaseError
 
-__all__ = ["plot_power", "plot_study"]
+__all__ = ["plot_power"]
 
 
 def _pyplot():
@@ -33,20 +33,6 @@ def plot_power(results: dict, path: Path, keys=None, title: str = "") -> None:
     ax.legend(fontsize=8)
     if title:
         ax.set_title(title)
-    _save(fig, path, plt)
-
-
-def plot_study(study, path: Path, key: str = "P5") -> None:
-    """One spectrum per variant of a parameter study (:class:`pfa.studies.Study`)."""
-    plt = _pyplot()
-    fig, ax = plt.subplots(figsize=(7, 4.5))
-    for label, r in zip(study.labels, study.results):
-        ax.loglog(r.frequency_hz, r.power_w[key], label=label)
-    ax.set_xlabel("frequency [Hz]")
-    ax.set_ylabel(f"{key} [W]")
-    ax.set_title(study.title)
-    ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=8)
     _save(fig, path, plt)
 
 

@@ -112,14 +112,6 @@ class ConvergenceStudy:
     core: str = "plane"
     finest: object = field(default=None, repr=False)
 
-    def to_dict(self) -> dict:
-        """JSON-ready."""
-        return {"beam": self.beam.name, "bc": list(self.edges), "element": self.element,
-                "plane": self.plane, "core": self.core, "meshes": [list(m) for m in self.meshes], "h_m": self.h,
-                "safety_factor": SAFETY_FACTOR,
-                "modes": [{k: getattr(m, k) for k in ModeConvergence.__dataclass_fields__}
-                          for m in self.modes]}
-
     def table(self) -> str:
         """A readable table: per mode the finest frequency, order, extrapolation and GCI."""
         lines = [f"{self.beam.name}, {','.join(self.edges)}, {self.element}, plane {self.plane}; "

@@ -28,12 +28,7 @@ from sandwich.systems import System
 
 from .power import PowerResult, power_flow
 
-__all__ = ["Study", "StudySpec", "STUDIES", "study", "Studies",
-           "study_raft_core_thickness", "study_raft_skin_thickness",
-           "study_base_core_thickness", "study_base_skin_thickness",
-           "study_raft_skin_modulus", "study_raft_core_shear_modulus",
-           "study_upper_isolator_stiffness", "study_lower_isolator_stiffness",
-           "study_raft_core_loss_factor"]
+__all__ = ["Study", "StudySpec", "STUDIES", "study", "Studies"]
 
 
 @dataclass(frozen=True)
@@ -68,14 +63,6 @@ class Study:
     def spectra(self, key: str = "P5") -> dict[str, np.ndarray]:
         """label -> the power ``key`` of that variant [W]."""
         return {lab: r.power_w[key] for lab, r in zip(self.labels, self.results)}
-
-    def to_dict(self, keys=("P1", "P3", "P5")) -> dict:
-        return {"name": self.name, "title": self.title, "figure": self.figure,
-                "parameter": self.parameter, "values": list(self.values),
-                "labels": list(self.labels), "reference": self.reference,
-                "frequency_hz": self.frequency_hz.tolist(),
-                "power_w": {lab: {k: r.power_w[k].tolist() for k in keys}
-                            for lab, r in zip(self.labels, self.results)}}
 
 
 @dataclass(frozen=True)
@@ -190,30 +177,6 @@ def _reference_index(spec: StudySpec, stage, values) -> int:
     target = 1.0 if probe is None else probe(stage)
     v = np.asarray(values, float)
     return int(np.argmin(np.abs(np.log(np.clip(v, 1e-300, None)) - np.log(max(target, 1e-300)))))
-
-
-def _make(name):
-    def run(system: System, values=None, *, frequencies_hz=None, n_modes=None,
-            method="progressive") -> Study:
-        return study(system, name, values, frequencies_hz=frequencies_hz, n_modes=n_modes,
-                     method=method)
-    spec = STUDIES[name]
-    run.__name__ = f"study_{name}"
-    run.__doc__ = (f"{spec.title}: {spec.parameter}, default values {spec.defaults}"
-                   + (f" ({spec.assumption})" if spec.assumption else "")
-                   + ". Returns a :class:`Study`; see :func:`study`.")
-    return run
-
-
-study_raft_core_thickness = _make("raft_core_thickness")
-study_raft_skin_thickness = _make("raft_skin_thickness")
-study_base_core_thickness = _make("base_core_thickness")
-study_base_skin_thickness = _make("base_skin_thickness")
-study_raft_skin_modulus = _make("raft_skin_modulus")
-study_raft_core_shear_modulus = _make("raft_core_shear_modulus")
-study_upper_isolator_stiffness = _make("upper_isolator_stiffness")
-study_lower_isolator_stiffness = _make("lower_isolator_stiffness")
-study_raft_core_loss_factor = _make("raft_core_loss_factor")
 
 
 class Studies:

@@ -296,46 +296,30 @@ class ModePair:
 
 def pair_modes(first: ModalSolution, second: ModalSolution, *, n_points: int = 201,
                components=("w_t", "w_b", "u_t", "u_b"), min_mac: float = 0.0,
-               include_rigid: bool = False, method: str = "optimal") -> list[ModePair]:
+               include_rigid: bool = False) -> list[ModePair]:
     """Pair the modes of two models by the MAC of their skin shapes.
 
     Shapes are sampled at ``n_points`` common points along the span and the
-    ``components`` (any of ``w_t, w_b, u_t, u_b``) concatenated. ``method``
-    ``"optimal"`` (default) picks the one-to-one assignment of largest total
-    MAC (the Hungarian method, ``scipy.optimize.linear_sum_assignment``; with
-    unequal numbers of modes, as many pairs as the smaller model has);
-    ``"greedy"`` takes pairs by decreasing MAC, each mode once. For
-    well-separated shapes the two agree; where two modes of one model share
-    a shape with one of the other, the optimal assignment does not let the
-    first good pair steal a mode that a second pair needs. Pairs below
-    ``min_mac`` are dropped. Returned in the order of the first model's modes.
+    ``components`` (any of ``w_t, w_b, u_t, u_b``) concatenated. The pairs are
+    the one-to-one assignment of largest total MAC (the Hungarian method,
+    ``scipy.optimize.linear_sum_assignment``; with unequal numbers of modes, as
+    many pairs as the smaller model has): where two modes of one model share a
+    shape with one of the other, it does not let the first good pair steal a
+    mode that a second pair needs, as taking pairs by decreasing MAC would.
+    Pairs below ``min_mac`` are dropped. Returned in the order of the first
+    model's modes.
     """
     if abs(first.beam.length - second.beam.length) > 1e-12 * first.beam.length:
         raise ValueError("the two solutions are of beams of different lengths")
-    if method not in ("optimal", "greedy"):
-        raise ValueError(f"unknown pairing method {method!r}")
     x = np.linspace(0.0, first.beam.length, n_points)
     ia = first.elastic if not include_rigid else np.arange(first.n_modes)
     ib = second.elastic if not include_rigid else np.arange(second.n_modes)
     A = first.skin_shapes(x).stacked(components)[ia]
     B = second.skin_shapes(x).stacked(components)[ib]
     mac = mac_matrix(A, B)
-    if method == "optimal":
-        from scipy.optimize import linear_sum_assignment
+    from scipy.optimize import linear_sum_assignment
 
-        rows, cols = linear_sum_assignment(mac, maximize=True)
-        pairs = [ModePair(int(ia[r]), int(ib[c]), float(mac[r, c]))
-                 for r, c in zip(rows, cols) if mac[r, c] >= min_mac]
-        return sorted(pairs, key=lambda p: p.i)
-    pairs = []
-    used_a, used_b = set(), set()
-    order = np.dstack(np.unravel_index(np.argsort(-mac, axis=None), mac.shape))[0]
-    for r, c in order:
-        if r in used_a or c in used_b:
-            continue
-        if mac[r, c] < min_mac:
-            break
-        used_a.add(r)
-        used_b.add(c)
-        pairs.append(ModePair(int(ia[r]), int(ib[c]), float(mac[r, c])))
+    rows, cols = linear_sum_assignment(mac, maximize=True)
+    pairs = [ModePair(int(ia[r]), int(ib[c]), float(mac[r, c]))
+             for r, c in zip(rows, cols) if mac[r, c] >= min_mac]
     return sorted(pairs, key=lambda p: p.i)

@@ -293,11 +293,6 @@ class System:
         """``S1``, ``S2``, ... in chain order."""
         return [f"S{i + 1}" for i in range(self.n_stages)]
 
-    @property
-    def grounded(self) -> bool:
-        """True when the last substructure's outputs are held fixed."""
-        return self.stages[-1].n_outputs > 0
-
     def index(self, name: str) -> int:
         """Position (0-based) of the stage called ``name`` (or ``S<i>``)."""
         for i, s in enumerate(self.stages):

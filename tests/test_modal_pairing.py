@@ -1,9 +1,9 @@
-"""sandwich.modal.pair_modes: optimal against greedy assignment, and fem with fem."""
+"""sandwich.modal.pair_modes: the optimal assignment (not a greedy one), and fem with fem."""
 
 import numpy as np
 
 import fem
-from sandwich.modal import ModalSolution, SkinShapes, pair_modes
+from sandwich.modal import ModalSolution, SkinShapes, mac_matrix, pair_modes
 
 
 class Prescribed(ModalSolution):
@@ -24,19 +24,19 @@ class Prescribed(ModalSolution):
 
 
 def test_optimal_assignment_beats_greedy(beam_b):
-    """MAC [[0.9, 0.8], [0.85, 0.1]] (approximately): greedy takes the best
-    pair (0, 0) first and is left with (1, 1); the optimal assignment pairs
-    (0, 1) and (1, 0), of larger total MAC."""
+    """MAC [[0.9, 0.8], [0.85, 0.1]] (approximately): taking pairs by
+    decreasing MAC (greedy) takes (0, 0) first and is left with (1, 1); the
+    optimal assignment pairs (0, 1) and (1, 0), of larger total MAC."""
     e = np.eye(3)
     a = [e[0], 0.75 * e[0] + np.sqrt(1 - 0.75 ** 2) * e[2]]
     b = [np.sqrt(0.9) * e[0] + np.sqrt(0.1) * e[1], np.sqrt(0.8) * e[0] - np.sqrt(0.2) * e[2]]
     first, second = Prescribed(beam_b, a), Prescribed(beam_b, b)
-    greedy = pair_modes(first, second, n_points=3, components=("w_t",), method="greedy")
+    mac = mac_matrix(np.array(a), np.array(b))
+    assert np.unravel_index(np.argmax(mac), mac.shape) == (0, 0)  # greedy's first pair
+    greedy_total = mac[0, 0] + mac[1, 1]
     optimal = pair_modes(first, second, n_points=3, components=("w_t",))
-    print("\ngreedy", greedy, "\noptimal", optimal)
-    assert [(p.i, p.j) for p in greedy] == [(0, 0), (1, 1)]
-    assert [(p.i, p.j) for p in optimal] == [(0, 1), (1, 0)]
-    assert sum(p.mac for p in optimal) > sum(p.mac for p in greedy)
+    assert [(p.i, p.j) for p in optimal] == [(0, 1), (1, 0)], optimal
+    assert sum(p.mac for p in optimal) > greedy_total
 
 
 def test_fem_pairs_with_fem_across_element_types(beam_b):
