@@ -51,21 +51,10 @@ from dataclasses import dataclass
 
 from sandwich.model import Beam, Material
 
+from .names import ANTIPLANE_REFUSED, CORE_MODELS, PLANES
+
 __all__ = ["LayerModuli", "PLANES", "CORE_MODELS", "ANTIPLANE_REFUSED", "check_core",
            "layer_moduli"]
-
-#: Plane idealisations.
-PLANES = ("strain", "stress")
-
-#: Idealisations of the core: full plane elasticity, or antiplane (HSAPT's core).
-CORE_MODELS = ("plane", "antiplane")
-
-#: The elements that cannot take the antiplane core, and why.
-ANTIPLANE_REFUSED = {
-    "q4-bbar": "its volumetric-deviatoric split needs an isotropic layer",
-    "q4i": "its incompatible mode u_x (1 - xi^2) strains only eps_xx, which the antiplane "
-           "core does not resist (a zero-energy internal mode)",
-}
 
 
 def check_core(core: str, element: str) -> None:

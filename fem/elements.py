@@ -30,10 +30,9 @@ from skfem import ElementQuad1, ElementQuad2
 from skfem.element import DiscreteField, Element, ElementH1
 from skfem.refdom import RefQuad
 
-__all__ = ["ELEMENTS", "ElementSpec", "ElementQuad1Incompatible", "element_spec"]
+from .names import ELEMENTS
 
-#: Element names, as the command line spells them.
-ELEMENTS = ("q4", "q4-bbar", "q4i", "q9")
+__all__ = ["ELEMENTS", "ElementSpec", "ElementQuad1Incompatible", "element_spec"]
 
 
 class ElementQuad1Incompatible(ElementH1):

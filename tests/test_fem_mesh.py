@@ -118,11 +118,20 @@ def test_lossy_stiffness_is_the_sum_of_the_layers(asymmetric_beam, element, plan
     assert abs(lm.loss).max() > 1e-3 * scale  # the core (eta 0.08) is in it
 
 
-def test_the_light_copies_of_element_names_agree():
-    """cases.compute.femcfg keeps the element names (and those that refuse the
-    antiplane core) so that reading a case does not import fem."""
+def test_the_element_names_have_one_source_and_reading_a_case_stays_light():
+    """cases.compute.femcfg takes the element names (and those that refuse the
+    antiplane core) from fem.names, which the solver uses too; reading a case
+    file still does not import scikit-fem."""
+    import subprocess
+    import sys
+
     from cases.compute import femcfg
+    from fem import names
     from fem.constitutive import ANTIPLANE_REFUSED
 
-    assert femcfg.ELEMENTS == ELEMENTS
-    assert set(femcfg.ANTIPLANE_REFUSED) == set(ANTIPLANE_REFUSED)
+    assert femcfg.ELEMENTS is names.ELEMENTS is ELEMENTS
+    assert femcfg.ANTIPLANE_REFUSED is names.ANTIPLANE_REFUSED is ANTIPLANE_REFUSED
+    code = ("import sys; from cases.loader import load_case, CASES_DIR; "
+            "load_case(CASES_DIR / 'appendix_b.toml'); print('skfem' in sys.modules)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "False", out.stderr

@@ -4,20 +4,16 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from fem.names import ANTIPLANE_REFUSED, ELEMENTS, PLANES  # (no scikit-fem: reading a case stays cheap)
 from sandwich.errors import CaseError
+
 from ..schema import MAX_COUNT, Table
 
 __all__ = ["FemMesh", "FemConfig", "read_mesh", "read_meshes", "read_fem", "fem_solve"]
 
-ELEMENTS = ("q4", "q4-bbar", "q4i", "q9")
-PLANES = ("strain", "stress")
 #: The most elements in one direction a case file may ask for (the memory
 #: estimate of :mod:`cases.limits` bounds the whole mesh).
 MAX_MESH = MAX_COUNT
-
-#: The elements that cannot take the antiplane core (as fem.constitutive.ANTIPLANE_REFUSED,
-#: kept here so that reading a case file does not import fem).
-ANTIPLANE_REFUSED = ("q4-bbar", "q4i")
 
 
 @dataclass(frozen=True)
