@@ -17,29 +17,25 @@ Per end, named as in :data:`sandwich.model.EDGE_CONDITIONS`:
 mid-side ones).
 
 The rigid motions of the plane, in the order they are listed
-(:data:`RIGID_ORDER`): ``axial`` (u_x = 1), ``translation`` (u_y = -1, that
+(:data:`sandwich.modal_tail.RIGID_ORDER`): ``axial`` (u_x = 1), ``translation`` (u_y = -1, that
 is w = 1 downwards), and ``rotation`` about the section's centre of mass at
 mid-span (w = x - L/2, u_x = y - y_0: a unit slope of the deflection). Those
-the held unknowns admit are found as the null space of the held components,
-brought to reduced echelon form in that order (so ``axial`` stays a pure
-translation whenever it is admitted), and made mass-orthonormal in that order.
+the held unknowns admit are found, made mass-orthonormal and labelled by
+:func:`sandwich.modal_tail.admissible_rigid_modes` (shared with ``hsapt``;
+re-exported here).
 """
 
 from __future__ import annotations
 
 import numpy as np
-import scipy.linalg as sla
 
+from sandwich.modal_tail import RIGID_ORDER, admissible_rigid_modes
 from sandwich.model import EDGE_CONDITIONS
 
 from .assembly import FeMatrices
 
 __all__ = ["held_dofs", "rigid_motions", "admissible_rigid_modes", "RIGID_ORDER",
            "component_of_dofs"]
-
-#: Rigid motions in the order they are made mass-orthonormal and listed.
-RIGID_ORDER = ("axial", "translation", "rotation")
-
 
 def component_of_dofs(basis) -> np.ndarray:
     """0 (u_x) or 1 (u_y) for every unknown of a vector basis."""
@@ -88,59 +84,3 @@ def rigid_motions(lm: FeMatrices) -> np.ndarray:
     R[ux, 2] = y[ux] - y0
     R[uy, 2] = -(x[uy] - x0)
     return R
-
-
-def admissible_rigid_modes(R: np.ndarray, held: np.ndarray, M) -> tuple[np.ndarray, list[str]]:
-    """The rigid modes the held unknowns admit, mass-orthonormal, and their labels.
-
-    Parameters
-    ----------
-    R : ndarray (n, 3)
-        The rigid motions of :func:`rigid_motions`.
-    held : ndarray of int
-        The held unknowns.
-    M : sparse (n, n)
-        The mass matrix.
-
-    Returns
-    -------
-    modes : ndarray (n, r)
-        ``modes.T @ M @ modes = I``, zero at the held unknowns.
-    labels : list of str
-        ``rigid-axial``, ``rigid-translation`` or ``rigid-rotation``, the
-        motion each mode leads with.
-    """
-    C = R[held]
-    scale = np.abs(R).max(axis=0)
-    null = sla.null_space(C / scale) if C.shape[0] else np.eye(3)
-    basis = _echelon(null)  # coefficients, in units of the scaled motions
-    modes, labels = [], []
-    for coef in basis.T:
-        v = R @ (coef / scale)
-        for u in modes:
-            v = v - (u @ (M @ v)) * u
-        v = v / np.sqrt(v @ (M @ v))
-        modes.append(v)
-        labels.append("rigid-" + RIGID_ORDER[int(np.flatnonzero(np.abs(coef) > 1e-8)[0])])
-    if not modes:
-        return np.zeros((R.shape[0], 0)), []
-    return np.column_stack(modes), labels
-
-
-def _echelon(null: np.ndarray) -> np.ndarray:
-    """Columns spanning the column space of ``null`` in reduced echelon form
-    (the first column leads with the earliest coordinate, and so on)."""
-    rows = null.T.copy()
-    out = []
-    for lead in range(rows.shape[1]):
-        if not rows.shape[0]:
-            break
-        k = int(np.argmax(np.abs(rows[:, lead])))
-        if abs(rows[k, lead]) < 1e-8:
-            continue
-        pivot = rows[k] / rows[k, lead]
-        rows = np.delete(rows, k, axis=0)
-        rows = rows - np.outer(rows[:, lead], pivot)
-        out = [o - o[lead] * pivot for o in out]
-        out.append(pivot)
-    return np.array(out).T if out else np.zeros((null.shape[0], 0))

@@ -2,18 +2,11 @@
 
 K is real symmetric, or complex symmetric when a layer is lossy
 (``K = sum (1 + i eta_l) K_l``); M is real symmetric positive definite on the
-free unknowns. With a shift ``sigma < 0`` below the spectrum, the operator
-
-    OP = P (K - sigma M)^-1 M,      P = I - R R^T M,
-
-(R the rigid-body modes, M-orthonormal, projected out by P: a Krylov space
-grown from one vector sees a multiple zero eigenvalue only once) has the
-wanted modes as its dominant eigenvectors, ``theta = 1 / (lambda - sigma)``.
-Since every eigenvalue has a non-negative real part and the shift is negative,
-the eigenvalues nearest the shift are the lowest ones, whatever its size.
-
-* real K: ARPACK's Lanczos (``eigsh``, shift-invert mode) on the pencil;
-* complex K: ARPACK's Arnoldi (``eigs``) on OP.
+free unknowns. With a shift ``sigma < 0`` below the spectrum, ARPACK
+shift-invert with the rigid-body modes deflated
+(:class:`sandwich.arpack.ShiftInvert`: Lanczos for real K, Arnoldi for
+complex K) finds the eigenvalues nearest the shift, which, since every
+eigenvalue has a non-negative real part, are the lowest ones, whatever its size.
 
 Each eigenvalue is finally taken as the Rayleigh quotient ``x^T K x / x^T M x``
 of its eigenvector, stationary for a symmetric and for a complex symmetric
@@ -34,6 +27,7 @@ import scipy.linalg as sla
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
+from sandwich.arpack import ShiftInvert
 from sandwich.spectrum import (Completeness, IncompleteSpectrum, check_eigenpairs, lowest_complete,
                                negative_count, projection_count)
 
@@ -217,29 +211,11 @@ def lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int, *, sigma: float,
     M = M.tocsr()
     is_complex = np.iscomplexobj(K.data)
     F = factorize((K - sigma * M).tocsc(), order)
-    R = None if not n_rigid else np.asarray(deflate, dtype=float)
-    MR = None if R is None else M @ R
-
-    def deflated(y):
-        return y if R is None else y - R @ (MR.T @ y)
-
-    # a start vector free of rigid motion, smooth: one shift-invert step
-    v0 = deflated(F.solve((M @ np.ones(n)).astype(K.dtype)))
+    arpack = ShiftInvert(K, M, sigma, F, None if not n_rigid else np.asarray(deflate, dtype=float))
 
     def solve(m):
         ncv = min(n - n_rigid - 1, max(2 * m + 1, 20))
-        if is_complex:
-            op = spla.LinearOperator((n, n), matvec=lambda v: deflated(F.solve(M @ v)),
-                                     dtype=complex)
-            _, X = spla.eigs(op, k=m, which="LM", tol=tol, v0=v0, ncv=ncv)
-            lam = np.einsum("ij,ij->j", X, K @ X) / np.einsum("ij,ij->j", X, M @ X)
-        else:
-            opinv = spla.LinearOperator((n, n), matvec=lambda v: deflated(F.solve(v)), dtype=float)
-            _, X = spla.eigsh(K, k=m, M=M, sigma=sigma, OPinv=opinv, which="LM", tol=tol,
-                              v0=v0, ncv=ncv)
-            lam = (np.einsum("ij,ij->j", X, K @ X) / np.einsum("ij,ij->j", X, M @ X)).astype(complex)
-        idx = np.argsort(lam.real)
-        lam, X = lam[idx], X[:, idx]
+        lam, X = arpack(m, ncv=ncv, tol=tol, rayleigh=True)
         check_eigenpairs(K, M, lam, X)
         return lam, X
 

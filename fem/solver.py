@@ -20,7 +20,7 @@ import math
 
 import numpy as np
 
-from sandwich.modal import classify, negative_loss_warnings, orientation_signs, skin_lever
+from sandwich.modal_tail import finish, stack_modes
 from sandwich.model import EDGE_CONDITIONS, Beam
 
 from . import meshrule
@@ -141,30 +141,16 @@ def solve(beam: Beam, edges: tuple[str, str] = ("free", "free"), n_modes: int = 
     if abs(lam[0]) < 1e-8 * abs(lam[-1]):
         raise RuntimeError("a zero-frequency mode that the edge conditions do not admit")
 
-    full = np.zeros((K.shape[0], vec.shape[1]), dtype=vec.dtype)
-    full[free] = vec
-    norms = np.einsum("ij,ij->j", full, M @ full)
-    full = full / np.sqrt(norms.astype(complex) if np.iscomplexobj(full) else norms)
-    vectors = np.hstack([rigid.astype(full.dtype), full])
-    n_rigid = rigid.shape[1]
-    sol = FemSolution(
-        beam=beam, edges=tuple(edges),
-        eigenvalues=np.concatenate([np.zeros(n_rigid), lam]).astype(complex),
-        labels=[], discretization=_discretization(lm, free.size), matrices=lm, vectors=vectors)
-    sol.completeness = completeness
-    sol.warnings = negative_loss_warnings(sol) + meshrule.adequacy(
-        element, smesh.nx, smesh.ny_skin, smesh.ny_core, beam, n_modes=n_modes,
-        edges=tuple(edges), plane=plane)
+    eigenvalues, vectors = stack_modes(lam, vec, free, M, rigid)
+    sol = FemSolution(beam=beam, edges=tuple(edges), eigenvalues=eigenvalues, labels=[],
+                      discretization=_discretization(lm, free.size), matrices=lm, vectors=vectors)
+    warnings = meshrule.adequacy(element, smesh.nx, smesh.ny_skin, smesh.ny_core, beam,
+                                 n_modes=n_modes, edges=tuple(edges), plane=plane)
     if core == "antiplane":
-        sol.warnings.append("antiplane core: a diagnostic whose discrete spectrum accumulates "
-                            "(spurious core modes); completeness is not established, pair its "
-                            "modes by MAC")
-    shapes = sol.skin_shapes(sol.sample_points())
-    sol.vectors = sol.vectors * orientation_signs(shapes)
-    lever = skin_lever(beam)  # (the kinds do not depend on the signs)
-    sol.labels = rigid_labels + [classify(shapes.select(i), lever)
-                                 for i in range(n_rigid, sol.n_modes)]
-    return sol
+        warnings.append("antiplane core: a diagnostic whose discrete spectrum accumulates "
+                        "(spurious core modes); completeness is not established, pair its "
+                        "modes by MAC")
+    return finish(sol, rigid_labels, completeness, warnings)
 
 
 def _discretization(lm, n_free: int) -> dict:

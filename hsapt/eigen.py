@@ -39,6 +39,7 @@ import scipy.linalg as sla
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
+from sandwich.arpack import ShiftInvert
 from sandwich.spectrum import (Completeness, IncompleteSpectrum, check_eigenpairs, lowest_complete,
                                negative_count, projection_count)
 
@@ -210,37 +211,16 @@ def _dense_condensed(K, M, Ke, dd, t, k, n_zero, sigma, eta_max):
     return lam, X, cert
 
 
-class _Sparse:
-    """ARPACK shift-invert on the mixed pencil, rigid modes deflated; the
-    factorization of ``K - sigma M`` is kept for further calls."""
+class _Sparse(ShiftInvert):
+    """ARPACK shift-invert on the mixed pencil, rigid modes deflated
+    (:class:`sandwich.arpack.ShiftInvert`); the SuperLU factorization of
+    ``K - sigma M`` is kept for further calls."""
 
     def __init__(self, K, M, sigma, R):
-        self.K, self.M, self.sigma, self.R = K, M, sigma, R
-        self.is_complex = np.iscomplexobj(K.data)
-        self.lu = spla.splu((K - sigma * M).tocsc())
-        self.MR = M @ R if R is not None else None
-
-    def _deflated(self, y):
-        return y if self.R is None else y - self.R @ (self.MR.T @ y)
+        super().__init__(K, M, sigma, spla.splu((K - sigma * M).tocsc()), R)
 
     def __call__(self, m):
         """m + 2 candidates, ascending real part."""
-        K, M, sigma, lu = self.K, self.M, self.sigma, self.lu
-        n = K.shape[0]
-        dtype = complex if self.is_complex else float
-        v0 = self._deflated(lu.solve(M @ np.ones(n, dtype=dtype)))
+        n = self.K.shape[0]
         kk = min(m + 2, n - 2)
-        ncv = min(n - 1, 2 * kk + 20)
-        if self.is_complex:
-            op = spla.LinearOperator((n, n), matvec=lambda v: self._deflated(lu.solve(M @ v)),
-                                     dtype=complex)
-            nu, X = spla.eigs(op, k=kk, which="LM", tol=1e-13, v0=v0, ncv=ncv)
-            lam = sigma + 1.0 / nu
-        else:
-            opinv = spla.LinearOperator((n, n), matvec=lambda v: self._deflated(lu.solve(v)),
-                                        dtype=float)
-            lam, X = spla.eigsh(K, k=kk, M=M, sigma=sigma, OPinv=opinv, which="LM", tol=1e-13,
-                                v0=v0, ncv=ncv)
-            lam = lam.astype(complex)
-        order = np.argsort(lam.real)
-        return lam[order], X[:, order]
+        return super().__call__(kk, ncv=min(n - 1, 2 * kk + 20), tol=1e-13)

@@ -26,11 +26,10 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.linalg as sla
 import scipy.sparse as sp
 
-from sandwich.modal import (ModalSolution, SkinShapes, classify, negative_loss_warnings,
-                         orientation_signs, skin_lever)
+from sandwich.modal import ModalSolution, SkinShapes
+from sandwich.modal_tail import RIGID_ORDER, admissible_rigid_modes, finish, stack_modes
 from sandwich.model import EDGE_CONDITIONS, Beam
 
 from .assembly import Mesh
@@ -38,10 +37,6 @@ from .eigen import lowest_modes
 from .section import Section
 
 __all__ = ["HsaptSolution", "solve", "default_mesh", "shear_lag_length", "RIGID_ORDER"]
-
-#: Rigid motions in the order they are made mass-orthonormal and listed.
-RIGID_ORDER = ("axial", "translation", "rotation")
-
 
 @dataclass
 class HsaptSolution(ModalSolution):
@@ -184,26 +179,13 @@ def solve(beam: Beam, edges: tuple[str, str] = ("free", "free"), n_modes: int = 
         raise RuntimeError("a zero-frequency mode that the edge conditions do not admit: "
                            "is the beam held at all?")
 
-    full = np.zeros((mesh.n_dofs, vec.shape[1]), dtype=vec.dtype)
-    full[free] = vec
-    norms = np.einsum("ij,ij->j", full, M @ full)
-    full = full / np.sqrt(norms.astype(complex) if np.iscomplexobj(full) else norms)
-
-    eigenvalues = np.concatenate([np.zeros(n_rigid), lam]).astype(complex)
-    vectors = np.hstack([rigid_vectors.astype(full.dtype), full])
+    eigenvalues, vectors = stack_modes(lam, vec, free, M, rigid_vectors)
     sol = HsaptSolution(
         beam=beam, edges=tuple(edges), eigenvalues=eigenvalues, labels=[],
         discretization={"method": "hierarchical p-elements", "elements": ne,
                         "degree_w": p, "degree_u_tau": p - 1, "dofs": int(free.size)},
         mesh=mesh, section=section, vectors=vectors)
-    sol.completeness = completeness
-    sol.warnings = negative_loss_warnings(sol)
-    shapes = sol.skin_shapes(sol.sample_points())
-    sol.vectors = sol.vectors * orientation_signs(shapes)
-    lever = skin_lever(beam)
-    sol.labels = rigid_labels + [classify(shapes.select(i), lever)
-                                 for i in range(n_rigid, sol.n_modes)]
-    return sol
+    return finish(sol, rigid_labels, completeness)
 
 
 # ---------------------------------------------------------------- helpers
@@ -226,43 +208,8 @@ def _first_bending_estimate(s: Section) -> float:
 
 
 def _rigid_modes(mesh: Mesh, section: Section, M: sp.csr_matrix, fixed: np.ndarray):
-    """Mass-orthonormal rigid-body modes admitted by the edge conditions."""
+    """Mass-orthonormal rigid-body modes admitted by the edge conditions, and their labels
+    (:func:`sandwich.modal_tail.admissible_rigid_modes`)."""
     vec = mesh.rigid_body_vectors(section)
     R = np.column_stack([vec[k] for k in RIGID_ORDER])
-    C = R[fixed] if fixed.size else np.zeros((0, 3))
-    null = sla.null_space(C) if C.shape[0] else np.eye(3)
-    if null.shape[1] == 0:
-        return np.zeros((mesh.n_dofs, 0)), []
-    # Express the admissible space in the canonical order: reduced row echelon
-    # form of the null-space basis, so that 'axial' stays pure when admissible.
-    Q = _canonical_basis(null)
-    modes, labels = [], []
-    for j in range(Q.shape[1]):
-        v = R @ Q[:, j]
-        for u in modes:
-            v = v - (u @ (M @ v)) * u
-        v = v / math.sqrt(v @ (M @ v))
-        modes.append(v)
-        lead = int(np.argmax(np.abs(Q[:, j]) > 1e-9))
-        labels.append("rigid-" + RIGID_ORDER[lead])
-    return np.column_stack(modes), labels
-
-
-def _canonical_basis(null: np.ndarray) -> np.ndarray:
-    """Columns spanning the same space, in reduced column-echelon form."""
-    A = null.T.copy()  # rows span the space
-    r, c = A.shape
-    row = 0
-    for col in range(c):
-        if row >= r:
-            break
-        piv = row + int(np.argmax(np.abs(A[row:, col])))
-        if abs(A[piv, col]) < 1e-10:
-            continue
-        A[[row, piv]] = A[[piv, row]]
-        A[row] /= A[row, col]
-        for i in range(r):
-            if i != row:
-                A[i] -= A[i, col] * A[row]
-        row += 1
-    return A[:row].T
+    return admissible_rigid_modes(R, fixed, M)

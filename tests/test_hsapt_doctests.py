@@ -6,7 +6,8 @@ import importlib
 import pytest
 
 MODULES = ["hsapt", "hsapt.basis", "hsapt.solver", "sandwich.errors", "cases.loader", "sandwich.model",
-           "cases.schema", "cases.systems"]
+           "sandwich.arpack", "sandwich.modal_tail",
+           "cases.schema", "sandwich.systems"]
 
 
 @pytest.mark.parametrize("name", MODULES)

@@ -6,7 +6,7 @@ import importlib
 import pytest
 
 MODULES = ["pfa", "pfa.twoport", "pfa.machines", "pfa.isolators", "pfa.progressive",
-           "pfa.metrics", "pfa.studies", "cases.systems"]
+           "pfa.metrics", "pfa.studies", "sandwich.systems"]
 
 
 @pytest.mark.parametrize("name", MODULES)

@@ -1,0 +1,110 @@
+"""ARPACK shift-invert for the lowest modes of ``K x = lambda M x``, rigid modes deflated.
+
+Model-independent: both solvers (:mod:`hsapt.eigen` on its scaled pencil,
+:mod:`fem.eigen` on the plane model's) hand it their matrices, a factorization
+of ``K - sigma M`` and their rigid-body modes. With a shift ``sigma < 0`` below
+the spectrum, the operator
+
+    OP = P (K - sigma M)^-1 M,      P = I - R R^T M,
+
+(R the rigid-body modes, M-orthonormal, projected out by P: a Krylov space
+grown from one vector sees a multiple zero eigenvalue only once) has the
+wanted modes as its dominant eigenvectors, ``theta = 1 / (lambda - sigma)``:
+
+* real K: ARPACK's Lanczos (``eigsh``, shift-invert mode) on the pencil;
+* complex symmetric K: ARPACK's Arnoldi (``eigs``) on OP.
+
+How many vectors to ask for, and with which tolerance, stays the caller's
+choice (each solver keeps its own, tuned to its spectrum).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.sparse.linalg as spla
+
+__all__ = ["ShiftInvert"]
+
+
+class ShiftInvert:
+    """Shift-invert eigenpairs of a pencil, the rigid-body modes deflated.
+
+    Parameters
+    ----------
+    K, M : sparse (n, n)
+        K real or complex symmetric, M real symmetric.
+    sigma : float
+        A negative shift below the spectrum.
+    factor : object
+        A factorization of ``K - sigma M`` with a ``solve(b)`` method (kept for
+        every call).
+    deflate : ndarray (n, r), optional
+        The rigid-body modes, M-orthonormal (none when ``None``).
+
+    Examples
+    --------
+    >>> import scipy.sparse as sp
+    >>> K = sp.diags(np.arange(1.0, 41.0) ** 2).tocsc()
+    >>> M = sp.identity(40, format="csc")
+    >>> op = ShiftInvert(K, M, -0.5, spla.splu((K + 0.5 * M).tocsc()))
+    >>> lam, X = op(3, ncv=20, tol=1e-13)
+    >>> np.round(lam.real, 8)
+    array([1., 4., 9.])
+    """
+
+    def __init__(self, K, M, sigma: float, factor, deflate: np.ndarray | None = None):
+        self.K, self.M, self.sigma, self.factor = K, M, sigma, factor
+        self.is_complex = np.iscomplexobj(K.data)
+        self.R = deflate
+        self.MR = None if deflate is None else M @ deflate
+
+    def deflated(self, y: np.ndarray) -> np.ndarray:
+        """``y - R R^T M y``: y without its rigid-body part."""
+        return y if self.R is None else y - self.R @ (self.MR.T @ y)
+
+    def start_vector(self) -> np.ndarray:
+        """A start vector free of rigid motion, smooth: one shift-invert step from ones."""
+        n = self.K.shape[0]
+        return self.deflated(self.factor.solve((self.M @ np.ones(n)).astype(self.K.dtype)))
+
+    def __call__(self, k: int, *, ncv: int, tol: float, rayleigh: bool = False
+                 ) -> tuple[np.ndarray, np.ndarray]:
+        """The ``k`` eigenpairs nearest the shift, in ascending real part.
+
+        Parameters
+        ----------
+        k : int
+            Number of eigenpairs (ARPACK's ``k``).
+        ncv : int
+            Number of Lanczos / Arnoldi vectors.
+        tol : float
+            ARPACK's relative tolerance on the Ritz values of OP.
+        rayleigh : bool
+            Take each eigenvalue as the Rayleigh quotient ``x^T K x / x^T M x``
+            of its eigenvector (stationary for a symmetric and a complex
+            symmetric pencil alike, so its error is the square of the
+            eigenvector's) instead of ARPACK's ``sigma + 1/theta``.
+
+        Returns
+        -------
+        lam : ndarray (k,) complex
+        X : ndarray (n, k)
+        """
+        K, M, sigma, F = self.K, self.M, self.sigma, self.factor
+        n = K.shape[0]
+        v0 = self.start_vector()
+        if self.is_complex:
+            op = spla.LinearOperator((n, n), matvec=lambda v: self.deflated(F.solve(M @ v)),
+                                     dtype=complex)
+            nu, X = spla.eigs(op, k=k, which="LM", tol=tol, v0=v0, ncv=ncv)
+            lam = sigma + 1.0 / nu
+        else:
+            opinv = spla.LinearOperator((n, n), matvec=lambda v: self.deflated(F.solve(v)),
+                                        dtype=float)
+            lam, X = spla.eigsh(K, k=k, M=M, sigma=sigma, OPinv=opinv, which="LM", tol=tol,
+                                v0=v0, ncv=ncv)
+        if rayleigh:
+            lam = np.einsum("ij,ij->j", X, K @ X) / np.einsum("ij,ij->j", X, M @ X)
+        lam = lam.astype(complex)
+        order = np.argsort(lam.real)
+        return lam[order], X[:, order]
