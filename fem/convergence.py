@@ -111,6 +111,8 @@ class ConvergenceStudy:
     modes: list = field(default_factory=list)
     core: str = "plane"
     finest: object = field(default=None, repr=False)
+    #: the :class:`sandwich.spectrum.Completeness` of each mesh's modes, coarse to fine
+    completeness: list = field(default_factory=list, repr=False)
 
     def table(self) -> str:
         """A readable table: per mode the finest frequency, order, extrapolation and GCI."""
@@ -173,9 +175,11 @@ def convergence_study(beam: Beam, edges: tuple[str, str], n_modes: int, element:
     freq[-1] = finest.frequency_hz[fine_idx]
     eta[-1] = finest.loss_factor[fine_idx]
     macs[-1] = 1.0
+    completeness = []
     for k, (nx, ns, nc) in enumerate(meshes[:-1]):
         coarse = solve(beam, edges, n_modes + extra, element=element, plane=plane,
                        nx=nx, ny_skin=ns, ny_core=nc, core=core)
+        completeness.append(coarse.completeness)
         for pair in pair_modes(finest, coarse, min_mac=min_mac):
             j = int(np.flatnonzero(fine_idx == pair.i)[0]) if pair.i in fine_idx else None
             if j is None:
@@ -184,7 +188,8 @@ def convergence_study(beam: Beam, edges: tuple[str, str], n_modes: int, element:
             eta[k, j] = coarse.loss_factor[pair.j]
             macs[k, j] = pair.mac
     study = ConvergenceStudy(beam, tuple(edges), element, plane, [list(m) for m in meshes], h,
-                             core=core, finest=finest)
+                             core=core, finest=finest,
+                             completeness=completeness + [finest.completeness])
     for j, i in enumerate(fine_idx):
         orders = []
         for a in range(len(meshes) - 2):
