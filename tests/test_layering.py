@@ -23,6 +23,7 @@ is paid: then delete it).
 from __future__ import annotations
 
 import ast
+import functools
 from pathlib import Path
 
 import pytest
@@ -74,6 +75,7 @@ def _imported_packages(pkg: str, path: Path) -> set[str]:
     return out - {pkg}
 
 
+@functools.lru_cache(maxsize=None)
 def _graph() -> dict[tuple[str, str], list[str]]:
     """(importer, imported) -> the files of the importer that import it."""
     edges: dict[tuple[str, str], list[str]] = {}
@@ -114,6 +116,7 @@ def test_known_import_exceptions(edge):
     assert edge not in _graph(), f"{edge}: {KNOWN_IMPORTS[edge]} ({_graph()[edge]})"
 
 
+@functools.lru_cache(maxsize=None)
 def _lengths() -> dict[str, int]:
     return {str(path.relative_to(ROOT)): len(path.read_text().splitlines())
             for _, path in _modules()}
