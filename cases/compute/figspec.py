@@ -44,7 +44,7 @@ class FigureSpec:
     caption: str = ""
 
 
-def draw(specs: list[FigureSpec], res: StudyResult, ctx: RunContext) -> StudyResult:
+def draw(res: StudyResult, specs: list[FigureSpec], ctx: RunContext) -> StudyResult:
     """Draw every spec into the run's figure folder, in order, and list it in ``res``."""
     from reports.modal_figures import render
 

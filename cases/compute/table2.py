@@ -122,7 +122,7 @@ class Table2(StudyType):
     def run(self, case: Case, spec, ctx: RunContext) -> StudyResult:
         t0 = time.perf_counter()
         res, figures = self.compute(case, spec, ctx)
-        draw(figures, res, ctx)
+        draw(res, figures, ctx)
         res.seconds = time.perf_counter() - t0
         return res
 
