@@ -1,8 +1,8 @@
-"""Helpers shared by the command-line tests: an in-process run and a one-study case."""
+"""Helpers shared by the command-line tests: a one-study case (the in-process run is the
+``cli`` fixture of ``conftest.py``)."""
 
 from pathlib import Path
 
-from cases.cli import main
 from cases.loader import CASES_DIR
 
 BASE = (CASES_DIR / "appendix_b.toml").read_text()
@@ -37,10 +37,3 @@ reference = "published.hsapt"
 reference_kind = "published"
 tolerance = { rel = 0.005 }
 """
-
-
-def run(capsys, *argv):
-    """``sandwich-vv ARGV`` in this process: (exit status, stdout, stderr)."""
-    code = main([str(a) for a in argv])
-    out, err = capsys.readouterr()
-    return code, out, err

@@ -47,3 +47,25 @@ def asymmetric_beam():
     foam = Material("foam", E=80e6, nu=0.3, rho=80.0, G=25e6, eta=0.08)
     return Beam("asymmetric", length=0.5, width=0.04, top=Layer(al, 1.2e-3),
                 core=Layer(foam, 0.015), bottom=Layer(gfrp, 0.6e-3))
+
+
+@pytest.fixture(scope="session")
+def table2_published(appendix_b_case):
+    """The paper's Table 2 as ``cases/appendix_b.toml`` states it (its one copy):
+    ``"free"`` and ``"clamped"`` -> the parameters of that Table 2 study, with
+    ``abaqus``, ``hsapt`` and ``hsapt_kinds`` (the paper's HSAPT modes' kinds)."""
+    studies = appendix_b_case.sections["studies"]
+    return {"free": studies["table2_free"].params, "clamped": studies["table2_clamped"].params}
+
+
+@pytest.fixture
+def cli(capsys):
+    """``sandwich-vv ARGV`` in this process: ``cli(*argv)`` gives (exit status, stdout, stderr)."""
+    from cases.cli import main
+
+    def run(*argv):
+        code = main([str(a) for a in argv])
+        out, err = capsys.readouterr()
+        return code, out, err
+
+    return run

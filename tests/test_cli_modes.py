@@ -7,21 +7,16 @@ import sys
 
 import pytest
 
-from cases.cli import main
 from cases.loader import CASES_DIR
 
 CASE = CASES_DIR / "appendix_b.toml"
 GOOD = CASE.read_text()
 
 
-def run(capsys, *argv):
-    code = main([str(a) for a in argv])
-    out, err = capsys.readouterr()
-    return code, out, err
 
 
-def test_modes_json_contract(capsys):
-    code, out, err = run(capsys, "modes", CASE, "--beam", "appendix_b", "--bc", "free",
+def test_modes_json_contract(cli):
+    code, out, err = cli("modes", CASE, "--beam", "appendix_b", "--bc", "free",
                          "--model", "hsapt", "--modes", "10", "--json")
     assert code == 0, err
     data = json.loads(out)
@@ -35,15 +30,15 @@ def test_modes_json_contract(capsys):
     assert abs(modes[3]["frequency_hz"] - 671.46) < 0.05
 
 
-def test_modes_table_and_cantilever(capsys):
-    code, out, _ = run(capsys, "modes", CASE, "--beam", "appendix_b_lossy", "--bc",
+def test_modes_table_and_cantilever(cli):
+    code, out, _ = cli("modes", CASE, "--beam", "appendix_b_lossy", "--bc",
                        "clamped,free", "--modes", "3")
     assert code == 0
     assert "clamped,free" in out and "flexural" in out and "rigid" not in out
 
 
-def test_modes_shapes_in_json(capsys):
-    code, out, _ = run(capsys, "modes", CASE, "--beam", "appendix_b", "--bc", "clamped",
+def test_modes_shapes_in_json(cli):
+    code, out, _ = cli("modes", CASE, "--beam", "appendix_b", "--bc", "clamped",
                        "--modes", "2", "--json", "--shapes", "11")
     data = json.loads(out)
     assert len(data["shapes"]["x_m"]) == 11 and len(data["shapes"]["w_t"]) == 2
@@ -76,9 +71,9 @@ BAD = [
 
 
 @pytest.mark.parametrize("old, new, key, words", BAD, ids=[b[2] or b[3] for b in BAD])
-def test_bad_case_file_exits_2_naming_the_key(tmp_path, capsys, old, new, key, words):
+def test_bad_case_file_exits_2_naming_the_key(tmp_path, cli, old, new, key, words):
     path = edit(tmp_path, old, new)
-    code, out, err = run(capsys, "modes", path, "--beam", "appendix_b", "--modes", "2")
+    code, out, err = cli("modes", path, "--beam", "appendix_b", "--modes", "2")
     assert code == 2
     assert out == ""
     assert str(path) in err and key in err and words in err, err
@@ -92,13 +87,13 @@ def test_bad_case_file_exits_2_naming_the_key(tmp_path, capsys, old, new, key, w
     (["--degree", "2"], "--degree"),
     (["--beam", "nope"], "beams.nope"),
 ])
-def test_bad_options_exit_2(capsys, argv, key):
-    code, out, err = run(capsys, "modes", CASE, *(["--beam", "appendix_b"] if "--beam" not in argv else []), *argv)
+def test_bad_options_exit_2(cli, argv, key):
+    code, out, err = cli("modes", CASE, *(["--beam", "appendix_b"] if "--beam" not in argv else []), *argv)
     assert code == 2 and key in err and "Traceback" not in err
 
 
-def test_missing_file_exits_2(tmp_path, capsys):
-    code, _, err = run(capsys, "modes", tmp_path / "none.toml")
+def test_missing_file_exits_2(tmp_path, cli):
+    code, _, err = cli("modes", tmp_path / "none.toml")
     assert code == 2 and "no such file" in err
 
 

@@ -6,24 +6,19 @@ import meshio
 import numpy as np
 import pytest
 
-from cases.cli import main
 from cases.loader import CASES_DIR
 
 CASE = CASES_DIR / "appendix_b.toml"
 
 
-def run(capsys, *argv):
-    code = main([str(a) for a in argv])
-    out, err = capsys.readouterr()
-    return code, out, err
 
 
-def test_fem_json_has_the_hsapt_contract(capsys):
+def test_fem_json_has_the_hsapt_contract(cli):
     args = ["modes", CASE, "--beam", "appendix_b", "--bc", "free", "--modes", "4", "--json"]
-    code, out, err = run(capsys, *args, "--model", "hsapt")
+    code, out, err = cli(*args, "--model", "hsapt")
     assert code == 0, err
     ref = json.loads(out)
-    code, out, err = run(capsys, *args, "--model", "fem", "--element", "q4", "--nx", "150",
+    code, out, err = cli(*args, "--model", "fem", "--element", "q4", "--nx", "150",
                          "--ny-skin", "1", "--ny-core", "10")
     assert code == 0, err
     data = json.loads(out)
@@ -39,8 +34,8 @@ def test_fem_json_has_the_hsapt_contract(capsys):
     assert abs(data["modes"][3]["frequency_hz"] - 689.4391) < 1e-3  # CalculiX CPE4: 689.4391
 
 
-def test_fem_defaults_and_shapes(capsys):
-    code, out, err = run(capsys, "modes", CASE, "--beam", "appendix_b_lossy", "--bc",
+def test_fem_defaults_and_shapes(cli):
+    code, out, err = cli("modes", CASE, "--beam", "appendix_b_lossy", "--bc",
                          "clamped,free", "--model", "fem", "--modes", "2", "--json", "--shapes", "5")
     assert code == 0, err
     data = json.loads(out)
@@ -51,14 +46,14 @@ def test_fem_defaults_and_shapes(capsys):
     assert data["shapes"]["w_t"][0][0] == pytest.approx(0.0, abs=1e-12)  # clamped at x = 0
 
 
-def test_antiplane_core_from_the_command_line(capsys):
+def test_antiplane_core_from_the_command_line(cli):
     """``--core antiplane`` (HSAPT's core idealisation) lowers the first free-free
     frequency towards HSAPT's and says so in the discretization."""
     args = ["modes", CASE, "--beam", "appendix_b", "--bc", "free", "--modes", "1", "--json"]
     f = {}
     for model, extra in (("hsapt", []), ("fem", ["--plane", "stress"]),
                          ("fem-anti", ["--plane", "stress", "--core", "antiplane"])):
-        code, out, err = run(capsys, *args, "--model", model.split("-")[0], *extra)
+        code, out, err = cli(*args, "--model", model.split("-")[0], *extra)
         assert code == 0, err
         data = json.loads(out)
         f[model] = data["modes"][-1]["frequency_hz"]
@@ -68,8 +63,8 @@ def test_antiplane_core_from_the_command_line(capsys):
 
 
 @pytest.mark.parametrize("element, cell", [("q4i", "quad"), ("q9", "quad9")])
-def test_vtu_holds_the_mesh_and_every_mode(capsys, tmp_path, element, cell):
-    code, out, err = run(capsys, "modes", CASE, "--beam", "appendix_b_lossy", "--model", "fem",
+def test_vtu_holds_the_mesh_and_every_mode(cli, tmp_path, element, cell):
+    code, out, err = cli("modes", CASE, "--beam", "appendix_b_lossy", "--model", "fem",
                          "--element", element, "--nx", "12", "--ny-skin", "1", "--ny-core", "2",
                          "--modes", "3", "--vtu", tmp_path / "out")
     assert code == 0, err
@@ -113,16 +108,16 @@ def test_vtu_holds_the_mesh_and_every_mode(capsys, tmp_path, element, cell):
     (["--model", "hsapt", "--core", "antiplane"], "--core"),
     (["--model", "fem", "--nx", "2", "--ny-skin", "1", "--ny-core", "1", "--modes", "200"], "--modes"),
 ])
-def test_bad_fem_options_exit_2(capsys, argv, option):
-    code, out, err = run(capsys, "modes", CASE, "--beam", "appendix_b", *argv)
+def test_bad_fem_options_exit_2(cli, argv, option):
+    code, out, err = cli("modes", CASE, "--beam", "appendix_b", *argv)
     assert code == 2 and out == ""
     assert option in err and "command line" in err and "Traceback" not in err
 
 
-def test_vtu_into_an_unwritable_place_exits_2(capsys, tmp_path):
+def test_vtu_into_an_unwritable_place_exits_2(cli, tmp_path):
     blocker = tmp_path / "file"
     blocker.write_text("")
-    code, out, err = run(capsys, "modes", CASE, "--beam", "appendix_b", "--model", "fem", "--nx",
+    code, out, err = cli("modes", CASE, "--beam", "appendix_b", "--model", "fem", "--nx",
                          "4", "--ny-skin", "1", "--ny-core", "1", "--modes", "1", "--vtu",
                          blocker / "sub")
     assert code == 2 and "--vtu" in err

@@ -5,8 +5,6 @@ import json
 import numpy as np
 import pytest
 
-from cases.cli import main
-from sandwich.errors import CaseError
 from cases.loader import load_case
 
 from _pfa_common import SECTION4, section4
@@ -14,14 +12,10 @@ from _pfa_common import SECTION4, section4
 GOOD = SECTION4.read_text()
 
 
-def run(capsys, *argv):
-    code = main([str(a) for a in argv])
-    out, err = capsys.readouterr()
-    return code, out, err
 
 
-def test_power_json_contract(capsys):
-    code, out, err = run(capsys, "power", SECTION4, "--system", "section4", "--method",
+def test_power_json_contract(cli):
+    code, out, err = cli("power", SECTION4, "--system", "section4", "--method",
                          "progressive", "--fmin", "2", "--fmax", "500", "--points", "40",
                          "--modes", "20", "--json")
     assert code == 0, err
@@ -37,19 +31,19 @@ def test_power_json_contract(capsys):
     assert np.all(P5 < P1) and np.all(P5 > 0)
 
 
-def test_power_methods_agree_through_the_cli(capsys):
+def test_power_methods_agree_through_the_cli(cli):
     out = {}
     for method in ("progressive", "direct"):
-        code, text, _ = run(capsys, "power", SECTION4, "--method", method, "--points", "15",
+        code, text, _ = cli("power", SECTION4, "--method", method, "--points", "15",
                             "--modes", "10", "--json")
         assert code == 0
         out[method] = json.loads(text)["power_w"]["P5"]
     assert np.allclose(out["progressive"], out["direct"], rtol=1e-9, atol=0)
 
 
-def test_power_table_csv_and_plot(tmp_path, capsys):
+def test_power_table_csv_and_plot(tmp_path, cli):
     csv, png = tmp_path / "p.csv", tmp_path / "p.png"
-    code, out, err = run(capsys, "power", SECTION4, "--method", "full", "--points", "6",
+    code, out, err = cli("power", SECTION4, "--method", "full", "--points", "6",
                          "--csv", csv, "--plot", png)
     assert code == 0, err
     assert "full model" in out and "P5" in out
@@ -95,9 +89,9 @@ BAD = [
 
 
 @pytest.mark.parametrize("old, new, key, words", BAD, ids=[b[2] for b in BAD])
-def test_bad_system_exits_2_naming_the_key(tmp_path, capsys, old, new, key, words):
+def test_bad_system_exits_2_naming_the_key(tmp_path, cli, old, new, key, words):
     path = edit(tmp_path, old, new)
-    code, out, err = run(capsys, "power", path, "--points", "3")
+    code, out, err = cli("power", path, "--points", "3")
     assert code == 2 and out == ""
     assert str(path) in err and key in err and words in err, err
     assert "Traceback" not in err
@@ -113,15 +107,15 @@ def test_bad_system_exits_2_naming_the_key(tmp_path, capsys, old, new, key, word
     (["--system", "nope"], "systems.nope"),
     (["--csv", "/nonexistent/dir/p.csv", "--points", "3", "--modes", "5"], "--csv"),
 ])
-def test_bad_power_options_exit_2(capsys, argv, key):
-    code, out, err = run(capsys, "power", SECTION4, *argv)
+def test_bad_power_options_exit_2(cli, argv, key):
+    code, out, err = cli("power", SECTION4, *argv)
     assert code == 2 and key in err and "Traceback" not in err, err
 
 
-def test_case_without_systems_exits_2(capsys):
+def test_case_without_systems_exits_2(cli):
     from cases.loader import CASES_DIR
 
-    code, _, err = run(capsys, "power", CASES_DIR / "appendix_b.toml")
+    code, _, err = cli("power", CASES_DIR / "appendix_b.toml")
     assert code == 2 and "systems" in err
 
 
@@ -155,4 +149,3 @@ def test_reader_is_registered_and_systems_are_immutable():
         system.n_modes = 3
     with pytest.raises(ValueError, match="outputs"):
         system.replace_stage("upper_isolators", system.stage("lower_isolators"))
-    assert isinstance(CaseError("a", "b", "c"), Exception)

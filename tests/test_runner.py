@@ -8,10 +8,10 @@ import pytest
 from cases.loader import load_case
 from cases.outputs import write_manifest
 
-from _cli_common import STIFF, one_study_case, run
+from _cli_common import STIFF, one_study_case
 
 
-def test_wrong_reference_fails_and_says_which_and_by_how_much(tmp_path, capsys):
+def test_wrong_reference_fails_and_says_which_and_by_how_much(tmp_path, cli):
     case = one_study_case(tmp_path, STIFF + """
 [[studies.table2_clamped.checks]]
 id = "deliberately_wrong"
@@ -21,7 +21,7 @@ reference_kind = "closed-form"
 tolerance = { rel = 0.001 }
 """)
     out = tmp_path / "rep"
-    code, stdout, _ = run(capsys, "run", case, "--out", out, "--no-progress")
+    code, stdout, _ = cli("run", case, "--out", out, "--no-progress")
     assert code == 1
     assert "deliberately_wrong" in stdout
     md = (out / "report.md").read_text()
@@ -33,7 +33,7 @@ tolerance = { rel = 0.001 }
     assert bad[0]["error"] == pytest.approx(4306.6 / 4400 - 1, abs=1e-4)
 
 
-def test_summary_and_junit_agree(tmp_path, capsys):
+def test_summary_and_junit_agree(tmp_path, cli):
     case = one_study_case(tmp_path, STIFF + """
 [[studies.table2_clamped.checks]]
 id = "vs_paper"
@@ -52,7 +52,7 @@ reference_kind = "published"
 tolerance = { rel = 0.001 }
 """)
     out = tmp_path / "rep"
-    code, _, _ = run(capsys, "run", case, "--out", out, "--no-progress")
+    code, _, _ = cli("run", case, "--out", out, "--no-progress")
     assert code == 1
     summary = json.loads((out / "summary.json").read_text())
     root = ET.parse(out / "junit.xml").getroot()
@@ -73,7 +73,7 @@ tolerance = { rel = 0.001 }
     assert prov["packages"]["numpy"] and prov["date_utc"] and "machine" in prov
 
 
-def test_known_disagreement_needs_its_explanation(tmp_path, capsys):
+def test_known_disagreement_needs_its_explanation(tmp_path, cli):
     broken = STIFF.replace("rel = 0.005", "rel = 0.0001")  # the explanation now fails
     case = one_study_case(tmp_path, broken + """
 [[studies.table2_clamped.checks]]
@@ -86,7 +86,7 @@ expect = "disagree"
 because = "stiff_core_vs_paper"
 """)
     out = tmp_path / "rep"
-    code, _, _ = run(capsys, "run", case, "--out", out, "--no-progress")
+    code, _, _ = cli("run", case, "--out", out, "--no-progress")
     summary = json.loads((out / "summary.json").read_text())
     vs = [c for c in summary["checks"] if c["check"] == "vs_paper"]
     assert code == 1 and summary["summary"]["known"] == 0
@@ -94,7 +94,7 @@ because = "stiff_core_vs_paper"
     assert any("no longer explained" in c["message"] for c in vs)
 
 
-def test_stale_disagreement_declaration_fails(tmp_path, capsys):
+def test_stale_disagreement_declaration_fails(tmp_path, cli):
     case = one_study_case(tmp_path, STIFF + """
 [[studies.table2_clamped.checks]]
 id = "vs_paper"
@@ -105,13 +105,13 @@ tolerance = { rel = 0.01 }
 expect = "disagree"
 because = "stiff_core_vs_paper"
 """)
-    code, _, _ = run(capsys, "run", case, "--out", tmp_path / "rep", "--no-progress")
+    code, _, _ = cli("run", case, "--out", tmp_path / "rep", "--no-progress")
     summary = json.loads((tmp_path / "rep" / "summary.json").read_text())
     assert code == 1
     assert all("every value agrees" in c["message"] for c in summary["checks"] if c["check"] == "vs_paper")
 
 
-def test_non_regression_gold_is_written_only_on_purpose(tmp_path, capsys):
+def test_non_regression_gold_is_written_only_on_purpose(tmp_path, cli):
     case = one_study_case(tmp_path, """
 [[studies.table2_clamped.checks]]
 id = "gold"
@@ -120,37 +120,37 @@ reference_kind = "non-regression"
 tolerance = { rel = 1e-9 }
 """)
     gold = tmp_path / "gold" / "mini.json"
-    code, out, _ = run(capsys, "run", case, "--out", tmp_path / "r1", "--no-progress")
+    code, out, _ = cli("run", case, "--out", tmp_path / "r1", "--no-progress")
     assert code == 1 and "regen-gold" in out and not gold.exists()
-    code, _, _ = run(capsys, "run", case, "--out", tmp_path / "r2", "--no-progress", "--regen-gold")
+    code, _, _ = cli("run", case, "--out", tmp_path / "r2", "--no-progress", "--regen-gold")
     assert code == 0 and gold.exists()
     data = json.loads(gold.read_text())
     assert data["full"]["mini.table2_clamped.gold[axial1]"] == pytest.approx(4306.6, abs=0.1)
-    code, _, _ = run(capsys, "run", case, "--out", tmp_path / "r3", "--no-progress")
+    code, _, _ = cli("run", case, "--out", tmp_path / "r3", "--no-progress")
     assert code == 0
     data["full"]["mini.table2_clamped.gold[axial1]"] *= 1.001
     gold.write_text(json.dumps(data))
-    code, out, _ = run(capsys, "run", case, "--out", tmp_path / "r4", "--no-progress")
+    code, out, _ = cli("run", case, "--out", tmp_path / "r4", "--no-progress")
     assert code == 1 and "gold[axial1]" in out
 
 
-def test_bad_case_exits_2_and_leaves_no_report(tmp_path, capsys):
+def test_bad_case_exits_2_and_leaves_no_report(tmp_path, cli):
     case = one_study_case(tmp_path, STIFF.replace('reference_kind = "published"',
                                                   'reference_kind = "folklore"'))
     out = tmp_path / "rep"
-    code, _, err = run(capsys, "run", case, "--out", out)
+    code, _, err = cli("run", case, "--out", out)
     assert code == 2
     assert "studies.table2_clamped.checks[0].reference_kind" in err and "folklore" in err
     assert not out.exists() and list(tmp_path.glob(".rep*")) == []
 
 
-def test_report_directory_is_replaced_whole(tmp_path, capsys):
+def test_report_directory_is_replaced_whole(tmp_path, cli):
     case = one_study_case(tmp_path, STIFF)
     out = tmp_path / "rep"
     out.mkdir()
     (out / "stale.txt").write_text("from an older run")
     write_manifest(out)  # an older report of this program, with a file the new one lacks
-    code, _, _ = run(capsys, "run", case, "--out", out, "--no-progress", "--jobs", "2")
+    code, _, _ = cli("run", case, "--out", out, "--no-progress", "--jobs", "2")
     assert code == 0
     assert not (out / "stale.txt").exists() and (out / "summary.json").exists()
     assert [p.name for p in tmp_path.iterdir() if p.name.startswith(".")] == []
@@ -163,10 +163,10 @@ def test_report_directory_is_replaced_whole(tmp_path, capsys):
     ("because", 'tolerance = { rel = 0.005 }\nexpect = "disagree"\nbecause = "x"\nreason = "y"'),
     ("reason", 'tolerance = { rel = 0.005 }\nreason = "an agreeing check needs none"'),
 ])
-def test_bad_check_declarations(tmp_path, capsys, key, replacement):
+def test_bad_check_declarations(tmp_path, cli, key, replacement):
     text = STIFF.replace('tolerance = { rel = 0.005 }', replacement)
     case = one_study_case(tmp_path, text)
-    code, _, err = run(capsys, "run", case, "--out", tmp_path / "rep")
+    code, _, err = cli("run", case, "--out", tmp_path / "rep")
     assert code == 2 and key in err and not (tmp_path / "rep").exists()
 
 
@@ -178,13 +178,13 @@ def test_bad_check_declarations(tmp_path, capsys, key, replacement):
     ("quantity", 'quantity = "hsapt_rigid_core.f"', 'quantity = "fem_converged.f"',
      "it gives closed_form.axial_f"),  # a quantity of the study only with an FE part
 ])
-def test_a_check_naming_no_quantity_of_its_study_is_bad_input(tmp_path, capsys, key, old, new,
+def test_a_check_naming_no_quantity_of_its_study_is_bad_input(tmp_path, cli, key, old, new,
                                                                hint):
     """Caught when the case is read (exit 2, nothing written), not when the study has run."""
     case = one_study_case(tmp_path, STIFF.replace(old, new))
     for argv in (["run", case, "--out", tmp_path / "rep"],
                  ["modes", case, "--beam", "appendix_b", "--modes", "1"]):
-        code, out, err = run(capsys, *argv)
+        code, out, err = cli(*argv)
         assert code == 2 and out == "" and not (tmp_path / "rep").exists()
         assert f"mini.toml: studies.table2_clamped.checks[0].{key}" in err and hint in err
 

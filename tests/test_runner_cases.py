@@ -3,14 +3,9 @@
 import json
 import shutil
 
-from cases.cli import main
 from cases.loader import CASES_DIR
 
 
-def run(capsys, *argv):
-    code = main([str(a) for a in argv])
-    out, err = capsys.readouterr()
-    return code, out, err
 
 
 def by_check(summary):
@@ -20,14 +15,14 @@ def by_check(summary):
     return out
 
 
-def test_material_template_gives_a_report_without_code(tmp_path, capsys):
+def test_material_template_gives_a_report_without_code(tmp_path, cli):
     case = tmp_path / "my_case.toml"
     shutil.copy(CASES_DIR / "templates" / "sandwich_beam.toml", case)
     text = case.read_text().replace('thickness = 0.015 }', 'thickness = 0.020 }')  # a new geometry
     text = text.replace('bcs = ["free", "clamped", "clamped,free"]', 'bcs = ["free", "clamped,free"]')
     case.write_text(text)
     out = tmp_path / "report"
-    code, stdout, err = run(capsys, "run", case, "--out", out, "--quick", "--no-progress")
+    code, stdout, err = cli("run", case, "--out", out, "--quick", "--no-progress")
     summary = json.loads((out / "summary.json").read_text())
     checks = by_check(summary)
     assert code == 0, stdout
@@ -41,7 +36,7 @@ def test_material_template_gives_a_report_without_code(tmp_path, capsys):
     assert "HSAPT against FE" in md and "FE/HSAPT - 1 [%]" in md
 
 
-def test_material_template_with_an_elastic_beam(tmp_path, capsys):
+def test_material_template_with_an_elastic_beam(tmp_path, cli):
     """No lossy layer: the loss-factor check has no rows, and nothing fails."""
     case = tmp_path / "elastic.toml"
     text = (CASES_DIR / "templates" / "sandwich_beam.toml").read_text()
@@ -49,15 +44,15 @@ def test_material_template_with_an_elastic_beam(tmp_path, capsys):
     case.write_text(text.replace("eta = 0.03\n", "").replace(
         'bcs = ["free", "clamped", "clamped,free"]', 'bcs = ["clamped"]'))
     out = tmp_path / "report"
-    code, stdout, _ = run(capsys, "run", case, "--out", out, "--quick", "--no-progress")
+    code, stdout, _ = cli("run", case, "--out", out, "--quick", "--no-progress")
     checks = by_check(json.loads((out / "summary.json").read_text()))
     assert code == 0, stdout
     assert "loss_factors" not in checks and len(checks["frequencies"]) >= 8
 
 
-def test_section4_method_checks_pass_and_claims_are_reported(tmp_path, capsys):
+def test_section4_method_checks_pass_and_claims_are_reported(tmp_path, cli):
     out = tmp_path / "report"
-    code, stdout, _ = run(capsys, "run", CASES_DIR / "section4_raft.toml", "--out", out, "--quick",
+    code, stdout, _ = cli("run", CASES_DIR / "section4_raft.toml", "--out", out, "--quick",
                           "--no-progress")
     summary = json.loads((out / "summary.json").read_text())
     checks = by_check(summary)
@@ -78,9 +73,9 @@ def test_section4_method_checks_pass_and_claims_are_reported(tmp_path, capsys):
     assert (out / "figures" / "fig5.png").exists()
 
 
-def test_appendix_b_quick_run(tmp_path, capsys):
+def test_appendix_b_quick_run(tmp_path, cli):
     out = tmp_path / "report"
-    code, stdout, _ = run(capsys, "run", CASES_DIR / "appendix_b.toml", "--out", out, "--quick",
+    code, stdout, _ = cli("run", CASES_DIR / "appendix_b.toml", "--out", out, "--quick",
                           "--no-progress", "--jobs", "2")
     assert code == 0, stdout
     summary = json.loads((out / "summary.json").read_text())
