@@ -8,7 +8,8 @@ skins are stiffer in plane strain by 1 / (1 - nu^2) than HSAPT's 4306.6 Hz),
 for clamped ends ten flexural ones; so the i-th value of the paper pairs with
 our i-th mode, of the kind printed beside it. The paper's "clamped" is
 either the whole end face held (``clamped``) or only the skins' end nodes
-(``clamped-skins``); both are shown. Every deviation is printed.
+(``clamped-skins``); both are checked. The paper's values are read from
+``cases/appendix_b.toml`` (the ``table2_published`` fixture).
 
 Findings: converged, we lie within 1.5 % of every ABAQUS value: 0.4-1.3 %
 below at free-free ends, 0.4-1.3 % above with the whole face clamped, within
@@ -29,13 +30,16 @@ import pytest
 import fem
 from cases.loader import CASES_DIR
 
-ABAQUS = {"clamped": [419, 835, 1299, 1757, 2211, 2658, 3100, 3535, 3963, 4384],
-          "free": [697, 1193, 1707, 2161, 2640, 3069, 3531, 3922, 4386, 4533]}
 EDGES = ["free", "clamped", "clamped-skins"]
 
 
-def column(edge):
-    return np.array(ABAQUS["free" if edge == "free" else "clamped"], dtype=float)
+@pytest.fixture(scope="module")
+def column(table2_published):
+    """The paper's ABAQUS column for an edge condition, as ``cases/appendix_b.toml`` states it
+    (the clamped column for both clamped variants)."""
+    def abaqus(edge):
+        return np.array(table2_published["free" if edge == "free" else "clamped"].abaqus, dtype=float)
+    return abaqus
 
 
 @pytest.fixture(scope="module")
@@ -56,72 +60,60 @@ def by_kind(sol, kinds):
     return out
 
 
-def table(label, sol, paper, kinds=None):
+def table(sol, paper, kinds=None):
+    """Our frequencies for the paper's column (by index, or paired by kind), deviations, kinds."""
     el = sol.elastic[:10] if kinds is None else by_kind(sol, kinds)
     f = sol.frequency_hz[el]
     dev = f / paper - 1
-    print(f"  {label:<28}" + " ".join(f"{v:>8.1f}" for v in f))
-    print(f"  {'  deviation %':<28}" + " ".join(f"{100 * d:>+8.2f}" for d in dev))
     return f, dev, [sol.kinds[i] for i in el]
 
 
 @pytest.mark.parametrize("edge", EDGES)
-def test_abaqus_column_against_the_converged_plane_strain_model(converged, edge):
+def test_abaqus_column_against_the_converged_plane_strain_model(converged, edge, column):
     sol = converged[edge]
     paper = column(edge)
-    d = sol.discretization
-    print(f"\nTable 2 ABAQUS ({'free' if edge == 'free' else 'clamped'}) against q9 plane strain "
-          f"{d['nx']} x {d['ny_skin']}/{d['ny_core']}, edges {edge}")
-    print(f"  {'ABAQUS':<28}" + " ".join(f"{v:>8.0f}" for v in paper))
-    f, dev, kinds = table("ours", sol, paper)
-    print(f"  {'  kind':<28}" + " ".join(f"{k:>8}" for k in kinds))
+    f, dev, kinds = table(sol, paper)
     expected = ["flexural"] * 9 + (["axial"] if edge == "free" else ["flexural"])
     assert kinds == expected
-    assert np.max(np.abs(dev)) < 0.015
+    assert np.max(np.abs(dev)) < 0.015, f"ours {f}, deviations from ABAQUS {dev}"
 
 
 def test_the_two_clamped_variants_differ_by_about_one_percent(converged):
     a = converged["clamped"].frequency_hz[:10]
     b = converged["clamped-skins"].frequency_hz[:10]
     ratio = a / b - 1
-    print(f"\nclamped / clamped-skins - 1 [%]: {np.round(100 * ratio, 2)}")
-    assert np.all((ratio > 0.008) & (ratio < 0.018))
+    assert np.all((ratio > 0.008) & (ratio < 0.018)), f"clamped / clamped-skins - 1: {ratio}"
 
 
 @pytest.mark.parametrize("edge", EDGES)
-def test_elements_on_the_paper_mesh(converged, beam_b, edge):
+def test_elements_on_the_paper_mesh(converged, beam_b, edge, column):
     """Paired by kind with the converged model's modes (on the paper's mesh q4
     puts the axial mode below the ninth flexural one)."""
     paper = column(edge)
     kinds = [converged[edge].kinds[i] for i in converged[edge].elastic[:10]]
-    print(f"\nTable 2 ABAQUS against the paper's mesh 150 x (1, 10, 1), plane strain, edges {edge}")
-    print(f"  {'ABAQUS':<28}" + " ".join(f"{v:>8.0f}" for v in paper))
-    print(f"  {'  kind':<28}" + " ".join(f"{k:>8}" for k in kinds))
     devs = {}
     for element in fem.ELEMENTS:
         sol = fem.solve(beam_b, (edge, edge), 12, element=element, nx=150, ny_skin=1, ny_core=10)
         assert sol.discretization["nodes"] == (1963 if element != "q9" else 301 * 25)
-        _, devs[element], _ = table(f"{element} (paper mesh)", sol, paper, kinds)
+        _, devs[element], _ = table(sol, paper, kinds)
     ninth = 8  # the ninth flexural mode
     # shear locking of the full-integration bilinear quad; B-bar does not cure it
     assert devs["q4"][ninth] > devs["q4-bbar"][ninth] > 0.05
     for element in ("q4i", "q9"):
-        assert np.max(np.abs(devs[element])) < 0.016
+        assert np.max(np.abs(devs[element])) < 0.016, f"{element}: {devs[element]}"
 
 
 def test_q4_is_calculix_cpe4_on_the_paper_mesh(beam_b):
     """Peer code: CalculiX 2.20's CPE4 (a fully integrated C3D8, no B-bar) on
     the identical mesh; its .dat file prints 7 significant digits."""
     gold = json.loads((CASES_DIR / "gold" / "calculix_appendix_b_paper_mesh.json").read_text())
-    print(f"\n{gold['source']}")
     for edge, ccx in gold["frequencies_hz"].items():
         ccx = np.array(ccx)
         sol = fem.solve(beam_b, (edge, edge), ccx.size, element="q4", nx=150, ny_skin=1,
                         ny_core=10)
         ours = sol.frequency_hz[sol.elastic]
         dev = ours / ccx - 1
-        print(f"  {edge:<14} largest deviation {np.max(np.abs(dev)):.1e} over {ccx.size} modes")
-        assert np.max(np.abs(dev)) < 1e-6
+        assert np.max(np.abs(dev)) < 1e-6, f"{edge}: q4 / CalculiX - 1 = {dev}"
 
 
 def test_plane_strain_stiffens_the_axial_mode_by_the_skins_factor(beam_b):
@@ -130,9 +122,6 @@ def test_plane_strain_stiffens_the_axial_mode_by_the_skins_factor(beam_b):
     ax = [s.frequency_hz[[i for i in s.elastic if s.kinds[i] == "axial"][0]]
           for s in (strain, stress)]
     nu = beam_b.top.material.nu
-    print(f"\nfirst axial mode: plane strain {ax[0]:.1f} Hz, plane stress {ax[1]:.1f} Hz, "
-          f"ratio {ax[0] / ax[1]:.5f}; skins' 1/sqrt(1 - nu^2) = {1 / np.sqrt(1 - nu ** 2):.5f}")
     flex = strain.frequency_hz[strain.elastic[:9]] / stress.frequency_hz[stress.elastic[:9]] - 1
-    print(f"flexural modes, plane strain over plane stress - 1 [%]: {np.round(100 * flex, 2)}")
-    assert abs(ax[0] / ax[1] * np.sqrt(1 - nu ** 2) - 1) < 0.003
-    assert np.all(flex > 0)
+    assert abs(ax[0] / ax[1] * np.sqrt(1 - nu ** 2) - 1) < 0.003, f"axial: strain {ax[0]}, stress {ax[1]}"
+    assert np.all(flex > 0), f"flexural, plane strain / plane stress - 1: {flex}"

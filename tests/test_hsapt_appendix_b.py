@@ -3,22 +3,14 @@
 The paper lists its modes by index; its 4306 Hz (free-free mode 9, clamped
 mode 10) is the first axial mode, the rest are flexural (see shared NOTES).
 We pair the i-th flexural mode with the i-th flexural mode and axial with
-axial, and print the deviation of each pair.
+axial. The paper's values and kinds are read from ``cases/appendix_b.toml``
+(the ``table2_published`` fixture).
 """
 
 import numpy as np
 import pytest
 
 from hsapt import solve
-
-# Table 2, HSAPT column [Hz], with the kind of each mode.
-PAPER_HSAPT = {
-    "free": ([670, 1169, 1685, 2148, 2637, 3086, 3572, 3994, 4306, 4503],
-             ["flexural"] * 8 + ["axial", "flexural"]),
-    "clamped": ([419, 842, 1316, 1786, 2256, 2724, 3191, 3659, 4126, 4306],
-                ["flexural"] * 9 + ["axial"]),
-}
-
 
 def pair_by_kind(sol, paper_f, paper_kinds):
     ours = {}
@@ -33,38 +25,33 @@ def pair_by_kind(sol, paper_f, paper_kinds):
     return rows
 
 
-def table(beam, bc):
-    paper_f, kinds = PAPER_HSAPT[bc]
+def table(beam, bc, published):
+    """(kind, paper, ours) per mode of the paper's HSAPT column, and the relative deviations."""
+    paper_f, kinds = published[bc].hsapt, published[bc].hsapt_kinds
     sol = solve(beam, (bc, bc), 14)
     rows = pair_by_kind(sol, paper_f, kinds)
-    print(f"\n{beam.name}, {bc}: paper HSAPT vs ours (paired by kind)")
-    print(f"  {'#':>2} {'kind':<9} {'paper':>7} {'ours':>9} {'dev %':>7}")
-    devs = []
-    for i, (kind, p, o) in enumerate(rows, 1):
-        devs.append((o - p) / p)
-        print(f"  {i:>2} {kind:<9} {p:>7.0f} {o:>9.1f} {100 * devs[-1]:>7.2f}")
-    return rows, np.array(devs)
+    return rows, np.array([(o - p) / p for _, p, o in rows])
 
 
 @pytest.mark.parametrize("bc", ["free", "clamped"])
-def test_table2_hsapt_column_with_stated_inputs(beam_b, bc):
+def test_table2_hsapt_column_with_stated_inputs(beam_b, bc, table2_published):
     """With the stated core (E = 50 MPa) we lie below the paper, increasingly
     with mode number, by up to about 5 %: a disagreement that the rigid-core
     run below explains."""
-    rows, devs = table(beam_b, bc)
+    rows, devs = table(beam_b, bc, table2_published)
     flex = np.array([d for (k, _, _), d in zip(rows, devs) if k == "flexural"])
-    assert abs(flex[0]) < 0.01
-    assert np.all(np.abs(devs) < 0.06)
+    assert abs(flex[0]) < 0.01, f"deviations from the paper: {devs}"
+    assert np.all(np.abs(devs) < 0.06), f"deviations from the paper: {devs}"
     assert flex[-1] < -0.04  # the disagreement is real and grows with the mode
 
 
 @pytest.mark.parametrize("bc", ["free", "clamped"])
-def test_table2_hsapt_column_is_reproduced_by_a_transversely_rigid_core(beam_b, bc):
+def test_table2_hsapt_column_is_reproduced_by_a_transversely_rigid_core(beam_b, bc, table2_published):
     """Diagnosis: the paper's HSAPT column behaves as if the core were
     transversely (almost) rigid. E_core x 1000 lands within 0.5 % of every value."""
     rigid = beam_b.with_layer("core", material=beam_b.core.material.scaled(E=1000.0))
-    _, devs = table(rigid, bc)
-    assert np.all(np.abs(devs) < 0.005)
+    _, devs = table(rigid, bc, table2_published)
+    assert np.all(np.abs(devs) < 0.005), f"deviations from the paper: {devs}"
 
 
 def axial_closed_form(beam):
@@ -80,7 +67,6 @@ def test_first_axial_mode_closed_form(beam_b, bc):
     assert abs(f_exact - 4306.6) < 0.1
     sol = solve(beam_b, (bc, bc), 12)
     axial = [sol.frequency_hz[i] for i in sol.elastic if sol.kinds[i] == "axial"]
-    print(f"\n{bc}: first axial {axial[0]:.2f} Hz, closed form {f_exact:.2f} Hz")
     assert abs(axial[0] / f_exact - 1) < 0.005
     # the closed form is exact but for the core's inertia, which couples the skins'
     # in-phase axial motion with the squeeze of the core (u_p -/+ d_p/2 w_p'):
