@@ -36,9 +36,7 @@ def thick_skin_sandwich():
 
 
 def report(study, exact_hz):
-    print("\n" + study.table())
-    print(f"  {'#':>3} {'exact Hz':>12} {'err finest':>11} {'err extrap':>11} {'GCI':>9} "
-          f"{'true orders':>14}")
+    """Per mode (finest error, extrapolated error, true orders between meshes)."""
     rows = []
     for m in study.modes:
         f = np.array(m.frequencies_hz)
@@ -46,8 +44,6 @@ def report(study, exact_hz):
         e_ext = m.extrapolated_hz / exact_hz[m.index] - 1
         true_orders = np.log2(np.abs(e[:-1] / e[1:]))
         rows.append((e[-1], e_ext, true_orders))
-        print(f"  {m.index + 1:>3} {exact_hz[m.index]:>12.4f} {e[-1]:>+11.2e} {e_ext:>+11.2e} "
-              f"{m.gci:>9.2e} {np.array2string(true_orders, precision=2):>14}")
     return rows
 
 
@@ -88,13 +84,12 @@ def test_q9_in_the_thin_skins_of_appendix_b_is_preasymptotic(beam_b):
     """Non-regression of a finding: order about 3, not 4; the true order still
     falls with refinement (3.0, then 2.7), so the GCI with Roache's factor 1.25
     *under*-estimates the true error of the finest mesh, by up to about 10 %:
-    here a GCI is not a bound. (Mode 1 is printed only: its finest error,
+    here a GCI is not a bound. (Mode 1 is not checked: its finest error,
     3e-8, is where rounding in the assembly moves the observed orders.)"""
     exact = np.array([m.frequency_hz for m in simply_supported_modes(beam_b, 3000.0)])
     study = fem.convergence_study(beam_b, SS, 6, "q9", [(20, 1, 2), (40, 2, 4), (80, 4, 8)])
     rows = report(study, exact)
     for m, (e_fine, e_ext, true_orders) in zip(study.modes, rows):
-        print(f"  mode {m.index + 1}: true error / GCI = {abs(e_fine) / m.gci:.3f}")
         if m.index == 0:
             continue
         assert 2.7 < m.order < 3.5
@@ -106,9 +101,8 @@ def test_clamped_ends_converge_more_slowly_than_simply_supported_ones(beam_b):
     meshes = [(20, 1, 2), (40, 2, 4), (80, 4, 8)]
     ss = fem.convergence_study(beam_b, SS, 6, "q9", meshes)
     cl = fem.convergence_study(beam_b, ("clamped", "clamped"), 6, "q9", meshes)
-    print("\n" + ss.table() + "\n" + cl.table())
     for a, b in zip(ss.modes, cl.modes):
-        assert b.order < a.order - 0.8
+        assert b.order < a.order - 0.8, "\n" + ss.table() + "\n" + cl.table()
 
 
 @pytest.mark.parametrize("n_modes", [10, 20])
@@ -119,8 +113,8 @@ def test_default_q9_mesh_is_converged_to_1e_4(beam_b, n_modes):
     f = sol.frequency_hz[sol.elastic]
     f_exact = np.array([m.frequency_hz for m in exact[:n_modes]])
     err = f / f_exact - 1
-    print(f"\ndefault mesh {fem.default_mesh('q9', n_modes, beam_b, SS)}: largest error {np.abs(err).max():.1e}")
-    assert np.all(np.abs(err) < 1e-4)
+    assert np.all(np.abs(err) < 1e-4), \
+        f"default mesh {fem.default_mesh('q9', n_modes, beam_b, SS)}: errors {err}"
 
 
 def test_default_q9_mesh_with_clamped_ends(beam_b):
@@ -132,5 +126,5 @@ def test_default_q9_mesh_with_clamped_ends(beam_b):
     coarse = fem.solve(beam_b, edges, 10)
     fine = fem.solve(beam_b, edges, 10, nx=2 * nx, ny_skin=2 * ns, ny_core=2 * nc)
     change = coarse.frequency_hz / fine.frequency_hz - 1
-    print(f"\nclamped, default mesh {(nx, ns, nc)} against twice as fine: {np.round(change * 1e4, 2)} e-4")
-    assert np.all((change > 0) & (change < 3e-4))
+    assert np.all((change > 0) & (change < 3e-4)), \
+        f"default mesh {(nx, ns, nc)} against twice as fine - 1: {change}"

@@ -46,14 +46,6 @@ def compare(h, f, n_flexural=10):
                      f.loss_factor[p.j] / h.loss_factor[p.i] - 1))
         if len(rows) == n_flexural:
             break
-    print(f"\n{h.beam.name}, {','.join(h.edges)}: hsapt vs fem (q9, plane stress, "
-          f"{f.discretization['nx']} x {f.discretization['ny_skin']}/{f.discretization['ny_core']})")
-    print(f"  {'#':>2} {'hsapt Hz':>9} {'fem Hz':>9} {'df %':>6} {'eta hsapt':>9} {'eta fem':>8} "
-          f"{'deta %':>7} {'MAC':>8} {'MAC w':>8}  fem kind")
-    for k, (i, j, mac, mac_w, df, de) in enumerate(rows, 1):
-        print(f"  {k:>2} {h.frequency_hz[i]:>9.2f} {f.frequency_hz[j]:>9.2f} {100 * df:>+6.2f} "
-              f"{h.loss_factor[i]:>9.5f} {f.loss_factor[j]:>8.5f} {100 * de:>+7.2f} {mac:>8.5f} "
-              f"{mac_w:>8.5f}  {f.kinds[j]}")
     return rows
 
 
@@ -91,9 +83,8 @@ LOSS_CASES = [pytest.param(*c, marks=pytest.mark.xfail(
 def test_hsapt_and_fem_agree_in_loss_factor(request, solutions, beam_name, bc):
     h, f = solutions(request.getfixturevalue(beam_name), bc)
     rows = compare(h, f)
-    worst = max(rows, key=lambda r: abs(r[5]))
-    print(f"  largest loss factor deviation {100 * worst[5]:+.2f} %")
-    assert all(abs(de) < 0.05 for *_, de in rows)
+    assert all(abs(de) < 0.05 for *_, de in rows), \
+        f"loss factor deviations (fem / hsapt - 1): {[round(r[5], 4) for r in rows]}"
 
 
 @pytest.fixture(scope="module")
@@ -123,7 +114,6 @@ def test_with_hsapts_core_idealisation_the_loss_factors_agree(request, solutions
     h, f = solutions(request.getfixturevalue(beam_name), bc)
     fa = antiplane(request.getfixturevalue(beam_name), bc)
     full = compare(h, f)
-    print("  then the plane model with the antiplane core:")
     rows = [r for r in compare(h, fa) if r[2] >= 0.99]
     assert len(rows) >= 6 and rows[0][0] == full[0][0]
     de_anti = {r[0]: r[5] for r in rows}
@@ -145,16 +135,12 @@ def test_loss_factors_against_the_exact_plane_solution(request, beam_name):
     f = fem.solve(beam, edges, 8, plane="stress")
     flex_h = [i for i in h.elastic if h.kinds[i] == "flexural"][:5]
     flex_f = [i for i in f.elastic if f.kinds[i] == "flexural"][:5]
-    print(f"\n{beam.name}, simply supported, plane stress: loss factors against the exact solution")
-    print(f"  {'n':>2} {'exact':>9} {'fem':>9} {'rel':>9} {'hsapt':>9} {'rel':>8}")
     dev_f, dev_h = [], []
     for m, i, j in zip(exact, flex_h, flex_f):
         dev_f.append(f.loss_factor[j] / m.loss_factor - 1)
         dev_h.append(h.loss_factor[i] / m.loss_factor - 1)
-        print(f"  {m.n:>2} {m.loss_factor:>9.6f} {f.loss_factor[j]:>9.6f} {dev_f[-1]:>+9.1e} "
-              f"{h.loss_factor[i]:>9.6f} {100 * dev_h[-1]:>+7.2f}%")
-    assert np.max(np.abs(dev_f)) < 1e-4
-    assert abs(dev_h[0]) > 10 * abs(dev_f[0])  # the disagreement is HSAPT's
+    assert np.max(np.abs(dev_f)) < 1e-4, f"fem loss factors against exact - 1: {dev_f}"
+    assert abs(dev_h[0]) > 10 * abs(dev_f[0]), (dev_h, dev_f)  # the disagreement is HSAPT's
 
 
 @pytest.mark.parametrize("beam_name", ["beam_b_lossy", "asymmetric_beam"])
@@ -174,18 +160,13 @@ def test_hsapt_is_exact_plane_elasticity_with_its_own_core(request, beam_name):
     f = fem.solve(beam, edges, 8, plane="stress", core="antiplane")
     flex_h = [i for i in h.elastic if h.kinds[i] == "flexural"][:5]
     flex_f = [i for i in f.elastic if f.kinds[i] == "flexural"][:5]
-    print(f"\n{beam.name}, simply supported, plane stress: exact with the antiplane core")
-    print(f"  {'n':>2} {'exact Hz':>9} {'exact eta':>9} {'fem rel':>9} {'hsapt rel':>9} "
-          f"{'hsapt vs plane core':>19}")
     dev_f, dev_h, dev_plane = [], [], []
     for m, mp, j, i in zip(anti, full, flex_f, flex_h):
         dev_f.append(max(abs(f.frequency_hz[j] / m.frequency_hz - 1),
                          abs(f.loss_factor[j] / m.loss_factor - 1)))
         dev_h.append(h.loss_factor[i] / m.loss_factor - 1)
         dev_plane.append(h.loss_factor[i] / mp.loss_factor - 1)
-        print(f"  {m.n:>2} {m.frequency_hz:>9.2f} {m.loss_factor:>9.6f} {dev_f[-1]:>9.1e} "
-              f"{dev_h[-1]:>+9.1e} {dev_plane[-1]:>+19.2e}")
     assert len(dev_h) == 5
-    assert max(dev_f) < 1e-4
-    assert np.max(np.abs(dev_h)) < 5e-4
+    assert max(dev_f) < 1e-4, f"fem (antiplane core) against exact: {dev_f}"
+    assert np.max(np.abs(dev_h)) < 5e-4, f"hsapt loss factors against exact - 1: {dev_h}"
     assert abs(dev_plane[0]) > 10 * abs(dev_h[0])

@@ -40,9 +40,8 @@ def test_bilinear_axial_modes_follow_the_discrete_dispersion_relation(element):
     n = np.arange(1, f_axial.size + 1)
     kh = n * np.pi / nx
     f_discrete = np.sqrt(6 * c2 / h ** 2 * (1 - np.cos(kh)) / (2 + np.cos(kh))) / (2 * np.pi)
-    print(f"\n{element}: axial modes {np.round(f_axial, 3)}")
     assert f_axial.size >= 2
-    assert np.max(np.abs(f_axial / f_discrete - 1)) < 1e-10
+    assert np.max(np.abs(f_axial / f_discrete - 1)) < 1e-10, f"axial modes {f_axial}"
     # and they converge to c n / 2L from above
     assert np.all(f_axial > n * np.sqrt(c2) / (2 * bar.length))
 
@@ -55,18 +54,12 @@ def test_simply_supported_sandwich_against_exact_plane_elasticity(request, beam_
     sol = fem.solve(beam, ("simply-supported", "simply-supported"), len(exact), element="q9",
                     plane=plane, nx=160, ny_skin=1, ny_core=4)
     el = sol.elastic
-    print(f"\n{beam.name}, plane {plane}: q9 160 x (1, 4, 1) against the exact solution")
-    print(f"  {'n':>2} {'br':>2} {'kind':<9} {'exact Hz':>11} {'fem Hz':>11} {'rel':>9} "
-          f"{'eta exact':>10} {'eta fem':>10} {'rel':>9}")
     dev_f, dev_eta = [], []
     for m, i in zip(exact, el):
         df = sol.frequency_hz[i] / m.frequency_hz - 1
         de = sol.loss_factor[i] / m.loss_factor - 1 if m.loss_factor else sol.loss_factor[i]
         dev_f.append(df)
         dev_eta.append(de)
-        print(f"  {m.n:>2} {m.branch:>2} {sol.kinds[i]:<9} {m.frequency_hz:>11.4f} "
-              f"{sol.frequency_hz[i]:>11.4f} {df:>+9.1e} {m.loss_factor:>10.6f} "
-              f"{sol.loss_factor[i]:>10.6f} {de:>+9.1e}")
     kinds = {sol.kinds[i] for i in el}
     assert {"flexural", "axial", "sliding"} <= kinds  # all kinds of mode, not only bending
     assert len(exact) == 14

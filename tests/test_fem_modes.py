@@ -64,8 +64,7 @@ def test_lossy_modes_against_a_dense_eigensolver(beam_b_lossy):
     floor = np.finfo(float).eps * np.einsum("ij,ij->j", np.abs(X), abs(K[free][:, free]) @ np.abs(X)) \
         / np.abs(np.einsum("ij,ij->j", X, K[free][:, free] @ X))
     dev = np.abs(sol.eigenvalues / lam - 1)
-    print(f"\nrelative deviations {dev}\nrounding floors     {floor}")
-    assert np.all(dev < 10 * floor)
+    assert np.all(dev < 10 * floor), f"relative deviations {dev}, rounding floors {floor}"
 
 
 def test_rigid_modes_and_kinds(beam_b):

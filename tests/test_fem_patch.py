@@ -77,11 +77,9 @@ def test_patch_test(element, plane, material):
     u, exact, interior, energy, energy_exact = patch_solution(element, MATERIALS[material], plane,
                                                               antiplane=antiplane)
     err = np.max(np.abs(u[interior] - exact[interior])) / np.max(np.abs(exact))
-    print(f"\n{element} plane {plane} {material}: interior error {err:.1e}, "
-          f"energy {energy:.12e} vs {energy_exact:.12e}")
     assert interior.size >= 8
-    assert err < 1e-10
-    assert abs(energy / energy_exact - 1) < 1e-10
+    assert err < 1e-10, f"interior error {err:.1e}"
+    assert abs(energy / energy_exact - 1) < 1e-10, (energy, energy_exact)
 
 
 def test_incompatible_modes_fail_the_patch_test_without_taylors_correction():
@@ -90,6 +88,4 @@ def test_incompatible_modes_fail_the_patch_test_without_taylors_correction():
     u, exact, interior, energy, energy_exact = patch_solution(
         "q4i", MATERIALS["isotropic"], "strain", taylor=False)
     err = np.max(np.abs(u[interior] - exact[interior])) / np.max(np.abs(exact))
-    print(f"\nq4i without Taylor's correction: interior error {err:.2e}, "
-          f"energy error {energy / energy_exact - 1:+.2e}")
-    assert err > 1e-4
+    assert err > 1e-4, f"interior error {err:.2e}"

@@ -25,17 +25,15 @@ def test_h_convergence_rate(beam_b, degree, meshes):
     errs = np.array([errors(beam_b, ne, degree, n_modes=5)[1:] for ne in meshes])  # (mesh, mode)
     rates = np.log2(errs[:-1] / errs[1:])
     expected = 2 * (degree - 1)
-    print(f"\np = {degree}: errors {errs.max(axis=1)}, observed rates {rates.min(axis=1)}")
     assert np.all(errs[-1] > 1e-12), "finest mesh near round-off: the rate would be noise"
-    assert rates[-1].min() > expected - 0.3
+    assert rates[-1].min() > expected - 0.3, f"p = {degree}: observed rates {rates.min(axis=1)}"
 
 
 def test_p_convergence_is_exponential(beam_b_lossy):
     errs = [errors(beam_b_lossy, 2, p, n_modes=8).max() for p in (6, 8, 10, 12)]
-    print("\np-refinement errors:", errs)
     ratios = np.array(errs[:-1]) / np.array(errs[1:])
     # every two degrees more gain at least a factor of 30 (geometric, not algebraic)
-    assert np.all(ratios > 30)
+    assert np.all(ratios > 30), f"p-refinement errors {errs}"
 
 
 @pytest.mark.parametrize("beam_name", ["beam_b_lossy", "asymmetric_beam"])
@@ -49,5 +47,4 @@ def test_default_mesh_accuracy(request, beam_name, edges):
     ref = solve(beam, edges, 20, elements=16, degree=18)
     sol = solve(beam, edges, 20)
     rel = np.abs(sol.eigenvalues - ref.eigenvalues) / np.maximum(np.abs(ref.eigenvalues), 1.0)
-    print(f"\n{edges}: default mesh max relative error {rel.max():.1e}")
-    assert rel.max() < 1e-6
+    assert rel.max() < 1e-6, f"{edges}: default mesh max relative error {rel.max():.1e}"

@@ -40,8 +40,7 @@ def test_modes_are_mass_orthonormal_unconjugated(name, request):
     el = sol.elastic
     KX, MX = K @ X[:, el], (M @ X[:, el]) * sol.eigenvalues[el]
     rel = np.linalg.norm(KX - MX, axis=0) / np.linalg.norm(KX, axis=0)
-    print(f"\n{beam.name}: relative residuals {rel.max():.1e}")
-    assert np.all(rel < 1e-6)
+    assert np.all(rel < 1e-6), f"relative residuals {rel}"
 
 
 def test_cantilever_is_clamped_free(beam_b):
@@ -61,9 +60,8 @@ def test_loss_factors_of_the_lossy_core(beam_b_lossy):
     eta = sol.loss_factor
     axial = eta[kinds == "axial"]
     flex = eta[kinds == "flexural"]
-    print("\naxial eta:", axial, "\nflexural eta:", flex)
-    assert axial.size >= 1 and np.all(np.abs(axial) < 1e-3 * eta_core)
-    assert flex.size >= 10 and np.all((flex > 0) & (flex < eta_core))
+    assert axial.size >= 1 and np.all(np.abs(axial) < 1e-3 * eta_core), f"axial eta {axial}"
+    assert flex.size >= 10 and np.all((flex > 0) & (flex < eta_core)), f"flexural eta {flex}"
 
 
 def test_kinds_cover_thickness_and_sliding(beam_b):

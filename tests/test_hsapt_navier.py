@@ -25,8 +25,7 @@ def test_discretized_solver_matches_navier(name, request):
     exact = navier_elastic(beam, 12)
     lam = sol.eigenvalues[sol.elastic]
     rel = np.abs(lam - exact) / np.abs(exact)
-    print(f"\n{beam.name}: max relative eigenvalue error vs Navier {rel.max():.2e}")
-    assert rel.max() < 1e-7
+    assert rel.max() < 1e-7, f"max relative eigenvalue error vs Navier {rel.max():.2e}"
     # and the frequencies and loss factors derived from them
     f_exact = np.sqrt(exact.real) / (2 * np.pi)
     assert np.allclose(sol.frequency_hz[sol.elastic], f_exact, rtol=1e-7, atol=0)
