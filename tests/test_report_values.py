@@ -7,7 +7,9 @@ value, reference and error, identical or within 1e-10 relative, as
 ``tests/data/report_values.json``. That file holds those studies' rows as the
 code before the layers redesign (issue 11, commit f63041a) computed them;
 rewrite it only for a deliberate change of the numbers, with
-``python tests/test_report_values.py --write``.
+``python tests/test_report_values.py --write`` (single-threaded BLAS, as the
+tests run: with threaded BLAS the FE loss factors move by about 5e-10
+relative and the grid convergence indices by up to 1e-5).
 
 The subset, chosen to cost a few seconds and to cover the modal code paths
 that are cheap at full size:
@@ -28,6 +30,10 @@ to 1e-3 relative (the frequencies and MACs by less than 1e-6).
 """
 
 from __future__ import annotations
+
+import os
+
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")  # as conftest.py: threaded BLAS moves round-off
 
 import json
 import math
