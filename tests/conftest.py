@@ -62,3 +62,25 @@ def _history_db_of_the_tests(tmp_path_factory):
         os.environ.pop("SANDWICH_VV_DB", None)
     else:
         os.environ["SANDWICH_VV_DB"] = old
+
+
+@pytest.fixture(scope="session")
+def table2_published(appendix_b_case):
+    """The paper's Table 2 as ``cases/appendix_b.toml`` states it (its one copy):
+    ``"free"`` and ``"clamped"`` -> the parameters of that Table 2 study, with
+    ``abaqus``, ``hsapt`` and ``hsapt_kinds`` (the paper's HSAPT modes' kinds)."""
+    studies = appendix_b_case.sections["studies"]
+    return {"free": studies["table2_free"].params, "clamped": studies["table2_clamped"].params}
+
+
+@pytest.fixture
+def cli(capsys):
+    """``sandwich-vv ARGV`` in this process: ``cli(*argv)`` gives (exit status, stdout, stderr)."""
+    from cases.cli import main
+
+    def run(*argv):
+        code = main([str(a) for a in argv])
+        out, err = capsys.readouterr()
+        return code, out, err
+
+    return run
