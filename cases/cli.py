@@ -98,12 +98,15 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--quick", action="store_true",
                    help="CI-sized meshes and frequency grids (checks marked quick = false skip)")
     r.add_argument("--jobs", type=int, default=1, metavar="N",
-                   help="run independent studies in N parallel processes")
+                   help="run independent studies, and the points of sweeps and Monte Carlo "
+                        "studies, in N parallel worker processes (a dask LocalCluster)")
     r.add_argument("--regen-gold", action="store_true",
                    help="rewrite the non-regression gold values of the cases named, from this "
                         "run, on purpose")
     r.add_argument("--no-progress", action="store_true", help="no progress lines on stderr")
     add_max_memory_option(r)
+    from cases.uq import add_uq_arguments  # --scheduler, --samples (sweeps, Monte Carlo)
+    add_uq_arguments(r)
     r.set_defaults(func=cmd_run)
     return parser
 
@@ -153,7 +156,8 @@ def cmd_run(args) -> int:
 
     outcome = run(args.cases, args.out, quick=args.quick, jobs=args.jobs,
                   regen_gold=args.regen_gold, provenance=collect(argv),
-                  progress=not args.no_progress, max_memory=max_memory(args))
+                  progress=not args.no_progress, max_memory=max_memory(args),
+                  scheduler=args.scheduler, samples=args.samples)
     s = outcome.summary
     print(f"{s['checks']} checks: {s['pass']} pass, {s['fail']} fail, {s['known']} known "
           f"disagreements, {s['skip']} skipped; report in {outcome.out}/")

@@ -7,7 +7,7 @@ result crosses process boundaries (``--jobs``) and renders without recomputing.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -75,6 +75,8 @@ class RunContext:
     quick: bool
     figure_dir: str  # absolute path of the staging folder's figures/
     figure_prefix: str = "figures"  # their path relative to the report directory
+    engine: Any = None  # the run's cases.uq.Engine (sweeps and Monte Carlo studies)
+    samples: int | None = None  # --samples: every Monte Carlo study's N
 
     def figure_path(self, name: str) -> tuple[str, str]:
         """(absolute path to write, path relative to the report) of a PNG."""

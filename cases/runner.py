@@ -12,6 +12,15 @@ study whose FE meshes or power-flow grids cannot fit in ``max_memory``
 (:mod:`cases.limits`). An interruption (SIGINT, SIGTERM: :mod:`cases.interrupt`)
 removes the staging folder, terminates the worker processes of ``jobs > 1``
 and leaves a previous report as it was.
+
+Parallel runs have one engine, :class:`cases.uq.Engine` (dask.distributed):
+with ``jobs > 1`` a LocalCluster of ``jobs`` single-threaded worker processes
+runs the studies, one task each, results in submission order; the sweeps and
+Monte Carlo studies run their points on the same engine (with ``scheduler``,
+on that running cluster; the other studies then run in this process, since
+they write their figures into this machine's staging folder). With
+``jobs = 1`` and no scheduler everything runs in this process. The engine's
+scheduler address and workers go into the provenance (key ``engine``).
 """
 
 from __future__ import annotations
@@ -24,13 +33,11 @@ import sys
 import tempfile
 import time
 import traceback
-from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass
 from pathlib import Path
 
 from .checks import CheckRow, GoldFile, evaluate, summarize
 from sandwich.errors import option_error
-from .interrupt import worker_init
 from .limits import (Estimate, admit, default_max_memory, fem_estimate, hsapt_estimate,
                      power_estimate)
 from .loader import Case, load_case, shipped_cases
@@ -75,14 +82,19 @@ def gold_path(case: Case) -> Path:
     return case.path.parent / "gold" / f"{case.path.stem}.json"
 
 
-def _run_study(case_path: str, study_name: str, quick: bool, figure_dir: str) -> StudyResult:
-    """Run one study in this process (also the worker of ``--jobs``)."""
+#: Study types that run their own points on the run's engine (from this process).
+ENGINE_STUDY_TYPES = ("sweep", "monte_carlo")
+
+
+def _run_study(case_path: str, study_name: str, quick: bool, figure_dir: str, engine=None,
+               samples: int | None = None) -> StudyResult:
+    """Run one study in this process (also the task of ``--jobs``)."""
     from .compute import STUDY_TYPES
 
     t0 = time.perf_counter()
     case = load_case(case_path)
     spec = case.sections["studies"][study_name]
-    ctx = RunContext(quick=quick, figure_dir=figure_dir)
+    ctx = RunContext(quick=quick, figure_dir=figure_dir, engine=engine, samples=samples)
     try:
         res = STUDY_TYPES[spec.type].run(case, spec, ctx)
         extra = set(res.quantities) - STUDY_TYPES[spec.type].quantities(spec.params)
@@ -115,7 +127,8 @@ class _Progress:
 
 def run(paths: list[str | Path] | None = None, out: str | Path = "report", *, quick: bool = False,
         jobs: int = 1, regen_gold: bool = False, provenance: dict | None = None,
-        progress: bool = True, max_memory: int | None = None) -> RunOutcome:
+        progress: bool = True, max_memory: int | None = None, scheduler: str | None = None,
+        samples: int | None = None) -> RunOutcome:
     """Run the studies of the given case files (default: every shipped case).
 
     Parameters
@@ -127,7 +140,8 @@ def run(paths: list[str | Path] | None = None, out: str | Path = "report", *, qu
     quick : bool
         CI-sized meshes and grids.
     jobs : int
-        Studies run in this many processes.
+        Studies (and sweep and Monte Carlo points) run in this many worker
+        processes of a LocalCluster (:class:`cases.uq.Engine`).
     regen_gold : bool
         Rewrite the gold values of these cases (each gold file atomically).
     provenance : dict, optional
@@ -137,6 +151,11 @@ def run(paths: list[str | Path] | None = None, out: str | Path = "report", *, qu
     max_memory : int, optional
         Bytes one study may take (times ``jobs``); default
         :func:`cases.limits.default_max_memory`.
+    scheduler : str, optional
+        ``tcp://HOST:PORT``: run the sweep and Monte Carlo points on this
+        running dask cluster (``--scheduler``).
+    samples : int, optional
+        The number of samples of every Monte Carlo study (``--samples``).
 
     Returns
     -------
@@ -161,10 +180,20 @@ def run(paths: list[str | Path] | None = None, out: str | Path = "report", *, qu
                    default_max_memory() if max_memory is None else max_memory)
 
     staging = staging_dir(out)
+    engine = None
     try:
         fig_dir = staging / "figures"
         fig_dir.mkdir()
-        results = _run_all(work, quick, jobs, str(fig_dir), progress)
+        engine = _engine(work, jobs, scheduler)
+        try:
+            results = _run_all(work, quick, engine, str(fig_dir), progress, samples)
+            engine_prov = engine.provenance()
+        except BaseException:
+            engine.terminate()   # an interruption: the workers go now
+            engine = None
+            raise
+        engine.close()
+        engine = None
         rows: list[CheckRow] = []
         ordered: list[StudyResult] = []
         for c in cases:
@@ -180,6 +209,7 @@ def run(paths: list[str | Path] | None = None, out: str | Path = "report", *, qu
             from reports.provenance import collect
 
             provenance = collect()
+        provenance = {**provenance, "engine": {**engine_prov, "jobs": jobs}}
         outcome = RunOutcome(
             case_infos=[CaseInfo(c.name, c.title, c.description, _display(c.path)) for c in cases],
             results=ordered, rows=rows, summary=summarize(rows), provenance=provenance,
@@ -189,14 +219,31 @@ def run(paths: list[str | Path] | None = None, out: str | Path = "report", *, qu
         write_report(outcome, staging)
         _replace_dir(staging, out)
     except BaseException:
+        if engine is not None:
+            engine.terminate()
         shutil.rmtree(staging, ignore_errors=True)
         raise
     return outcome
 
 
-def _run_all(work, quick: bool, jobs: int, fig_dir: str, progress: bool
-             ) -> dict[tuple[str, str], StudyResult]:
-    """Every study of ``work``, in this process or in ``jobs`` worker processes."""
+def _engine(work, jobs: int, scheduler: str | None):
+    """The run's engine: a running cluster, a LocalCluster of ``jobs`` workers, or
+    this process (``jobs = 1``, or nothing to run in parallel)."""
+    from .uq import INLINE, Engine
+
+    if scheduler is not None:
+        return Engine(scheduler)
+    uq = any(c.sections["studies"][n].type in ENGINE_STUDY_TYPES for c, n in work)
+    if jobs > 1 and (len(work) > 1 or uq):
+        return Engine(n_workers=jobs)
+    return Engine(INLINE)
+
+
+def _run_all(work, quick: bool, engine, fig_dir: str, progress: bool,
+             samples: int | None = None) -> dict[tuple[str, str], StudyResult]:
+    """Every study of ``work``: the others as tasks of the engine when it is a
+    LocalCluster (else in this process, in order), then the sweeps and Monte
+    Carlo studies from this process, their points on the engine."""
     prog = _Progress(len(work)) if progress else None
     if prog:
         prog.start([f"{c.name}.{n}" for c, n in work])
@@ -207,31 +254,27 @@ def _run_all(work, quick: bool, jobs: int, fig_dir: str, progress: bool
         if prog:
             prog.finished(res)
 
-    if jobs == 1 or len(work) <= 1:
-        for c, name in work:
+    uq = [(c, n) for c, n in work if c.sections["studies"][n].type in ENGINE_STUDY_TYPES]
+    plain = [(c, n) for c, n in work if (c, n) not in uq]
+    if engine.kind == "LocalCluster" and len(plain) > 1:
+        items = [(str(c.path), n, quick, fig_dir) for c, n in plain]
+        engine.map(_study_task, items, key_prefix="study",
+                   labels=[f"study {c.name}.{n}" for c, n in plain],
+                   on_result=lambda i, res: done((plain[i][0].name, plain[i][1]), res))
+    else:
+        for c, name in plain:
             done((c.name, name), _run_study(str(c.path), name, quick, fig_dir))
-        return results
-    pool = ProcessPoolExecutor(max_workers=jobs, initializer=worker_init)
-    try:
-        futs = {pool.submit(_run_study, str(c.path), name, quick, fig_dir): (c.name, name)
-                for c, name in work}
-        for fut in as_completed(futs):
-            done(futs[fut], fut.result())
-    except BaseException:
-        _terminate(pool)
-        raise
-    pool.shutdown()
+    for c, name in uq:
+        done((c.name, name), _run_study(str(c.path), name, quick, fig_dir, engine, samples))
     return results
 
 
-def _terminate(pool: ProcessPoolExecutor) -> None:
-    """Stop the worker processes now (SIGTERM) and wait for them to be gone."""
-    procs = list((getattr(pool, "_processes", None) or {}).values())
-    for p in procs:
-        p.terminate()
-    pool.shutdown(wait=False, cancel_futures=True)
-    for p in procs:
-        p.join(10)
+def _study_task(item: tuple) -> StudyResult:
+    """A study as a task of the engine (module level: the workers import it by name)."""
+    from threadpoolctl import threadpool_limits
+
+    with threadpool_limits(limits=1):  # one thread per worker process, as the points
+        return _run_study(*item)
 
 
 def _objects(obj, kind, depth: int = 0):

@@ -11,7 +11,7 @@ from cases.uq.spec import quantity_names, validate_study
 from cases.uq.study import run_sweep
 
 RAFT = CASES_DIR / "section4_raft.toml"
-PENDING = CASES_DIR / "uq_raft.toml.pending"
+UQ_RAFT = CASES_DIR / "uq_raft.toml"
 
 
 @pytest.fixture(scope="module")
@@ -120,10 +120,10 @@ def test_quantity_names_for_checks(raft_data):
 
 
 def test_the_shipped_uq_case_validates():
-    data = read_toml(PENDING)
+    data = read_toml(UQ_RAFT)
     kinds = {}
     for name, table in data["studies"].items():
-        spec = validate_study(table, data, source=str(PENDING), key_path=f"studies.{name}")
+        spec = validate_study(table, data, source=str(UQ_RAFT), key_path=f"studies.{name}")
         kinds[name] = spec.kind
         names = quantity_names(spec)
         for check in table.get("checks", []):

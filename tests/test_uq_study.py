@@ -147,7 +147,7 @@ def test_band_powers_equal_the_power_flow_and_beams_are_solved_once():
 
 
 def test_shipped_uq_case_runs_a_few_samples():
-    data = read_toml(CASES_DIR / "uq_raft.toml.pending")
+    data = read_toml(CASES_DIR / "uq_raft.toml")
     spec = dict(data["studies"]["scatter"])
     spec.pop("sensitivity")
     out = run_monte_carlo(data, spec, samples=3, quick=True, name="scatter", **INLINE)

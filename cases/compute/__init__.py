@@ -11,8 +11,9 @@ from __future__ import annotations
 from .base import StudyType
 from .modal import BeamReport, LossFactors, ModeShapes, Table2
 from .power import PowerClaims, PowerSpectra
+from .uq import MonteCarlo, Sweep
 
 __all__ = ["STUDY_TYPES", "StudyType"]
 
 STUDY_TYPES: dict[str, StudyType] = {t.name: t for t in (
-    Table2(), ModeShapes(), LossFactors(), BeamReport(), PowerSpectra(), PowerClaims())}
+    Table2(), ModeShapes(), LossFactors(), BeamReport(), PowerSpectra(), PowerClaims(), Sweep(), MonteCarlo())}

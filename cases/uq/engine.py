@@ -144,6 +144,7 @@ class Engine:
         self.client = None
         self.kind = "inline"
         self._workers_at_start: list = []
+        self._pids: list[int] = []
         if client is not None:
             self.client = client
             self.kind = "client"
@@ -164,20 +165,39 @@ class Engine:
         from distributed import Client, LocalCluster
 
         env = {"OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
-        self._cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
-                                     host="127.0.0.1", dashboard_address=":0",
-                                     scheduler_kwargs={"dashboard": False},
-                                     silence_logs=logging.CRITICAL, env=env)
-        self.client = Client(self._cluster)
-        self._own_client = True
-        self.kind = "LocalCluster"
-        self.client.wait_for_workers(n, timeout=60)
+        # The worker processes ignore SIGINT (inherited: a terminal's Ctrl-C reaches the
+        # whole process group; this process decides, and closes them), as the runner's
+        # worker processes always have (cases.interrupt.worker_init).
+        with _sigint_ignored():
+            self._cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
+                                         host="127.0.0.1", dashboard_address=":0",
+                                         scheduler_kwargs={"dashboard": False},
+                                         silence_logs=logging.CRITICAL, env=env)
+            self.client = Client(self._cluster)
+            self._own_client = True
+            self.kind = "LocalCluster"
+            self.client.wait_for_workers(n, timeout=60)
+        self._pids = sorted(self.client.run(os.getpid).values())
 
     # ------------------------------------------------------------- lifecycle
     def __enter__(self) -> "Engine":
         return self
 
     def __exit__(self, *exc) -> None:
+        self.close()
+
+    def terminate(self) -> None:
+        """Stop now: SIGTERM to the worker processes of the LocalCluster this
+        engine started (their running tasks are abandoned), then :meth:`close`.
+        For an interruption; a running cluster (``tcp://``) is left running,
+        only its tasks of this run are cancelled (by :meth:`map`)."""
+        import signal
+
+        for pid in self._pids:
+            try:
+                os.kill(pid, signal.SIGTERM)
+            except ProcessLookupError:
+                pass
         self.close()
 
     def close(self) -> None:
@@ -219,17 +239,29 @@ class Engine:
 
     # --------------------------------------------------------------- running
     def map(self, fn: Callable, items: Sequence, *, key_prefix: str = "task",
-            progress: Progress | None = None, labels: Sequence[str] | None = None) -> list:
-        """``[fn(item) for item in items]``, each call a task, in the items' order."""
+            progress: Progress | None = None, labels: Sequence[str] | None = None,
+            on_result: Callable[[int, Any], None] | None = None) -> list:
+        """``[fn(item) for item in items]``, each call a task, in the items' order.
+
+        ``on_result(i, result)`` is called as each task completes (in completion
+        order; the returned list is in the items' order). An exception in the
+        caller (an interruption) cancels the tasks not yet done.
+        """
         labels = list(labels) if labels is not None else [f"{key_prefix} {i}" for i in
                                                           range(len(items))]
         if self.client is None:
-            return _inline(lambda i: fn(items[i]), len(items), labels, progress)
+            def one(i):
+                r = fn(items[i])
+                if on_result is not None:
+                    on_result(i, r)
+                return r
+
+            return _inline(one, len(items), labels, progress)
         run = uuid.uuid4().hex[:12]
         futs = self.client.map(fn, list(items), key=[f"{key_prefix}-{run}-{i}"
                                                      for i in range(len(items))],
                                pure=False, retries=self.retries)
-        return self._gather(futs, labels, progress)
+        return self._gather(futs, labels, progress, on_result)
 
     def run_points(self, jobs: Sequence[PointJob], *, progress: Progress | None = None,
                    labels: Sequence[str] | None = None) -> tuple[list[dict], dict]:
@@ -279,7 +311,8 @@ class Engine:
                  "seconds": time.perf_counter() - t0}
         return results, stats
 
-    def _gather(self, futs: list, labels: list[str], progress: Progress | None) -> list:
+    def _gather(self, futs: list, labels: list[str], progress: Progress | None,
+                on_result: Callable[[int, Any], None] | None = None) -> list:
         from distributed import as_completed
 
         t0 = time.perf_counter()
@@ -292,6 +325,8 @@ class Engine:
                     exc = fut.exception()
                     raise UQError(f"{labels[i]} failed: {type(exc).__name__}: {exc}") from exc
                 done += 1
+                if on_result is not None:
+                    on_result(index[fut.key], fut.result())
                 if progress is not None:
                     el = time.perf_counter() - t0
                     progress(done, len(futs), el / done * (len(futs) - done))
@@ -300,6 +335,25 @@ class Engine:
             for f in futs:
                 if not f.done():
                     f.cancel()
+
+
+class _sigint_ignored:
+    """SIGINT ignored while the block runs (in the main thread; elsewhere a no-op)."""
+
+    def __enter__(self):
+        import signal
+        import threading
+
+        self._old = None
+        if threading.current_thread() is threading.main_thread():
+            self._old = signal.signal(signal.SIGINT, signal.SIG_IGN)
+        return self
+
+    def __exit__(self, *exc):
+        import signal
+
+        if self._old is not None:
+            signal.signal(signal.SIGINT, self._old)
 
 
 def _inline(call: Callable[[int], Any], n: int, labels: list[str],

@@ -157,7 +157,7 @@ def read_monte_carlo(t: Table, case) -> MonteCarloSpec:
     samples = t.integer("samples", minimum=2)
     quick = t.integer("quick_samples", default=min(samples, 256), minimum=2)
     design = t.string("design", default="sobol", choices=DESIGNS)
-    seed = t.integer("seed", minimum=0)
+    seed = t.integer("seed", minimum=0, maximum=2**32 - 1)  # numpy seeds: 32 bits
     percentiles = tuple(t.numbers("percentiles", default=[5.0, 50.0, 95.0], min_length=1))
     for i, q in enumerate(percentiles):
         if not 0.0 <= q <= 100.0:
