@@ -131,5 +131,5 @@ def test_the_shipped_uq_case_validates():
     assert kinds == {"scatter": "monte_carlo", "isolator_stiffness": "sweep",
                      "core_modulus": "sweep"}
     scatter = validate_study(data["studies"]["scatter"], data)
-    assert (scatter.samples, scatter.quick_samples) == (2048, 256)
+    assert (scatter.samples, scatter.quick_samples) == (512, 16)
     assert [p.name for p in scatter.parameters] == ["E_core", "G_core", "eta_core", "K2", "K4"]
