@@ -217,3 +217,49 @@ def test_jobs_2_runs_on_a_local_cluster_with_the_same_values(case_file, tmp_path
     assert eng["kind"] == "LocalCluster" and eng["jobs"] == 2
     assert eng["scheduler"].startswith("tcp://127.0.0.1:")
     assert len(eng["workers"]) == 2 and all(w["nthreads"] == 1 for w in eng["workers"])
+
+
+def _session_members(sid: int) -> list[int]:
+    """Live processes of a session (every descendant of a process started in a new session)."""
+    from pathlib import Path
+
+    found = []
+    for d in Path("/proc").iterdir():
+        if d.name.isdigit():
+            try:
+                stat = (d / "stat").read_text()
+            except OSError:
+                continue
+            fields = stat.rsplit(")", 1)[1].split()
+            if fields[0] != "Z" and int(fields[3]) == sid:
+                found.append(int(d.name))
+    return found
+
+
+@pytest.mark.parametrize("sig, status, group", [("SIGTERM", 143, False), ("SIGINT", 130, True)])
+def test_an_interrupted_jobs_2_run_leaves_no_dask_worker(tmp_path, sig, status, group):
+    """The engine's worker processes (dask spawns them: their command lines do not name
+    the report) are all gone after an interruption, and nothing is printed but one line."""
+    import os
+    import signal
+    import time
+
+    from test_cli_signals import APPENDIX_B, finish, start, wait_for_line
+
+    signum = getattr(signal, sig)
+    proc = start("run", APPENDIX_B, "--quick", "--out", tmp_path / "rep", "--jobs", "2",
+                 cwd=tmp_path)
+    wait_for_line(proc, "studies")
+    deadline = time.monotonic() + 60
+    while len(_session_members(proc.pid)) < 3 and time.monotonic() < deadline:
+        time.sleep(0.2)    # the runner and its two worker processes (at least)
+    assert len(_session_members(proc.pid)) >= 3
+    time.sleep(1.0)
+    (os.killpg if group else os.kill)(proc.pid, signum)
+    code, err = finish(proc)
+    assert code == status, err
+    assert "Traceback" not in err and err.strip().splitlines()[-1].startswith(
+        f"sandwich-vv: interrupted ({sig})")
+    time.sleep(0.5)
+    assert _session_members(proc.pid) == []
+    assert list(tmp_path.iterdir()) == []
