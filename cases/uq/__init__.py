@@ -51,14 +51,15 @@ def add_uq_arguments(parser: argparse.ArgumentParser) -> argparse.ArgumentParser
     """Add ``--scheduler`` and ``--samples`` to a command's parser.
 
     ``--scheduler tcp://HOST:PORT`` runs the studies' tasks on a running
-    dask cluster (default: a LocalCluster, one worker process per core, or
-    as many as ``--jobs``); ``--samples N`` overrides the number of samples
-    of every Monte Carlo study.
+    dask cluster (default, for ``sandwich-vv run``: a LocalCluster of
+    ``--jobs`` worker processes, or this process with ``--jobs 1``);
+    ``--samples N`` overrides the number of samples of every Monte Carlo study.
     """
     parser.add_argument("--scheduler", metavar="tcp://HOST:PORT", type=_scheduler, default=None,
-                        help="run sweeps and Monte Carlo samples on this running dask "
-                             "scheduler (default: a LocalCluster on this machine, one worker "
-                             f"process per core; {INLINE!r}: in this process)")
+                        help="run the points of sweeps and Monte Carlo studies on this running "
+                             "dask scheduler (default: --jobs N worker processes on this "
+                             f"machine, or this process with --jobs 1; {INLINE!r}: in this "
+                             "process)")
     parser.add_argument("--samples", metavar="N", type=_positive_int, default=None,
                         help="number of samples of every Monte Carlo study (overrides the "
                              "case file's samples / quick_samples)")
