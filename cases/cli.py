@@ -98,7 +98,8 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--quick", action="store_true",
                    help="CI-sized meshes and frequency grids (checks marked quick = false skip)")
     r.add_argument("--jobs", type=int, default=1, metavar="N",
-                   help="run independent studies in N parallel processes")
+                   help="run independent studies, and the points of sweeps and Monte Carlo "
+                        "studies, in N parallel worker processes (a dask LocalCluster)")
     r.add_argument("--regen-gold", action="store_true",
                    help="rewrite the non-regression gold values of the cases named, from this "
                         "run, on purpose")
@@ -109,6 +110,9 @@ def build_parser() -> argparse.ArgumentParser:
     from .history.cli import add_db_arguments, add_parsers
 
     add_db_arguments(r, allow_skip=True)
+    from cases.uq import add_uq_arguments  # --scheduler, --samples (sweeps, Monte Carlo)
+
+    add_uq_arguments(r)
     r.set_defaults(func=cmd_run)
     add_parsers(sub)  # history, compare
     return parser
@@ -162,6 +166,7 @@ def cmd_run(args) -> int:
         outcome = run(args.cases, args.out, quick=args.quick, jobs=args.jobs,
                       regen_gold=args.regen_gold, provenance=collect(argv),
                       progress=not args.no_progress, max_memory=max_memory(args),
+                      scheduler=args.scheduler, samples=args.samples,
                       report_extras=_history_sections(history) if history else None)
         if history is not None:
             _record(history, outcome)
