@@ -6,7 +6,6 @@ import json
 import numpy as np
 import pytest
 
-from cases.cli import main
 from cases.loader import load_case
 from sandwich.errors import CaseError
 
@@ -104,17 +103,11 @@ def small(tmp_path, patch="patch = 0.010"):
     return p
 
 
-def run(capsys, *argv):
-    code = main([str(a) for a in argv])
-    out, err = capsys.readouterr()
-    return code, out, err
-
-
-def test_full_fem_json_matches_solve(tmp_path, capsys):
+def test_full_fem_json_matches_solve(tmp_path, cli):
     from pfa import full_fem
 
     case = small(tmp_path)
-    code, out, err = run(capsys, "power", case, "--method", "full-fem", "--fmin", "5",
+    code, out, err = cli("power", case, "--method", "full-fem", "--fmin", "5",
                          "--fmax", "300", "--points", "7", "--json")
     assert code == 0, err
     data = json.loads(out)
@@ -134,9 +127,9 @@ def test_full_fem_json_matches_solve(tmp_path, capsys):
     assert np.all(P3 > 0) and np.all(P3 < P1)
 
 
-def test_full_fem_options_reach_the_solver(tmp_path, capsys):
+def test_full_fem_options_reach_the_solver(tmp_path, cli):
     case = small(tmp_path)
-    code, out, err = run(capsys, "power", case, "--method", "full-fem", "--points", "3",
+    code, out, err = cli("power", case, "--method", "full-fem", "--points", "3",
                          "--plane", "strain", "--nx", "90", "--ny-core", "3", "--patch",
                          "0.02", "--element", "q4i", "--json")
     assert code == 0, err
@@ -144,7 +137,7 @@ def test_full_fem_options_reach_the_solver(tmp_path, capsys):
     assert (mesh["plane"], mesh["element"], mesh["ny_core"], mesh["patch_m"]) == \
         ("strain", "q4i", 3, 0.02)
     assert mesh["nx"] >= 90 and mesh["h_max_m"] <= 0.4 / 90 + 1e-12
-    code, out, err = run(capsys, "power", case, "--method", "full-fem", "--points", "3")
+    code, out, err = cli("power", case, "--method", "full-fem", "--points", "3")
     assert code == 0, err
     assert "plane FE beams: beam q9" in out and "patch 10 mm" in out
 
@@ -158,14 +151,14 @@ def test_full_fem_options_reach_the_solver(tmp_path, capsys):
     (["--method", "full-fem", "--patch", "-0.01"], "--patch"),
     (["--method", "full-fem", "--patch", "0.5"], "--patch"),   # longer than the beam
 ])
-def test_full_fem_misuse(argv, option, capsys):
-    code, out, err = run(capsys, "power", SECTION4, *argv)
+def test_full_fem_misuse(argv, option, cli):
+    code, out, err = cli("power", SECTION4, *argv)
     assert code == 2 and out == ""
     assert option in err
 
 
-def test_full_fem_oversized_mesh_refused_with_estimate(capsys):
-    code, out, err = run(capsys, "power", SECTION4, "--method", "full-fem", "--nx", "10000000",
+def test_full_fem_oversized_mesh_refused_with_estimate(cli):
+    code, out, err = cli("power", SECTION4, "--method", "full-fem", "--nx", "10000000",
                          "--points", "5")
     assert code == 2 and out == ""
     assert "--nx" in err and "needs about" in err and "TB of memory" in err

@@ -13,7 +13,7 @@ import pytest
 from cases.history import HistoryError
 from cases.runner import _Progress
 
-from _cli_common import STIFF, one_study_case, run
+from _cli_common import STIFF, one_study_case
 
 
 @pytest.fixture
@@ -28,19 +28,19 @@ tolerance = { rel = 0.001 }
 """)
 
 
-def test_runs_are_recorded_and_the_second_report_says_what_changed(tmp_path, case, capsys):
+def test_runs_are_recorded_and_the_second_report_says_what_changed(tmp_path, case, cli):
     db = tmp_path / "h.sqlite"
-    code, _, err = run(capsys, "run", case, "--out", tmp_path / "r1", "--no-progress", "--db", db)
+    code, _, err = cli("run", case, "--out", tmp_path / "r1", "--no-progress", "--db", db)
     assert code == 0 and "recorded as run 1" in err
     md1 = (tmp_path / "r1" / "report.md").read_text()
     assert "No earlier run of this kind in the history database." in md1
-    code, _, err = run(capsys, "run", case, "--out", tmp_path / "r2", "--no-progress", "--db", db)
+    code, _, err = cli("run", case, "--out", tmp_path / "r2", "--no-progress", "--db", db)
     assert code == 0 and "recorded as run 2" in err
     md2 = (tmp_path / "r2" / "report.md").read_text()
     html2 = (tmp_path / "r2" / "index.html").read_text()
     assert "Compared with run 1" in md2 and "Compared with run 1" in html2
     assert 'id="trends"' in html2 and "<svg" in html2  # the headline check's sparkline
-    code, out, _ = run(capsys, "history", "--db", db, "--json")
+    code, out, _ = cli("history", "--db", db, "--json")
     runs = json.loads(out)["runs"]
     assert [r["id"] for r in runs] == [1, 2] and runs[1]["counts"]["checks"] == 11
     from cases.history import open_history
@@ -50,26 +50,26 @@ def test_runs_are_recorded_and_the_second_report_says_what_changed(tmp_path, cas
         assert set(run_info(h, 2)["study_seconds"]) == {"mini.table2_clamped"}
 
 
-def test_a_bad_db_is_exit_2_before_anything(tmp_path, case, capsys):
+def test_a_bad_db_is_exit_2_before_anything(tmp_path, case, cli):
     out = tmp_path / "rep"
-    code, _, err = run(capsys, "run", case, "--out", out, "--no-progress", "--db", tmp_path)
+    code, _, err = cli("run", case, "--out", out, "--no-progress", "--db", tmp_path)
     assert code == 2 and "--db" in err and "directory" in err
     assert not out.exists()
-    code, _, err = run(capsys, "run", case, "--out", out, "--no-db", "--db", tmp_path / "x")
+    code, _, err = cli("run", case, "--out", out, "--no-db", "--db", tmp_path / "x")
     assert code == 2 and not out.exists()
 
 
-def test_no_db_records_nothing(tmp_path, case, capsys, monkeypatch):
+def test_no_db_records_nothing(tmp_path, case, cli, monkeypatch):
     env_db = tmp_path / "env.sqlite"
     monkeypatch.setenv("SANDWICH_VV_DB", str(env_db))
-    code, _, err = run(capsys, "run", case, "--out", tmp_path / "r", "--no-progress", "--no-db")
+    code, _, err = cli("run", case, "--out", tmp_path / "r", "--no-progress", "--no-db")
     assert code == 0 and "recorded" not in err and not env_db.exists()
     assert "Since the last run" not in (tmp_path / "r" / "report.md").read_text()
-    code, _, err = run(capsys, "run", case, "--out", tmp_path / "r2", "--no-progress")
+    code, _, err = cli("run", case, "--out", tmp_path / "r2", "--no-progress")
     assert code == 0 and env_db.is_file() and "recorded as run 1" in err  # SANDWICH_VV_DB
 
 
-def test_a_database_failure_after_the_report_warns(tmp_path, case, capsys, monkeypatch):
+def test_a_database_failure_after_the_report_warns(tmp_path, case, cli, monkeypatch):
     import cases.history as history
 
     def broken(*a, **k):
@@ -77,7 +77,7 @@ def test_a_database_failure_after_the_report_warns(tmp_path, case, capsys, monke
 
     monkeypatch.setattr(history, "record_run", broken)
     out = tmp_path / "rep"
-    code, stdout, err = run(capsys, "run", case, "--out", out, "--no-progress",
+    code, stdout, err = cli("run", case, "--out", out, "--no-progress",
                             "--db", tmp_path / "h.sqlite")
     assert code == 0 and (out / "report.md").is_file() and "report in" in stdout
     assert "warning: the run was not recorded" in err and "disk I/O error" in err

@@ -7,7 +7,6 @@ import math
 import pytest
 
 from _uq_common import SDOF_ETA, SDOF_K, sdof_peak_hz
-from cases.cli import main
 from cases.loader import load_case
 from sandwich.errors import CaseError
 
@@ -119,12 +118,6 @@ def case_file(tmp_path):
     return p
 
 
-def run(capsys, *argv):
-    code = main([str(a) for a in argv])
-    out, err = capsys.readouterr()
-    return code, out, err
-
-
 def rows(out_dir):
     return {c["id"]: c for c in json.loads((out_dir / "summary.json").read_text())["checks"]}
 
@@ -149,9 +142,9 @@ def test_a_bad_check_or_parameter_is_refused_when_the_file_is_read(case_file, ol
     assert exc.value.key == key
 
 
-def test_statistics_are_checked_through_the_runner(case_file, tmp_path, capsys):
+def test_statistics_are_checked_through_the_runner(case_file, tmp_path, cli):
     out = tmp_path / "rep"
-    code, stdout, _ = run(capsys, "run", case_file, "--quick", "--out", out, "--no-progress")
+    code, stdout, _ = cli("run", case_file, "--quick", "--out", out, "--no-progress")
     assert code == 0, stdout
     r = rows(out)
     p95 = r["sdof_uq.mc.peak_p95[P1_peak_1]"]
@@ -171,9 +164,9 @@ def test_statistics_are_checked_through_the_runner(case_file, tmp_path, capsys):
     assert (eng["kind"], eng["scheduler"], eng["jobs"]) == ("inline", "inline", 1)
 
 
-def test_samples_overrides_n_and_the_count_check_follows(case_file, tmp_path, capsys):
+def test_samples_overrides_n_and_the_count_check_follows(case_file, tmp_path, cli):
     out = tmp_path / "rep"
-    code, stdout, _ = run(capsys, "run", case_file, "--quick", "--samples", "128", "--out", out,
+    code, stdout, _ = cli("run", case_file, "--quick", "--samples", "128", "--out", out,
                           "--no-progress")
     assert code == 0, stdout
     r = rows(out)
@@ -183,11 +176,11 @@ def test_samples_overrides_n_and_the_count_check_follows(case_file, tmp_path, ca
     assert "--samples 128" in (out / "report.md").read_text()
 
 
-def test_few_samples_are_honestly_off(case_file, tmp_path, capsys):
+def test_few_samples_are_honestly_off(case_file, tmp_path, cli):
     """24 samples: the count check follows them (PASS) and the 95th percentile, 3 % low,
     fails its 2 % tolerance instead of passing silently."""
     out = tmp_path / "rep"
-    code, stdout, _ = run(capsys, "run", case_file, "--quick", "--samples", "24", "--out", out,
+    code, stdout, _ = cli("run", case_file, "--quick", "--samples", "24", "--out", out,
                           "--no-progress")
     r = rows(out)
     assert code == 1 and r["sdof_uq.mc.no_sample_lost[P1_peak_1]"]["status"] == "PASS"
@@ -195,15 +188,15 @@ def test_few_samples_are_honestly_off(case_file, tmp_path, capsys):
     assert p95["status"] == "FAIL" and -0.04 < p95["error"] < -0.02
 
 
-def test_samples_below_two_is_a_usage_error(case_file, tmp_path, capsys):
-    code, _, err = run(capsys, "run", case_file, "--samples", "1", "--out", tmp_path / "rep")
+def test_samples_below_two_is_a_usage_error(case_file, tmp_path, cli):
+    code, _, err = cli("run", case_file, "--samples", "1", "--out", tmp_path / "rep")
     assert code == 2 and "--samples" in err and not (tmp_path / "rep").exists()
 
 
-def test_jobs_2_runs_on_a_local_cluster_with_the_same_values(case_file, tmp_path, capsys):
+def test_jobs_2_runs_on_a_local_cluster_with_the_same_values(case_file, tmp_path, cli):
     one, two = tmp_path / "one", tmp_path / "two"
-    code1, out1, _ = run(capsys, "run", case_file, "--quick", "--out", one, "--no-progress")
-    code2, out2, _ = run(capsys, "run", case_file, "--quick", "--out", two, "--no-progress",
+    code1, out1, _ = cli("run", case_file, "--quick", "--out", one, "--no-progress")
+    code2, out2, _ = cli("run", case_file, "--quick", "--out", two, "--no-progress",
                          "--jobs", "2")
     assert code1 == code2 == 0, out1 + out2
     r1, r2 = rows(one), rows(two)
