@@ -34,8 +34,9 @@ from sandwich.spectrum import (Completeness, IncompleteSpectrum, check_eigenpair
 __all__ = ["lowest_modes", "factorize", "BandedCholesky", "BandedLU", "bandwidth"]
 
 #: Largest pencil solved densely when no count closes (loss factors too large for
-#: the gaps of the spectrum).
-DENSE_FALLBACK = 4000
+#: the gaps of the spectrum); dense QZ takes about 10 s at this size here. A larger
+#: one returns its modes with completeness 'none' and a warning.
+DENSE_FALLBACK = 1500
 
 #: Largest ``n kd^2`` for a banded Cholesky (real) and a banded LU (complex, about
 #: eight times the work) before SuperLU is used instead.
@@ -163,9 +164,8 @@ def lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int, *, sigma: float,
     stiffness, ``Im K <= eta_max Re K``), or, with loss factors too large for
     the gaps of the spectrum, by the projection count; if that fails too, a
     pencil of at most :data:`DENSE_FALLBACK` unknowns is solved densely (every
-    eigenvalue), and a larger one raises
-    :class:`sandwich.spectrum.IncompleteSpectrum` rather than return a list
-    that may have a gap.
+    eigenvalue), and a larger one returns the modes found with completeness
+    ``none`` (not established), which :func:`fem.solve` turns into a warning.
 
     Parameters
     ----------
@@ -248,10 +248,14 @@ def lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int, *, sigma: float,
         return lowest_complete(solve, k, count_below=count_below,
                                eta_max=eta_max if is_complex else 0.0, n_rigid=n_rigid,
                                available=n - n_rigid - 2, fallback=fallback)
-    except IncompleteSpectrum:
-        if n > DENSE_FALLBACK:
-            raise
-        return _dense_all(K, M, k, n_rigid)
+    except IncompleteSpectrum as exc:
+        if n <= DENSE_FALLBACK:
+            return _dense_all(K, M, k, n_rigid)
+        # too large to solve densely in reasonable time: the k lowest found, marked
+        # unproven (completeness 'none', which fem.solve turns into a warning)
+        lam, X = solve(min(k + 2, n - n_rigid - 2))
+        return lam[:k], X[:, :k], Completeness("none", float(lam.real[k - 1]), 0, k + n_rigid,
+                                               k + n_rigid, 1, {"reason": str(exc)})
 
 
 def _dense_all(K, M, k, n_rigid):

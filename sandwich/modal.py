@@ -106,7 +106,7 @@ class ModalSolution(ABC):
     labels: list[str]
     discretization: dict
     completeness = None
-    warnings: list = []
+    warnings: tuple = ()
 
     @abstractmethod
     def skin_shapes(self, x: np.ndarray) -> SkinShapes:

@@ -326,7 +326,7 @@ def certify(lam: np.ndarray, k: int, count_below: Callable[[float], int], *, eta
     return None
 
 
-def check_eigenpairs(K, M, lam: np.ndarray, X: np.ndarray, *, residual: float = 1e-4,
+def check_eigenpairs(K, M, lam: np.ndarray, X: np.ndarray, *, residual: float = 1e-2,
                      independence: float = 1e-8) -> None:
     """Refuse computed pairs that could make a count close falsely.
 
@@ -336,10 +336,11 @@ def check_eigenpairs(K, M, lam: np.ndarray, X: np.ndarray, *, residual: float = 
     ``|K x - lambda M x| / (|K x| + |lambda| |M x|)`` below ``residual``) and
     the pairs must be linearly independent (the smallest eigenvalue of the
     Gram matrix ``X^H M X`` of the M-normalised vectors above
-    ``independence``). A spurious pair has a residual of order one; 1e-4
-    leaves room for the solves with ``K - sigma M`` on fine meshes of thin
-    stiff skins (condition numbers above 1e12), whose eigenvalues, taken as
-    Rayleigh quotients, are accurate to the residual squared.
+    ``independence``). A spurious pair has a residual of order one; 1e-2
+    leaves room for the solves with ``K - sigma M`` on slender beams of thin
+    stiff skins (condition numbers above 1e14: a 2 m beam of 0.2 mm skins on a
+    3 mm core keeps residuals of 4e-3), whose eigenvalues, taken as Rayleigh
+    quotients, are accurate to about the residual squared.
 
     Raises
     ------
@@ -488,8 +489,15 @@ def lowest_complete(solve: Callable[[int], tuple[np.ndarray, np.ndarray]], k: in
         r = lam.real
         gaps = (r[k:] - r[k - 1:-1]) / np.abs(r[k:])  # the widest gap past the k-th
         j = k + int(np.argmax(gaps)) if gaps.size and gaps.max() > CLUSTER_RTOL else None
-        if j is not None:
-            mu = 0.5 * (r[j - 1] + r[j])
+        mu = 0.5 * (r[j - 1] + r[j]) if j is not None else None
+        # the projection's bound is at least about (eta/2)^2 lam_next / (lam_next - mu) times
+        # the computed spectrum's scaled distance to the cut; where that estimate is already
+        # above 1, the elastic solve it needs is skipped (the caller's dense fallback follows)
+        if mu is not None and (0.5 * eta_max) ** 2 * 2.0 * max(
+                r[j - 1] / (mu - r[j - 1]), r[j] / (r[j] - mu)) >= 1.0:
+            missed = IncompleteSpectrum("the loss factors are too large for the gaps of the "
+                                        "spectrum, even for the projection count")
+        elif mu is not None:
             try:
                 count, detail = fallback(mu)
             except IncompleteSpectrum as exc:

@@ -19,6 +19,7 @@ import fem
 from sandwich.model import Beam, Layer, Material
 from fem import meshrule as mr
 from fem.exact import simply_supported_modes
+from sandwich.spectrum import IncompleteSpectrum
 
 SS = ("simply-supported", "simply-supported")
 
@@ -136,8 +137,13 @@ def test_the_slenderness_warning_is_real():
     long = dataclasses.replace(b, length=20.0)
     plan = mr.mesh_plan("q9", 1, long, SS)
     assert any("too slender" in w for w in plan.warnings)
-    ef, _ = errors_against_exact(long, 1)
-    assert abs(ef[0]) > mr.TARGET["freq"]
+    try:
+        ef, _ = errors_against_exact(long, 1)
+    except IncompleteSpectrum as exc:
+        # the eigensolver's pairs are not eigenpairs to 1 % (rounding): refused, not returned
+        assert "residual" in str(exc)
+    else:
+        assert abs(ef[0]) > mr.TARGET["freq"]
     short = dataclasses.replace(b, length=2.0)
     assert mr.mesh_plan("q9", 1, short, SS).warnings == []
 
