@@ -77,6 +77,7 @@ class RunContext:
     figure_prefix: str = "figures"  # their path relative to the report directory
     engine: Any = None  # the run's cases.uq.Engine (sweeps and Monte Carlo studies)
     samples: int | None = None  # --samples: every Monte Carlo study's N
+    progress: bool = False  # points done of N, with an ETA, on stderr (sweeps, Monte Carlo)
 
     def figure_path(self, name: str) -> tuple[str, str]:
         """(absolute path to write, path relative to the report) of a PNG."""

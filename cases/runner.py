@@ -87,14 +87,15 @@ ENGINE_STUDY_TYPES = ("sweep", "monte_carlo")
 
 
 def _run_study(case_path: str, study_name: str, quick: bool, figure_dir: str, engine=None,
-               samples: int | None = None) -> StudyResult:
+               samples: int | None = None, progress: bool = False) -> StudyResult:
     """Run one study in this process (also the task of ``--jobs``)."""
     from .compute import STUDY_TYPES
 
     t0 = time.perf_counter()
     case = load_case(case_path)
     spec = case.sections["studies"][study_name]
-    ctx = RunContext(quick=quick, figure_dir=figure_dir, engine=engine, samples=samples)
+    ctx = RunContext(quick=quick, figure_dir=figure_dir, engine=engine, samples=samples,
+                     progress=progress)
     try:
         res = STUDY_TYPES[spec.type].run(case, spec, ctx)
         extra = set(res.quantities) - STUDY_TYPES[spec.type].quantities(spec.params)
@@ -312,7 +313,8 @@ def _run_all(work, quick: bool, engine, fig_dir: str, progress: bool,
         for c, name in plain:
             done((c.name, name), _run_study(str(c.path), name, quick, fig_dir))
     for c, name in uq:
-        done((c.name, name), _run_study(str(c.path), name, quick, fig_dir, engine, samples))
+        done((c.name, name), _run_study(str(c.path), name, quick, fig_dir, engine, samples,
+                                        progress))
     return results
 
 

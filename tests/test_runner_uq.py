@@ -164,6 +164,14 @@ def test_statistics_are_checked_through_the_runner(case_file, tmp_path, cli):
     assert (eng["kind"], eng["scheduler"], eng["jobs"]) == ("inline", "inline", 1)
 
 
+def test_long_studies_show_points_done_of_n_with_an_eta(case_file, tmp_path, cli):
+    code, stdout, err = cli("run", case_file, "--quick", "--out", tmp_path / "rep")
+    assert code == 0, stdout
+    lines = [l for l in err.splitlines() if l.startswith("mc: points: ")]
+    assert lines and lines[-1].startswith(f"mc: points: {N_QUICK}/{N_QUICK}, ETA "), err
+    assert any(l.startswith("k: points: ") for l in err.splitlines()), err
+
+
 def test_samples_overrides_n_and_the_count_check_follows(case_file, tmp_path, cli):
     out = tmp_path / "rep"
     code, stdout, _ = cli("run", case_file, "--quick", "--samples", "128", "--out", out,

@@ -117,7 +117,8 @@ class Sweep(StudyType):
         res = StudyResult(spec.id, spec.title, spec.description)
         eng, own = _engine(ctx)
         try:
-            out = run_sweep(case, spec.params, engine=eng, quick=ctx.quick, name=spec.name)
+            out = run_sweep(case, spec.params, engine=eng, quick=ctx.quick, name=spec.name,
+                            progress=_progress(ctx, spec))
         finally:
             if own:
                 eng.close()
@@ -153,6 +154,7 @@ class MonteCarlo(StudyType):
         eng, own = _engine(ctx)
         try:
             out = run_monte_carlo(case, spec.params, engine=eng, quick=ctx.quick,
+                                  progress=_progress(ctx, spec),
                                   samples=ctx.samples, name=spec.name)
         finally:
             if own:
@@ -188,3 +190,12 @@ class MonteCarlo(StudyType):
 
 def _units(out) -> str:
     return ", ".join(f"{k} [{u}]" for k, u in out.units.items() if u) or "none"
+
+
+def _progress(ctx, spec):
+    """Points done of N with an ETA on stderr, when the run shows progress."""
+    if not ctx.progress:
+        return None
+    from ..uq.engine import stderr_progress
+
+    return stderr_progress(f"{spec.name}: points")
