@@ -13,7 +13,9 @@ import subprocess
 import tempfile
 from pathlib import Path
 
-LATEST = Path(__file__).resolve().parents[1] / "reports" / "latest"
+#: A fixed report (the one committed at e3d6e23: 565 checks, 77 KNOWN), so that these
+#: tests do not move when ``reports/latest`` is regenerated.
+LATEST = Path(__file__).resolve().parent / "data" / "report_e3d6e23"
 
 PROVENANCE = {
     "date_utc": "2026-12-01T02:00:00+00:00", "git_commit": "a" * 40, "git_dirty": False,

@@ -75,8 +75,12 @@ def test_generated_chains_are_consistent_reciprocal_balanced_and_passive(chain):
     assert np.all(P1 > 0), why
     # progressive == direct, powers (on the scale of the input power) and every
     # port force and velocity
+    # (on a floor of 1e-6 of the input power's peak: the two solves' round-off is
+    # relative to the chain's largest mobilities, and P1 of a generated chain spans 11
+    # decades over the grid; the 1e-9 then holds to 1.01e-9 at its tail, at 4e-13 W)
+    scale = np.maximum(P1, 1e-6 * np.max(P1))
     for k in p.power_w:
-        assert np.max(np.abs(p.power_w[k] - d.power_w[k]) / P1) < 1e-9, (why, k)
+        assert np.max(np.abs(p.power_w[k] - d.power_w[k]) / scale) < 1e-9, (why, k)
     for a, b in zip(p.response.f_in + p.response.v_in, d.response.f_in + d.response.v_in):
         if a.size:
             assert rel(a, b) < 1e-9, why

@@ -26,7 +26,9 @@ from reports.writer import render_markdown, write_report
 import _browser
 
 ROOT = Path(__file__).resolve().parents[1]
-LATEST = ROOT / "reports" / "latest"
+#: A fixed report (the one committed at e3d6e23: 565 checks, 77 KNOWN in 7 groups), so
+#: that these tests do not move when ``reports/latest`` is regenerated.
+LATEST = ROOT / "tests" / "data" / "report_e3d6e23"
 REQUIRE = bool(os.environ.get("SANDWICH_VV_REQUIRE_BROWSER"))
 
 
