@@ -225,10 +225,14 @@ def lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int, *, sigma: float,
         check_eigenpairs(K, M, lam, X)
         return lam, X
 
-    if not prove:
+    def unproven(detail=None):
+        """The k lowest the eigensolver finds, with completeness 'none'."""
         lam, X = solve(min(k + 2, n - n_rigid - 2))
         return lam[:k], X[:, :k], Completeness("none", float(lam.real[k - 1]), 0, k + n_rigid,
-                                               k + n_rigid)
+                                               k + n_rigid, 1, detail or {})
+
+    if not prove:
+        return unproven()
     K_elastic = K.real if is_complex else K
 
     def count_below(mu):
@@ -253,9 +257,7 @@ def lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int, *, sigma: float,
             return _dense_all(K, M, k, n_rigid)
         # too large to solve densely in reasonable time: the k lowest found, marked
         # unproven (completeness 'none', which fem.solve turns into a warning)
-        lam, X = solve(min(k + 2, n - n_rigid - 2))
-        return lam[:k], X[:, :k], Completeness("none", float(lam.real[k - 1]), 0, k + n_rigid,
-                                               k + n_rigid, 1, {"reason": str(exc)})
+        return unproven({"reason": str(exc)})
 
 
 def _dense_all(K, M, k, n_rigid):
