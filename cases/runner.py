@@ -231,7 +231,7 @@ def run(paths: list[str | Path] | None = None, out: str | Path = "report", *, qu
         fig_dir.mkdir()
         engine = _engine(work, jobs, scheduler)
         try:
-            results = _run_all(work, quick, engine, str(fig_dir), progress, samples)
+            results = _run_all(work, quick, engine, str(fig_dir), progress, samples, jobs)
             engine_prov = engine.provenance()
         except BaseException:
             engine.terminate()   # an interruption: the workers go now
@@ -288,11 +288,12 @@ def _engine(work, jobs: int, scheduler: str | None):
 
 
 def _run_all(work, quick: bool, engine, fig_dir: str, progress: bool,
-             samples: int | None = None) -> dict[tuple[str, str], StudyResult]:
+             samples: int | None = None, jobs: int = 1) -> dict[tuple[str, str], StudyResult]:
     """Every study of ``work``: the others as tasks of the engine when it is a
     LocalCluster (else in this process, in order), then the sweeps and Monte
     Carlo studies from this process, their points on the engine."""
-    prog = _Progress(len(work), jobs=getattr(engine, "n_workers", 1) or 1) if progress else None
+    parallel = engine.kind == "LocalCluster" and len(work) > 1
+    prog = _Progress(len(work), jobs=jobs if parallel else 1) if progress else None
     if prog:
         prog.start([f"{c.name}.{n}" for c, n in work])
     results: dict[tuple[str, str], StudyResult] = {}
