@@ -37,7 +37,7 @@ _LAZY = {
     **dict.fromkeys(("METHODS", "PowerResult", "chain_mobilities", "power_flow",
                      "stage_mobility"), "power"),
     **dict.fromkeys(("STUDIES", "Studies", "Study", "study"), "studies"),
-    **dict.fromkeys(("CLAIMS", "ClaimResult", "evaluate_claims"), "claims"),
+    **dict.fromkeys(("CLAIMS", "ClaimMetric", "evaluate_claims"), "claims"),
 }
 
 
@@ -60,5 +60,5 @@ __all__ = [
     "machine_mobility", "rigid_point_mobility", "isolator_mobility", "isolator_dissipation",
     "beam_mobility", "beam_modes", "modal_mobility", "port_modes",
     "build_full_model", "full_response",
-    "Study", "Studies", "STUDIES", "study", "ClaimResult", "CLAIMS", "evaluate_claims",
+    "Study", "Studies", "STUDIES", "study", "ClaimMetric", "CLAIMS", "evaluate_claims",
 ]

@@ -8,7 +8,20 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["level_db", "band_mask", "band_power", "band_change_db", "spread_db",
+#: The paper's frequency ranges [Hz]. It names no band edges: it calls the raft
+#: and base rigid "up to 50 Hz" (Sec. 4.5) and places "the medium-frequency range
+#: at about 100 Hz" (Sec. 4.6); the first elastic base and raft modes lie near
+#: 344 and 599 Hz. So low 1-50, medium 50-300, high 300-1000 Hz.
+LOW = (1.0, 50.0)
+MEDIUM = (50.0, 300.0)
+HIGH = (300.0, 1000.0)
+BANDS = (LOW, MEDIUM, HIGH)
+#: A peak stands out by at least this much [dB] (a factor of four in power) from
+#: the spectrum around it.
+PROMINENCE_DB = 6.0
+
+__all__ = ["LOW", "MEDIUM", "HIGH", "BANDS", "PROMINENCE_DB",
+           "level_db", "band_mask", "band_power", "band_change_db", "spread_db",
            "max_spread_db", "mean_spread_db", "peak_frequencies", "peak_levels_db",
            "settle_frequency"]
 
@@ -65,7 +78,7 @@ def mean_spread_db(f, spectra, band) -> float:
 
 
 def peak_frequencies(f: np.ndarray, p: np.ndarray, band: tuple[float, float] | None = None,
-                     prominence_db: float = 6.0) -> np.ndarray:
+                     prominence_db: float = PROMINENCE_DB) -> np.ndarray:
     """Frequencies of the peaks of a spectrum that stand out by at least
     ``prominence_db`` from the spectrum around them (scipy's prominence, on
     the level in dB), within the band.

@@ -40,8 +40,6 @@ KNOWN_IMPORTS: dict[tuple[str, str], str] = {}
 KNOWN_LONG = {
     "fem/meshrule.py": "the mesh rule and its calibration tables in one module; not yet split",
     "cases/history/db.py": "the history database (schema, queries, migrations) in one module",
-    "pfa/claims.py": "the 29 claims of Section 4 and their thresholds (which belong in the case "
-                     "file, issue 11); not yet split",
     "sandwich/spectrum.py": "the completeness proofs (inertia counts, continuation, projection) "
                             "in one module",
     "fem/ports.py": "the FE beam's port reduction (expansion, greedy frequency search) in one module",

@@ -1,12 +1,13 @@
 """Parameter studies and the Section 4 claims: the metrics, and the claims' plumbing."""
 
+import inspect
 import json
 
 import numpy as np
 import pytest
 
 from pfa import power_flow
-from pfa.claims import CLAIMS, ClaimResult, evaluate_claims
+from pfa.claims import CLAIMS, ClaimMetric, evaluate_claims, takes_band
 from pfa.metrics import (band_change_db, band_power, max_spread_db, mean_spread_db,
                          peak_frequencies, settle_frequency)
 from pfa.studies import STUDIES, Studies, study
@@ -56,17 +57,20 @@ def test_study_variants_change_only_their_parameter():
                             "raft_core_loss_factor"}
 
 
-def test_every_claim_returns_a_complete_result(studies):
+def test_every_claim_returns_its_metric_and_no_verdict(studies):
     results = evaluate_claims(studies)
     assert [r.name for r in results] == list(CLAIMS)
     for r in results:
-        assert isinstance(r, ClaimResult) and r.claim and r.metric
-        assert r.comparison in ("<=", ">=", "<", ">", "==", "in")
-        json.dumps(r.to_dict())
-    # some claims are physics the model must satisfy; they pass
+        assert isinstance(r, ClaimMetric) and r.claim and r.metric and r.section and r.figure
+        d = json.loads(json.dumps(r.to_dict()))
+        assert d["value"] == (None if np.isnan(r.value) else r.value)
+        # the verdict is the case file's: no threshold, comparison or pass flag here,
+        # and no claim takes a threshold argument
+        assert not {"threshold", "comparison", "passed"} & set(d)
+        assert not any("threshold" in p for p in inspect.signature(CLAIMS[r.name]).parameters)
     by = {r.name: r for r in results}
-    assert by["dissipation_along_chain"].passed
-    # its value by another route: what the stages dissipate (P1 - P3 = D1 + D2, the power balance)
+    # the dissipation claim's value by another route: what the stages dissipate
+    # (P1 - P3 = D1 + D2, the power balance)
     ref = studies.reference
     D = ref.dissipated_w
     by_stages = min(np.min((D["S1"] + D["S2"]) / ref.P(1)), np.min((D["S3"] + D["S4"]) / ref.P(3)))
@@ -74,16 +78,29 @@ def test_every_claim_returns_a_complete_result(studies):
     assert 0 < by_stages < 1
 
 
-def test_claim_thresholds_and_bands_are_arguments(studies):
+def test_claim_bands_are_arguments(studies):
     fn = CLAIMS["s2_identical_above_20hz"]
     r = fn(studies)
     # the three S2 stiffnesses' P5 lie 22 dB apart (median) at 20-50 Hz, more above: not identical
-    assert r.value > 22.0 and not r.passed
-    assert r.band_hz == (20.0, 1000.0) and r.threshold == 1.0
-    loose = fn(studies, threshold=1e3, band_hz=(100.0, 200.0))
-    assert loose.passed and loose.band_hz == (100.0, 200.0) and loose.value < r.value
+    assert r.value > 22.0 and r.band_hz == (20.0, 1000.0)
+    narrow = fn(studies, band_hz=(100.0, 200.0))
+    assert narrow.band_hz == (100.0, 200.0) and narrow.value < r.value
+    assert np.isclose(narrow.value, max_spread_db(F, list(studies["upper_isolator_stiffness"]
+                                                         .spectra("P5").values()), (100, 200)))
     with pytest.raises(KeyError):
         evaluate_claims(studies, {"no_such_claim": {}})
+
+
+def test_a_multi_band_claim_reads_the_papers_ranges_within_its_band(studies):
+    whole = CLAIMS["base_core_less_than_raft_core"](studies)
+    assert list(whole.details["per_band_db"]) == ["1-50 Hz", "50-300 Hz", "300-1000 Hz"]
+    low = CLAIMS["base_core_less_than_raft_core"](studies, band_hz=(1.0, 50.0))
+    assert list(low.details["per_band_db"]) == ["1-50 Hz"] and low.band_hz == (1.0, 50.0)
+    assert low.value == whole.details["per_band_db"]["1-50 Hz"]
+    # a band across two ranges clips both
+    two = CLAIMS["core_modulus_changes_whole_range"](studies, band_hz=(20.0, 100.0))
+    assert list(two.details["per_band_db"]) == ["20-50 Hz", "50-100 Hz"]
+    assert not takes_band("p5_peak_near_650hz") and takes_band("core_modulus_changes_whole_range")
 
 
 def test_the_650_hz_peak_is_the_first_raft_mode_and_its_loss_factor_is_not_small(studies):
@@ -92,4 +109,24 @@ def test_the_650_hz_peak_is_the_first_raft_mode_and_its_loss_factor_is_not_small
     71 % of the core's: the paper's 'very small modal damping' is not found."""
     r = CLAIMS["peak_650_small_modal_loss_factor"](studies)
     assert r.details["mode_kind"] == "flexural" and 590 < r.details["mode_hz"] < 610
-    assert 0.5 < r.value < 0.9 and not r.passed
+    assert 0.5 < r.value < 0.9
+
+
+@pytest.mark.parametrize("band,message", [
+    ("p5_peak_near_650hz = [600.0, 700.0]", "reads no band of its own"),
+    ("no_such = [1.0, 2.0]", "no such claim"),
+    ("core_loss_no_change_low = [50.0, 1.0]", "the lower"),
+])
+def test_a_case_file_band_for_a_claim_is_checked_when_read(tmp_path, band, message):
+    from sandwich.errors import CaseError
+    from cases.loader import CASES_DIR, load_case
+
+    text = (CASES_DIR / "section4_raft.toml").read_text()
+    anchor = 'frequencies = { points = 2000, quick_points = 500 }\n'
+    assert text.count(anchor) == 1
+    bad = tmp_path / "section4_raft.toml"
+    bad.write_text(text.replace(anchor, anchor + f"bands = {{ {band} }}\n"))
+    with pytest.raises(CaseError, match=message) as e:
+        load_case(bad)
+    assert "studies.claims.bands." + band.split()[0] in str(e.value)
+    assert str(bad) in str(e.value)

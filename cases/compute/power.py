@@ -46,7 +46,7 @@ def _read_grid(t: Table, key: str, system, default_quick: int) -> Grid:
 
 
 def _bands(first_elastic_hz: float, f: np.ndarray) -> dict:
-    from pfa.claims import HIGH, LOW, MEDIUM
+    from pfa.metrics import HIGH, LOW, MEDIUM
 
     return {"low": LOW, "medium": MEDIUM, "high": (HIGH[0], min(HIGH[1], float(f[-1]))),
             "below_raft_mode": (float(f[0]), first_elastic_hz)}
@@ -155,7 +155,7 @@ class PowerSpectra(StudyType):
         res.tables.append(ResultTable(
             "Band-integrated power (integral of P over f): progressive and full model",
             pd.DataFrame(band_rows), f"{spec.name}_bands",
-            note=f"Bands: the paper's low, medium and high frequency ranges as pfa.claims defines "
+            note=f"Bands: the paper's low, medium and high frequency ranges as pfa.metrics defines "
                  f"them, and the band below the raft's first elastic mode ({f_el:.0f} Hz, "
                  f"free-free). Compare the models on the same grid ({ff.size} frequencies): on "
                  f"coarser grids a band integral over sharp resonances carries quadrature error "
@@ -201,7 +201,7 @@ class PowerClaims(StudyType):
     name = "power_claims"
 
     def read_params(self, t: Table, case: Case) -> ClaimsParams:
-        from pfa.claims import CLAIMS
+        from pfa.claims import CLAIMS, takes_band
 
         name = _read_system(t, case)
         system = case.sections["systems"][name]
@@ -211,6 +211,10 @@ class PowerClaims(StudyType):
         for claim in bt.keys():
             if claim not in CLAIMS:
                 raise bt.error(claim, f"no such claim; claims are {', '.join(CLAIMS)}")
+            if not takes_band(claim):
+                raise bt.error(claim, "this claim's metric reads no band of its own (it follows "
+                                      "a peak); claims with a band are "
+                                      + ", ".join(n for n in CLAIMS if takes_band(n)))
             band = bt.numbers(claim, length=2, positive=True)
             bt.check(claim, band[0] < band[1], "the band's first frequency must be the lower")
             bands[claim] = tuple(band)
@@ -234,15 +238,12 @@ class PowerClaims(StudyType):
         studies = Studies(system, frequencies_hz=p.grid.values(system, ctx.quick))
         rows = []
         for name, fn in CLAIMS.items():
-            kwargs = {}
-            if name in p.bands:
-                kwargs["bands" if name == "base_core_less_than_raft_core" else "band_hz"] = p.bands[name]
-            c = fn(studies, **kwargs)
+            c = fn(studies, **({"band_hz": p.bands[name]} if name in p.bands else {}))
             res.add(f"claim.{name}", [c.value], [""], c.unit)
             rows.append({"claim": name, "section": c.section, "figure": c.figure,
                          "the paper says": c.claim, "metric": c.metric,
                          "band [Hz]": f"{c.band_hz[0]:g}-{c.band_hz[1]:g}", "value": c.value,
-                         "unit": c.unit, "pfa default threshold": f"{c.comparison} {c.threshold}"})
+                         "unit": c.unit})
         res.add("claims.values", [r["value"] for r in rows], [r["claim"] for r in rows])
         res.tables.append(ResultTable("The Section 4 claims as metrics", pd.DataFrame(rows),
                                       f"{spec.name}_claims",
