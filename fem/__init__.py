@@ -20,8 +20,11 @@ every ``sandwich-vv`` call that builds its parser) does not import scikit-fem.
 Examples
 --------
 >>> import fem
->>> from cases.loader import load_case, CASES_DIR
->>> beam = load_case(CASES_DIR / "appendix_b.toml").beams["appendix_b"]
+>>> from sandwich.model import Beam, Layer, Material
+>>> skin = Material("glass_ceramic", E=36e9, nu=0.3, rho=4400.0)
+>>> foam = Material("pvc", E=50e6, nu=0.25, rho=52.06, G=20e6)   # Appendix B
+>>> beam = Beam("appendix_b", 0.3, 0.02,
+...             Layer(skin, 5e-4), Layer(foam, 0.01905), Layer(skin, 5e-4))
 >>> s = fem.solve(beam, ("clamped", "clamped"), 1, element="q9", nx=40, ny_skin=1, ny_core=4)
 >>> s.kinds, round(float(s.frequency_hz[0]))
 (['flexural'], 422)

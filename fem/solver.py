@@ -101,8 +101,11 @@ def solve(beam: Beam, edges: tuple[str, str] = ("free", "free"), n_modes: int = 
 
     Examples
     --------
-    >>> from cases.loader import load_case, CASES_DIR
-    >>> beam = load_case(CASES_DIR / "appendix_b.toml").beams["appendix_b"]
+    >>> from sandwich.model import Beam, Layer, Material
+    >>> skin = Material("glass_ceramic", E=36e9, nu=0.3, rho=4400.0)
+    >>> foam = Material("pvc", E=50e6, nu=0.25, rho=52.06, G=20e6)   # Appendix B
+    >>> beam = Beam("appendix_b", 0.3, 0.02,
+    ...             Layer(skin, 5e-4), Layer(foam, 0.01905), Layer(skin, 5e-4))
     >>> s = solve(beam, ("free", "free"), 2, element="q4", nx=150, ny_skin=1, ny_core=10)
     >>> s.labels
     ['rigid-axial', 'rigid-translation', 'rigid-rotation', 'flexural', 'flexural']
