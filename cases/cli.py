@@ -107,10 +107,10 @@ def build_parser() -> argparse.ArgumentParser:
                    help="no progress on stderr (default: a progress bar on a terminal, "
                         "one line a study otherwise)")
     add_max_memory_option(r)
-    from .history.cli import add_db_arguments, add_parsers
+    from .history.parsers import add_db_arguments, add_parsers
 
     add_db_arguments(r, allow_skip=True)
-    from cases.uq import add_uq_arguments  # --scheduler, --samples (sweeps, Monte Carlo)
+    from cases.uq.options import add_uq_arguments  # --scheduler, --samples (sweeps, Monte Carlo)
 
     add_uq_arguments(r)
     r.set_defaults(func=cmd_run)

@@ -7,11 +7,34 @@ an SQLite file in the user's data directory. ``cases.history.compare.compare``
 compares two runs (or report directories); ``since_last_run`` and ``trend``
 give the run's own report its "since the last run" section and sparklines;
 :mod:`cases.history.cli` holds the ``history`` and ``compare`` subcommands.
+
+The names below load on first use (SQLAlchemy with them): building the command
+line's parser (every ``sandwich-vv`` call) imports only
+:mod:`cases.history.parsers`.
 """
 
-from .compare import load_side, since_last_run, trend
-from .db import (History, HistoryError, default_db_path, open_history, record_run,
-                 resolve_url)
+import importlib
 
-__all__ = ["History", "HistoryError", "default_db_path", "load_side",
+#: Drift threshold: a passing value that moved by more than this fraction of its tolerance.
+DEFAULT_DRIFT = 0.25
+
+_EXPORTS = {
+    **dict.fromkeys(("load_side", "since_last_run", "trend"), "compare"),
+    **dict.fromkeys(("History", "HistoryError", "default_db_path", "open_history", "record_run",
+                     "resolve_url"), "db"),
+}
+
+__all__ = ["History", "HistoryError", "default_db_path", "load_side", "DEFAULT_DRIFT",
            "open_history", "record_run", "resolve_url", "since_last_run", "trend"]
+
+
+def __getattr__(name: str):
+    if name in _EXPORTS:
+        value = getattr(importlib.import_module(f".{_EXPORTS[name]}", __name__), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def __dir__():
+    return sorted(set(globals()) | set(__all__))

@@ -36,6 +36,8 @@ from pathlib import Path
 
 from sqlalchemy import select
 
+from . import DEFAULT_DRIFT
+
 from .db import (History, HistoryError, NoHistoryError, checks, load_report_dir, open_history,
                  previous_run_id, resolve_run, run_checks, run_info, runs,
                  validate_checks, _REF, _read, check_dict)
@@ -44,8 +46,6 @@ __all__ = ["compare", "load_side", "since_last_run", "since_previous", "headline
            "HEADLINE_CHECKS", "trend", "is_run_ref", "DEFAULT_DRIFT",
            "FORMAT", "tolerance_scale"]
 
-#: Drift threshold: a passing value that moved by more than this fraction of its tolerance.
-DEFAULT_DRIFT = 0.25
 #: The ``format`` key of a comparison (and the marker of a compare report directory).
 FORMAT = "sandwich-vv-compare"
 _COUNT_KINDS = ("status", "drift", "known-size", "new", "removed")

@@ -13,16 +13,24 @@ Modules:
   the mean, Sobol indices;
 * :mod:`~cases.uq.engine`: the dask.distributed engine;
 * :mod:`~cases.uq.spec`: the ``sweep`` and ``monte_carlo`` study tables;
-* :mod:`~cases.uq.study`: :func:`run_sweep`, :func:`run_monte_carlo`.
+* :mod:`~cases.uq.study`: :func:`run_sweep`, :func:`run_monte_carlo`;
+* :mod:`~cases.uq.options`: the ``--scheduler`` and ``--samples`` options.
+
+The names below load on first use: building the command line's parser (every
+``sandwich-vv`` call) imports only :mod:`~cases.uq.options`, not scipy.stats,
+SALib or dask.
 """
 
 from __future__ import annotations
 
-import argparse
+import importlib
 
-from .engine import INLINE, Engine, UQError, default_workers, stderr_progress
-from .spec import MonteCarloSpec, SweepSpec, quantity_names, validate_study
-from .study import StudyOutput, run_monte_carlo, run_sweep
+_EXPORTS = {
+    **dict.fromkeys(("Engine", "UQError", "default_workers", "stderr_progress"), "engine"),
+    **dict.fromkeys(("MonteCarloSpec", "SweepSpec", "quantity_names", "validate_study"), "spec"),
+    **dict.fromkeys(("StudyOutput", "run_monte_carlo", "run_sweep"), "study"),
+    **dict.fromkeys(("INLINE", "add_uq_arguments", "engine_from_arguments"), "options"),
+}
 
 __all__ = ["Engine", "INLINE", "UQError", "default_workers", "stderr_progress",
            "SweepSpec", "MonteCarloSpec", "quantity_names", "validate_study",
@@ -30,42 +38,13 @@ __all__ = ["Engine", "INLINE", "UQError", "default_workers", "stderr_progress",
            "engine_from_arguments"]
 
 
-def _positive_int(text: str) -> int:
-    try:
-        n = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"must be a whole number, got {text!r}") from None
-    if n < 2:
-        raise argparse.ArgumentTypeError(f"must be at least 2, got {n}")
-    return n
+def __getattr__(name: str):
+    if name in _EXPORTS:
+        value = getattr(importlib.import_module(f".{_EXPORTS[name]}", __name__), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
-def _scheduler(text: str) -> str:
-    if text == INLINE or text.startswith("tcp://") or text.startswith("tls://"):
-        return text
-    raise argparse.ArgumentTypeError(
-        f"expected tcp://HOST:PORT (a running dask scheduler) or {INLINE!r}, got {text!r}")
-
-
-def add_uq_arguments(parser: argparse.ArgumentParser) -> argparse.ArgumentParser:
-    """Add ``--scheduler`` and ``--samples`` to a command's parser.
-
-    ``--scheduler tcp://HOST:PORT`` runs the studies' tasks on a running
-    dask cluster (default, for ``sandwich-vv run``: a LocalCluster of
-    ``--jobs`` worker processes, or this process with ``--jobs 1``);
-    ``--samples N`` overrides the number of samples of every Monte Carlo study.
-    """
-    parser.add_argument("--scheduler", metavar="tcp://HOST:PORT", type=_scheduler, default=None,
-                        help="run the points of sweeps and Monte Carlo studies on this running "
-                             "dask scheduler (default: --jobs N worker processes on this "
-                             f"machine, or this process with --jobs 1; {INLINE!r}: in this "
-                             "process)")
-    parser.add_argument("--samples", metavar="N", type=_positive_int, default=None,
-                        help="number of samples of every Monte Carlo study (overrides the "
-                             "case file's samples / quick_samples)")
-    return parser
-
-
-def engine_from_arguments(args: argparse.Namespace) -> Engine:
-    """The engine the parsed options ask for (``--scheduler``, ``--jobs``)."""
-    return Engine(getattr(args, "scheduler", None), n_workers=getattr(args, "jobs", None))
+def __dir__():
+    return sorted(set(globals()) | set(__all__))

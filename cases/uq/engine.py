@@ -47,12 +47,10 @@ import uuid
 from dataclasses import dataclass
 from typing import Any, Callable, Sequence
 
+from .options import INLINE
 from .quantities import evaluate, mode_requests, solve_modes
 
 __all__ = ["Engine", "PointJob", "default_workers", "stderr_progress", "UQError", "INLINE"]
-
-#: The scheduler address that runs every task in this process.
-INLINE = "inline"
 
 Progress = Callable[[int, int, float], None]
 
