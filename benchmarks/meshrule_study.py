@@ -1,5 +1,5 @@
 """Calibration study of fem.meshrule (run by hand; prints tables; the numbers are in
-fem/meshrule.py's docstring). Parts: estimate, default, sweep, edges, random.
+fem/meshrule/calibration.py's docstring). Parts: estimate, default, sweep, edges, random.
 
 python benchmarks/meshrule_study.py [part]
 """

@@ -190,6 +190,7 @@ def test_wave_estimate_errs_high_on_the_frequency_of_the_highest_mode():
         assert 0.97 * f_n < w.frequency_hz < 1.35 * f_n
 
 
-def test_docstring_examples():
-    result = doctest.testmod(mr)
+@pytest.mark.parametrize("module", [mr.estimates, mr.rule])
+def test_docstring_examples(module):
+    result = doctest.testmod(module)
     assert result.attempted > 0 and result.failed == 0
