@@ -43,8 +43,6 @@ KNOWN_LONG = {
                      "file, issue 11); not yet split",
     "sandwich/spectrum.py": "the completeness proofs (inertia counts, continuation, projection) "
                             "in one module",
-    "pfa/full_fem.py": "the FE full system, its fast path and the Fig. 5 / power_report "
-                       "comparisons in one module; not yet split",
 }
 
 
