@@ -38,7 +38,6 @@ KNOWN_IMPORTS: dict[tuple[str, str], str] = {}
 
 #: Source files over MAX_LINES, and why they remain.
 KNOWN_LONG = {
-    "cases/history/db.py": "the history database (schema, queries, migrations) in one module",
     "pfa/claims.py": "the 29 claims of Section 4 and their thresholds (which belong in the case "
                      "file, issue 11); not yet split",
     "sandwich/spectrum.py": "the completeness proofs (inertia counts, continuation, projection) "

@@ -38,7 +38,8 @@ from sqlalchemy import select
 
 from .db import (History, HistoryError, NoHistoryError, checks, load_report_dir, open_history,
                  previous_run_id, resolve_run, run_checks, run_info, runs,
-                 validate_checks, _REF, _read, check_dict)
+                 validate_checks, check_dict)
+from .queries import _REF, _read
 
 __all__ = ["compare", "load_side", "since_last_run", "since_previous", "headline_check_ids",
            "HEADLINE_CHECKS", "trend", "is_run_ref", "DEFAULT_DRIFT",

@@ -1,6 +1,6 @@
 """Alembic environment of the history database.
 
-Run programmatically by :func:`cases.history.db.migrate`, which hands over an
+Run programmatically by :func:`cases.history.connection.migrate`, which hands over an
 open connection (inside the transaction that holds the database's write lock)
 as ``config.attributes["connection"]``; no ``alembic.ini`` is needed. A
 developer may also run the ``alembic`` command with ``-x url=URL``.
@@ -9,7 +9,7 @@ developer may also run the ``alembic`` command with ``-x url=URL``.
 from alembic import context
 from sqlalchemy import create_engine
 
-from cases.history.db import metadata
+from cases.history.schema import metadata
 
 config = context.config
 
