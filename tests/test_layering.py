@@ -38,13 +38,8 @@ KNOWN_IMPORTS: dict[tuple[str, str], str] = {}
 
 #: Source files over MAX_LINES, and why they remain.
 KNOWN_LONG = {
-    "fem/meshrule.py": "the mesh rule and its calibration tables in one module; not yet split",
-    "cases/history/db.py": "the history database (schema, queries, migrations) in one module",
     "sandwich/spectrum.py": "the completeness proofs (inertia counts, continuation, projection) "
                             "in one module",
-    "fem/ports.py": "the FE beam's port reduction (expansion, greedy frequency search) in one module",
-    "pfa/full_fem.py": "the FE full system, its fast path and the Fig. 5 / power_report "
-                       "comparisons in one module; not yet split",
 }
 
 
