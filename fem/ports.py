@@ -32,8 +32,13 @@ tolerance over the whole frequency range (:mod:`fem.reduction`:
 
 Examples
 --------
->>> from cases.loader import load_case, CASES_DIR
->>> st = load_case(CASES_DIR / "section4_raft.toml").sections["systems"]["section4"].stages[4]
+>>> from sandwich.model import Beam, Layer, Material
+>>> from sandwich.systems import BeamStage, Ports
+>>> skin = Material("glass_ceramic", E=36e9, nu=0.3, rho=4400.0)
+>>> foam = Material("pvc_lossy", E=50e6, nu=0.25, rho=52.06, G=20e6, eta=0.05)
+>>> base = Beam("base", 0.3, 0.03, Layer(skin, 1e-3), Layer(foam, 0.02), Layer(skin, 1e-3))
+>>> st = BeamStage("base", base, ("clamped", "clamped"), Ports("top", (0.075, 0.15, 0.225)),
+...                patch=0.01)   # the Section 4 base
 >>> fb = fe_beam(st, nx=60, ny_core=4)
 >>> fb.rows_in.shape[0], round(float(-fb.rows_in.sum(axis=1).max()), 12)   # weights sum to 1
 (3, 1.0)

@@ -12,6 +12,7 @@ import numpy as np
 from sandwich.systems import BeamStage, System
 from fem.ports import DEFAULT_PATCH
 
+from ..metrics import BANDS  # the paper's low, medium and high ranges
 from ..power import PowerResult
 from .hsapt_patch import hsapt_patch_system
 from .system import DEFAULT_ELEMENT, default_mesh, solve, stage_patch
@@ -20,7 +21,6 @@ __all__ = ["BANDS", "band_powers", "power_balance", "compare_progressive", "patc
            "fig5_study", "band_rel", "power_report"]
 
 #: The frequency bands [Hz] of the Fig. 5 comparison (those of the claims' metrics).
-BANDS = ((1.0, 50.0), (50.0, 300.0), (300.0, 1000.0))
 
 
 def band_powers(result: PowerResult, bands=BANDS) -> dict:
