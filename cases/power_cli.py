@@ -183,8 +183,9 @@ def cmd_power(args) -> int:
         out = {"case": str(args.case), **result.to_dict()}
         if fem is not None:
             out["mesh"] = result.discretization["beams"]
-        json.dump(out, sys.stdout)
-        sys.stdout.write("\n")
+        # json.dumps, not json.dump: only the one-shot call uses the C encoder
+        # (22 000 floats: 0.01 s against 0.17 s)
+        sys.stdout.write(json.dumps(out) + "\n")
     else:
         print(format_power_table(result, case_name=str(args.case)))
     return 0
