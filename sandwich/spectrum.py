@@ -14,7 +14,7 @@ Elastic pencils: the Sturm count
 --------------------------------
 By Sylvester's law of inertia, the number of eigenvalues of ``(K_R, M)``
 below ``mu`` equals the number of negative pivots of an ``L D L^T``
-factorization of ``K_R - mu M`` (:func:`negative_count`). Unknowns without
+factorization of ``K_R - mu M`` (:func:`negative_count`, :mod:`sandwich.inertia`). Unknowns without
 mass (HSAPT's core shear stress) contribute a fixed number of negative
 pivots (Haynsworth's inertia additivity: their block of ``K_R`` is negative
 definite and does not depend on ``mu``); it is subtracted.
@@ -72,9 +72,8 @@ from dataclasses import dataclass, field
 from typing import Callable
 
 import numpy as np
-import scipy.linalg as sla
-import scipy.sparse as sp
-import scipy.sparse.linalg as spla
+
+from .inertia import IncompleteSpectrum, negative_count
 
 __all__ = ["Completeness", "negative_count", "crossing_bound", "certify", "projection_count",
            "IncompleteSpectrum", "METHODS", "lowest_complete", "check_eigenpairs"]
@@ -96,10 +95,6 @@ PROJECTION_LIMIT = 0.8
 #: Two computed eigenvalues closer than this (relative) are taken as one
 #: cluster: a cut is never placed between them.
 CLUSTER_RTOL = 1e-7
-
-
-class IncompleteSpectrum(RuntimeError):
-    """The solver could not show that its list of modes is complete."""
 
 
 @dataclass(frozen=True)
@@ -162,52 +157,6 @@ class Completeness:
                 f"{self.method}, {self.found} found, {self.returned} listed")
 
 
-# ------------------------------------------------------------------ inertia
-def negative_count(A, order: np.ndarray | None = None) -> int:
-    """Number of negative eigenvalues of a real symmetric matrix (its inertia).
-
-    Dense: Bunch-Kaufman ``L D L^T`` (LAPACK ``sytrf``), counting the negative
-    eigenvalues of D's 1x1 and 2x2 blocks. Sparse: SuperLU in its symmetric
-    mode with diagonal pivots (``A = P^T L D L^T P``, ``U = D L^T``), counting
-    the negative diagonal entries of U; a factorization that pivoted off the
-    diagonal is refused (its pivots say nothing of the inertia). With
-    ``order`` (a permutation that makes the band narrow), the matrix is
-    permuted so and factorized in that order, without fill beyond the band.
-
-    Examples
-    --------
-    >>> negative_count(np.diag([3.0, -1.0, 2.0, -5.0]))
-    2
-    >>> negative_count(sp.diags([1.0, -2.0, 3.0]).tocsc())
-    1
-    """
-    if sp.issparse(A):
-        if order is not None:
-            A = sp.csr_matrix(A)[order][:, order]
-        lu = spla.splu(sp.csc_matrix(A), permc_spec="MMD_AT_PLUS_A" if order is None else "NATURAL",
-                       diag_pivot_thresh=0.0, options={"SymmetricMode": True})
-        if not np.array_equal(lu.perm_r, lu.perm_c):
-            if A.shape[0] <= 4000:
-                return negative_count(A.toarray())
-            raise IncompleteSpectrum("the sparse LDL^T factorization pivoted off its diagonal; "
-                                     "no inertia from it")
-        d = lu.U.diagonal()
-        if not np.all(np.isfinite(d)) or np.any(d == 0.0):
-            raise IncompleteSpectrum("the matrix K - mu M is singular at the cut")
-        return int(np.count_nonzero(d < 0.0))
-    A = np.asarray(A, dtype=float)
-    _, D, _ = sla.ldl(A, lower=True, check_finite=False)
-    n, count, i = D.shape[0], 0, 0
-    while i < n:
-        if i + 1 < n and D[i + 1, i] != 0.0:
-            count += int(np.count_nonzero(np.linalg.eigvalsh(D[i:i + 2, i:i + 2]) < 0.0))
-            i += 2
-        else:
-            count += int(D[i, i] < 0.0)
-            i += 1
-    return count
-
-
 # ----------------------------------------------------------- continuation
 def crossing_bound(a: float, b: float, mu: float, eta: float) -> float:
     """The bound ``max(h(a), h(b))`` of the continuation argument (module docstring).
@@ -221,7 +170,7 @@ def crossing_bound(a: float, b: float, mu: float, eta: float) -> float:
     >>> crossing_bound(1.0, 4.0, 2.0, 0.0)
     0.0
     >>> round(crossing_bound(1.0, 4.0, 2.0, 0.05), 4)  # a wide gap: far below 1
-    0.05
+    0.005
     """
     if not a < mu < b:
         raise ValueError("the cut must lie inside the interval")

@@ -38,8 +38,6 @@ KNOWN_IMPORTS: dict[tuple[str, str], str] = {}
 
 #: Source files over MAX_LINES, and why they remain.
 KNOWN_LONG = {
-    "sandwich/spectrum.py": "the completeness proofs (inertia counts, continuation, projection) "
-                            "in one module",
 }
 
 

@@ -1,0 +1,164 @@
+"""Inertia of real symmetric matrices: the Sturm counts of the completeness proofs.
+
+By Sylvester's law of inertia the number of eigenvalues of a pencil
+``(K, M)``, ``M > 0``, below ``mu`` is the number of negative eigenvalues of
+``K - mu M``, read off an ``L D L^T`` factorization (:func:`negative_count`).
+
+* Dense: Bunch-Kaufman (LAPACK ``sytrf``).
+* Sparse, with a band-narrowing order (the FE meshes, numbered along the
+  span): the permuted matrix of half bandwidth ``kd``, cut into diagonal
+  blocks of size ``kd``, is block tridiagonal, and its block ``L D L^T``
+  (:func:`block_negative_count`) has the Schur complements
+  ``S_1 = A_11``, ``S_(i+1) = A_(i+1,i+1) - A_(i,i+1)^T S_i^-1 A_(i,i+1)``
+  as its diagonal blocks, so that (Haynsworth's inertia additivity)
+  ``inertia(A) = sum_i inertia(S_i)``; each ``S_i`` is counted by a dense
+  Bunch-Kaufman factorization, pivoting within the block. Dense level-3
+  BLAS on blocks of about a hundred: on the 600 x 48 q4 mesh (58,898
+  unknowns, kd = 101) about half the time of SuperLU on the same band.
+* Sparse without an order: SuperLU in its symmetric mode with diagonal
+  pivots (``A = P^T L D L^T P``, ``U = D L^T``), counting the negative
+  diagonal entries of U; a factorization that pivoted off the diagonal is
+  refused (its pivots say nothing of the inertia).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.linalg as sla
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+from scipy.linalg import lapack
+
+__all__ = ["negative_count", "block_negative_count", "band_blocks", "IncompleteSpectrum"]
+
+
+class IncompleteSpectrum(RuntimeError):
+    """The solver could not show that its list of modes is complete (here: no
+    inertia from the pivots of a singular matrix). Re-exported by
+    :mod:`sandwich.spectrum`."""
+
+
+def band_blocks(A, order: np.ndarray | None = None, b: int | None = None):
+    """The block-tridiagonal form of a sparse matrix permuted by ``order``.
+
+    Returns ``(D, U, b)``: the diagonal blocks ``D`` (nb, b, b) and the
+    super-diagonal blocks ``U`` (nb - 1, b, b) of ``A[order][:, order]``,
+    ``b`` at least its half bandwidth (so that no other block is nonzero);
+    the last block is padded with an identity (positive pivots, which change
+    no count and no solve).
+    """
+    A = sp.coo_matrix(A)
+    A.sum_duplicates()
+    n = A.shape[0]
+    if order is None:
+        r, c = A.row, A.col
+    else:
+        inv = np.empty(n, dtype=np.int64)
+        inv[np.asarray(order)] = np.arange(n)
+        r, c = inv[A.row], inv[A.col]
+    kd = int(np.max(np.abs(r - c))) if r.size else 0
+    b = max(b or kd, kd, 1)
+    nb = -(-n // b)
+    D = np.zeros((nb, b, b), dtype=A.dtype)
+    U = np.zeros((max(nb - 1, 0), b, b), dtype=A.dtype)
+    bi, bj = r // b, c // b
+    d = bi == bj
+    D[bi[d], r[d] % b, c[d] % b] = A.data[d]
+    u = bj == bi + 1
+    U[bi[u], r[u] % b, c[u] % b] = A.data[u]
+    pad = nb * b - n
+    if pad:
+        idx = np.arange(b - pad, b)
+        D[-1, idx, idx] = 1.0
+    return D, U, b
+
+
+def _negatives_of_sytrf(ldu: np.ndarray, ipiv: np.ndarray) -> int:
+    """Negative eigenvalues of the block-diagonal D of a lower ``sytrf`` factor."""
+    d = np.diagonal(ldu)
+    two = ipiv < 0  # the two rows of a 2x2 block both carry the same negative pivot index
+    count = int(np.count_nonzero(d[~two] < 0.0))
+    s = np.flatnonzero(two)[::2]
+    if s.size:
+        a, c, off = d[s], d[s + 1], ldu[s + 1, s]
+        det = a * c - off * off
+        count += int(np.count_nonzero(det < 0.0)) + 2 * int(np.count_nonzero((det > 0.0) & (a < 0.0)))
+        if np.any(det == 0.0):
+            raise IncompleteSpectrum("a singular 2x2 pivot")
+    return count
+
+
+def block_negative_count(A, order: np.ndarray | None = None) -> int:
+    """Negative eigenvalues of a sparse real symmetric A by a block ``L D L^T``
+    in the band order ``order`` (module docstring).
+
+    Examples
+    --------
+    >>> A = sp.diags([[-1.0] * 9, [2.0, -3.0, 2.0, 2.0, -0.5, 2.0, 2.0, 2.0, 2.0, 2.0],
+    ...               [-1.0] * 9], [-1, 0, 1]).tocsr()
+    >>> block_negative_count(A) == int(np.sum(np.linalg.eigvalsh(A.toarray()) < 0))
+    True
+    """
+    D, U, b = band_blocks(A, order)
+    lwork = int(lapack.dsytrf_lwork(b)[0])
+    count, S = 0, D[0]
+    for i in range(D.shape[0]):
+        if not np.all(np.isfinite(S)):
+            raise IncompleteSpectrum("a non-finite Schur complement")
+        ldu, ipiv, info = lapack.dsytrf(S, lower=1, lwork=lwork)
+        if info > 0:
+            raise IncompleteSpectrum("an exactly singular pivot block")
+        count += _negatives_of_sytrf(ldu, ipiv)
+        if i + 1 < D.shape[0]:
+            X, info = lapack.dsytrs(ldu, ipiv, U[i], lower=1)
+            S = D[i + 1] - U[i].T @ X
+    return count
+
+
+def negative_count(A, order: np.ndarray | None = None) -> int:
+    """Number of negative eigenvalues of a real symmetric matrix (its inertia).
+
+    Dense: Bunch-Kaufman ``L D L^T`` (LAPACK ``sytrf``), counting the negative
+    eigenvalues of D's 1x1 and 2x2 blocks. Sparse with ``order`` (a
+    permutation that makes the band narrow): the block ``L D L^T`` of
+    :func:`block_negative_count`. Sparse without: SuperLU with diagonal
+    pivots (module docstring).
+
+    Raises
+    ------
+    IncompleteSpectrum
+        When the matrix is singular at the cut, or SuperLU pivoted off its
+        diagonal on a matrix too large to count densely.
+
+    Examples
+    --------
+    >>> negative_count(np.diag([3.0, -1.0, 2.0, -5.0]))
+    2
+    >>> negative_count(sp.diags([1.0, -2.0, 3.0]).tocsc())
+    1
+    """
+    if sp.issparse(A):
+        if order is not None:
+            return block_negative_count(A, order)
+        lu = spla.splu(sp.csc_matrix(A), permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0,
+                       options={"SymmetricMode": True})
+        if not np.array_equal(lu.perm_r, lu.perm_c):
+            if A.shape[0] <= 4000:
+                return negative_count(A.toarray())
+            raise IncompleteSpectrum("the sparse LDL^T factorization pivoted off its diagonal; "
+                                "no inertia from it")
+        d = lu.U.diagonal()
+        if not np.all(np.isfinite(d)) or np.any(d == 0.0):
+            raise IncompleteSpectrum("the matrix K - mu M is singular at the cut")
+        return int(np.count_nonzero(d < 0.0))
+    A = np.asarray(A, dtype=float)
+    _, D, _ = sla.ldl(A, lower=True, check_finite=False)
+    n, count, i = D.shape[0], 0, 0
+    while i < n:
+        if i + 1 < n and D[i + 1, i] != 0.0:
+            count += int(np.count_nonzero(np.linalg.eigvalsh(D[i:i + 2, i:i + 2]) < 0.0))
+            i += 2
+        else:
+            count += int(D[i, i] < 0.0)
+            i += 1
+    return count

@@ -1,0 +1,93 @@
+"""The block L D L^T inertia of sandwich.inertia (the Sturm counts of the FE proofs).
+
+``negative_count(A, order)`` of a sparse matrix with a band order is the
+block-tridiagonal L D L^T of :func:`sandwich.inertia.block_negative_count`
+(it was SuperLU with diagonal pivots in the band order). It must count the
+negative eigenvalues exactly: against ``eigvalsh`` on random banded
+symmetric matrices (any order that makes the band narrow, blocks that do not
+divide n, 2 x 2 pivots), against SuperLU's count and a dense solve on an FE
+pencil, and it refuses a singular matrix.
+"""
+
+import numpy as np
+import pytest
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+import scipy.linalg as sla
+
+from cases.loader import CASES_DIR, load_case
+from fem.assembly import assemble
+from fem.mesh import SandwichMesh
+from sandwich.inertia import band_blocks, block_negative_count, negative_count
+from sandwich.spectrum import IncompleteSpectrum
+
+
+def banded(n, kd, rng, zero_diagonal=False):
+    A = np.zeros((n, n))
+    for k in range(1, kd + 1):
+        v = rng.standard_normal(n - k)
+        A += np.diag(v, k) + np.diag(v, -k)
+    if not zero_diagonal:
+        A += np.diag(rng.standard_normal(n) * max(kd, 1))
+    return A
+
+
+@pytest.mark.parametrize("n, kd", [(1, 0), (7, 1), (50, 3), (61, 7), (200, 12)])
+@pytest.mark.parametrize("seed", range(4))
+def test_block_count_is_the_inertia(n, kd, seed):
+    rng = np.random.default_rng(seed)
+    A = banded(n, kd, rng)
+    exact = int(np.sum(np.linalg.eigvalsh(A) < 0))
+    assert block_negative_count(sp.csr_matrix(A)) == exact
+    # the same matrix with its unknowns shuffled, and the order that undoes it
+    perm = rng.permutation(n)
+    inv = np.empty(n, int)
+    inv[perm] = np.arange(n)
+    B = sp.csr_matrix(A[np.ix_(inv, inv)])  # B[perm][:, perm] == A
+    assert negative_count(B, perm) == exact
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_two_by_two_pivots(seed):
+    """A zero diagonal forces Bunch-Kaufman's 2 x 2 pivots inside the blocks."""
+    A = banded(40, 3, np.random.default_rng(seed), zero_diagonal=True)
+    assert block_negative_count(sp.csr_matrix(A)) == int(np.sum(np.linalg.eigvalsh(A) < 0))
+
+
+def test_blocks_reassemble_the_matrix():
+    A = banded(23, 4, np.random.default_rng(1))
+    D, U, b = band_blocks(sp.csr_matrix(A))
+    assert b == 4 and D.shape == (6, 4, 4) and U.shape == (5, 4, 4)
+    full = np.zeros((24, 24))
+    for i in range(6):
+        full[4 * i:4 * i + 4, 4 * i:4 * i + 4] = D[i]
+    for i in range(5):
+        full[4 * i:4 * i + 4, 4 * i + 4:4 * i + 8] = U[i]
+        full[4 * i + 4:4 * i + 8, 4 * i:4 * i + 4] = U[i].T
+    assert np.array_equal(full[:23, :23], A) and full[23, 23] == 1.0
+
+
+def test_singular_is_refused():
+    A = sp.csr_matrix(np.diag([1.0, 0.0, 2.0]))
+    with pytest.raises(IncompleteSpectrum):
+        block_negative_count(A)
+
+
+def test_fe_pencil_counts():
+    """q4 on a small Appendix B mesh, free-free (3 rigid modes): the counts at cuts between
+    the eigenvalues, by the block L D L^T, by SuperLU in the band order (the former code)
+    and by a dense solve."""
+    beam = load_case(CASES_DIR / "appendix_b.toml").beams["appendix_b"]
+    lm = assemble(SandwichMesh.of(beam, 30, 1, 4), "q4")
+    K, M = lm.storage.tocsr(), lm.mass.tocsr()
+    loc = lm.basis.doflocs
+    order = np.lexsort((loc[1], loc[0]))
+    lam = sla.eigh(K.toarray(), M.toarray(), eigvals_only=True)
+    for j in (3, 4, 10, 25, 60):
+        mu = 0.5 * (lam[j - 1] + lam[j])
+        A = (K - mu * M).tocsr()
+        Ap = A[order][:, order].tocsc()
+        lu = spla.splu(Ap, permc_spec="NATURAL", diag_pivot_thresh=0.0,
+                       options={"SymmetricMode": True})
+        superlu = int(np.count_nonzero(lu.U.diagonal() < 0))
+        assert negative_count(A, order) == superlu == j
