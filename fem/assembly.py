@@ -10,6 +10,21 @@ scales with its moduli), so the complex stiffness is exactly
 
 two real assemblies, the second only when a layer is lossy.
 
+Elements are computed once per distinct element: on a tensor mesh of layers
+most elements are bitwise copies of a few (on the 600 x 48 q4 mesh 2,173
+distinct of 28,800), so scikit-fem's own kernel is evaluated on one
+representative of each (the elements whose basis values, gradients,
+quadrature weights and parameters are bitwise equal: :func:`distinct_elements`)
+and the results are copied to the others, in scikit-fem's order of the
+triplets. The matrices are then bitwise those of ``form.assemble`` on the
+whole basis (``tests/test_fem_assembly.py``), so no frequency moves; on that
+mesh the assembly takes 0.23 s instead of 0.38 s. q9's elements hardly repeat
+bit for bit, so they are all computed. (Closed-form bilinear rectangles in
+plain NumPy were measured too: 0.11 s, but their different rounding moves the
+q4 frequencies of the paper's mesh by 1e-10 to 6e-10 relative, and of the
+600 x 48 mesh by up to 5e-9: round-off, which these ill-conditioned low modes
+amplify, yet above the 1e-10 to which the report's values are held.)
+
 For q4i the stiffness is assembled element by element on the enriched basis
 and the incompatible modes are condensed out element by element,
 ``K_e = K_cc - K_ci K_ii^-1 K_ic``, vectorised over the elements; the
@@ -19,12 +34,14 @@ compatible basis (:attr:`FeMatrices.basis`).
 
 from __future__ import annotations
 
+import copy
 from dataclasses import dataclass
 
 import numpy as np
 import scipy.sparse as sp
 from skfem import Basis, ElementVector
 from skfem.assembly import CellBasis
+from skfem.element import DiscreteField
 
 from sandwich.model import Beam
 
@@ -34,7 +51,7 @@ from .forms import mass, stiffness, stiffness_bbar
 from .mesh import LAYERS, SandwichMesh
 
 __all__ = ["FeMatrices", "assemble", "stiffness_matrix", "mass_matrix", "condense_incompatible",
-           "MODULI"]
+           "MODULI", "distinct_elements"]
 
 #: The modulus parameters of the stiffness forms (all scale with a loss factor).
 MODULI = ("C11", "C12", "C22", "G", "lam", "mu", "kappa")
@@ -84,7 +101,7 @@ class FeMatrices:
 
 
 def assemble(smesh: SandwichMesh, element: str = "q9", plane: str = "strain", *,
-             core: str = "plane", taylor: bool = True) -> FeMatrices:
+             core: str = "plane", taylor: bool = True, distinct: bool = True) -> FeMatrices:
     """Assemble a sandwich mesh.
 
     Parameters
@@ -101,6 +118,10 @@ def assemble(smesh: SandwichMesh, element: str = "q9", plane: str = "strain", *,
     taylor : bool
         q4i only: apply Taylor's correction (leave it on; off only to show
         that the patch test fails without it).
+    distinct : bool
+        Evaluate the forms once per distinct element (module docstring; q4
+        and q4-bbar); False for scikit-fem on every element (the same
+        matrices, bit for bit).
 
     Returns
     -------
@@ -125,17 +146,94 @@ def assemble(smesh: SandwichMesh, element: str = "q9", plane: str = "strain", *,
         storage = _from_local(local, basis.element_dofs, basis.N)
         if np.any(eta != 0):
             loss = _from_local(local * eta[:, None, None], basis.element_dofs, basis.N)
-    elif np.any(eta != 0):  # one pass: the element matrices, each also scaled by its eta
-        coo = _stiffness_form(spec).elemental(basis, **_form_params(spec, field, width, basis))
-        nb, ne = basis.Nbfun, smesh.n_elements
-        data = coo.data.reshape(nb, nb, ne)  # skfem's layout: (i, j, element)
-        K = sp.coo_matrix(((data * (1.0 + 1j * eta)).ravel(), (coo.indices[0], coo.indices[1])),
-                          shape=coo.shape).tocsr()
+        M = mass_matrix(smesh.mesh, spec, field["rho"], width, basis=basis)
+        return FeMatrices(smesh, spec, plane, basis, storage, loss, M, core)
+    # q9's elements hardly repeat bit for bit (more than half distinct on its meshes): not tried
+    groups = distinct_elements(basis, per_element) if distinct and spec.name != "q9" else None
+    if groups is None:
+        groups = (np.arange(smesh.n_elements), np.arange(smesh.n_elements))
+    first, inverse = groups
+    sub = _sub_basis(basis, first) if first.size < smesh.n_elements else basis
+    sub_field = {k: v[first] for k, v in field.items()}
+    data = _stiffness_form(spec).elemental(sub, **_form_params(spec, sub_field, width, sub)).data
+    rows, cols = _triplet_indices(basis)
+    nb = basis.Nbfun
+    data = data.reshape(nb, nb, first.size)[:, :, inverse]  # skfem's layout: (j, i, element)
+    if np.any(eta != 0):  # one pass: the element matrices, each also scaled by its eta
+        K = sp.coo_matrix(((data * (1.0 + 1j * eta)).ravel(), (rows, cols)),
+                          shape=(basis.N, basis.N)).tocsr()
         storage, loss = K.real.tocsr(), K.imag.tocsr()
     else:
-        storage = stiffness_matrix(smesh.mesh, spec, field, width, basis=basis)
-    M = mass_matrix(smesh.mesh, spec, field["rho"], width, basis=basis)
+        storage = _csr(data.ravel(), rows, cols, basis.N)
+    data = mass.elemental(sub, rho=sub_field["rho"], b=width).data
+    M = _csr(data.reshape(nb, nb, first.size)[:, :, inverse].ravel(), rows, cols, basis.N)
     return FeMatrices(smesh, spec, plane, basis, storage, loss, M, core)
+
+
+def distinct_elements(basis: CellBasis, per_element: dict) -> tuple[np.ndarray, np.ndarray] | None:
+    """``(first, inverse)``: one element of each class of bitwise-equal elements, and each
+    element's class, or None when there are hardly any repeats.
+
+    Two elements are equal when every input of the forms is bitwise equal: the
+    values and gradients of the basis functions at the quadrature points (of a
+    vector basis, those of its scalar basis, which it copies into each
+    component), the quadrature weights ``dx`` and the element-wise
+    parameters. They are grouped by a 64-bit hash of those bits (each word
+    mixed by a multiply and an xorshift, so that no pattern of flipped bits
+    cancels in the sum), and the grouping is then checked exactly: a
+    collision, however unlikely, returns None (every element is computed).
+    """
+    ne = basis.nelems
+    cols = [basis.dx] + [np.asarray(v, dtype=float)[:, None] for v in per_element.values()]
+    vector = isinstance(basis.elem, ElementVector)
+    for j in range(0, basis.Nbfun, 2 if vector else 1):
+        for f in basis.basis[j]:
+            for a in f.astuple:
+                if a is not None:
+                    a = a[0] if vector else a  # component 0 holds the scalar function
+                    cols.append(np.moveaxis(a, -2, 0).reshape(ne, -1))
+    A = np.ascontiguousarray(np.concatenate(cols, axis=1))
+    bits = A.view(np.uint64)
+    mult = np.random.default_rng(20261216).integers(1, 2 ** 63, size=bits.shape[1], dtype=np.uint64)
+    with np.errstate(over="ignore"):
+        x = bits * (mult | np.uint64(1))
+        x ^= x >> np.uint64(29)
+        key = x.sum(axis=1, dtype=np.uint64)
+    _, first, inverse = np.unique(key, return_index=True, return_inverse=True)
+    inverse = inverse.ravel()
+    if first.size > ne // 2 or not np.array_equal(bits, bits[first][inverse]):
+        return None
+    return first, inverse
+
+
+def _sub_basis(basis: CellBasis, first: np.ndarray) -> CellBasis:
+    """``basis`` restricted to the elements ``first``: its own arrays, sliced (so bitwise
+    the same values), for the forms' kernels only."""
+    sub = copy.copy(basis)
+    sub.basis = [tuple(DiscreteField(*(None if a is None else a[..., first, :] for a in f.astuple))
+                       for f in fields) for fields in basis.basis]
+    sub.dx = basis.dx[first]
+    sub.tind = first if basis.tind is None else basis.tind[first]
+    sub.nelems = first.size
+    for cached in ("_element_dofs", "_global_coordinates", "_mesh_parameters"):
+        sub.__dict__.pop(cached, None)
+    return sub
+
+
+def _triplet_indices(basis: CellBasis) -> tuple[np.ndarray, np.ndarray]:
+    """Row and column of each entry of scikit-fem's element data, (j, i, element) order."""
+    dofs = basis.element_dofs
+    nb = basis.Nbfun
+    rows = np.broadcast_to(dofs[None, :, :], (nb, nb, dofs.shape[1])).ravel()
+    cols = np.broadcast_to(dofs[:, None, :], (nb, nb, dofs.shape[1])).ravel()
+    return rows, cols
+
+
+def _csr(data, rows, cols, n) -> sp.csr_matrix:
+    """As scikit-fem's ``COOData.tocsr`` (zeros dropped, duplicates summed in order)."""
+    K = sp.coo_matrix((data, (rows, cols)), shape=(n, n))
+    K.eliminate_zeros()
+    return K.tocsr()
 
 
 def stiffness_matrix(mesh, spec: ElementSpec, moduli, width: float, cells=None,
