@@ -37,8 +37,7 @@ MAX_LINES = 500
 KNOWN_IMPORTS: dict[tuple[str, str], str] = {}
 
 #: Source files over MAX_LINES, and why they remain.
-KNOWN_LONG = {
-}
+KNOWN_LONG: dict[str, str] = {}
 
 
 def _modules():
