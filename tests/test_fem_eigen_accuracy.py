@@ -1,0 +1,53 @@
+"""Every FE mode an eigenpair to 1e-10, and its list proven complete (issue 15's accuracy terms).
+
+Two measures of the residual ``r = K x - lambda M x`` of each returned mode:
+
+* the normwise backward error ``|r| / ((|K|_1 + |lambda| |M|_1) |x|)``: the
+  relative perturbation of K and M of which (lambda, x) is an exact
+  eigenpair. Required below 1e-10; ARPACK's pairs, with the Rayleigh
+  quotient as eigenvalue, are at round-off (about 1e-16).
+* the pointwise ``|r| / (|K x| + |lambda| |M x|)`` of
+  :func:`sandwich.spectrum.check_eigenpairs`. Its floor is the rounding of
+  ``K x`` itself, up to ``eps |K| |x| / |K x|``, which for the smooth low
+  modes of stiff thin skins is large: on the 600 x 48 q4 mesh
+  ``|K| |x| / |K x|`` reaches 1.5e8 and every solver tried stalls at 5e-9
+  (ARPACK at any tolerance from 1e-6 to 1e-10, a block Lanczos with full
+  reorthogonalisation). On the paper's mesh it is asserted below 1e-8.
+
+Measured (30 modes free-free, q4): the paper's mesh, backward error at most
+1.6e-16 (elastic) and 2.9e-16 (lossy), pointwise 6.9e-10 and 9.1e-10; the
+600 x 48 mesh of the CalculiX benchmark, 3.6e-16 and 6.1e-9.
+"""
+
+import numpy as np
+import pytest
+import scipy.sparse.linalg as spla
+
+import fem
+from cases.loader import CASES_DIR, load_case
+
+CASE = load_case(CASES_DIR / "appendix_b.toml")
+
+
+def residuals(sol):
+    K, M = sol.matrices.total_stiffness(), sol.matrices.total_mass()
+    lam, X = sol.eigenvalues[3:], sol.vectors[:, 3:]
+    KX, MX = K @ X, M @ X
+    r = np.linalg.norm(KX - MX * lam[None, :], axis=0)
+    backward = r / ((spla.norm(K, 1) + np.abs(lam) * spla.norm(M, 1)) * np.linalg.norm(X, axis=0))
+    pointwise = r / (np.linalg.norm(KX, axis=0) + np.abs(lam) * np.linalg.norm(MX, axis=0))
+    return backward, pointwise
+
+
+@pytest.mark.parametrize("beam", ["appendix_b", "appendix_b_lossy"])
+def test_paper_mesh_q4_residuals_and_proof(beam):
+    sol = fem.solve(CASE.beams[beam], ("free", "free"), 30, element="q4", nx=150, ny_skin=1,
+                    ny_core=10)
+    backward, pointwise = residuals(sol)
+    assert backward.size == 30
+    assert np.all(backward < 1e-10), backward.max()
+    assert np.all(pointwise < 1e-8), pointwise.max()
+    c = sol.completeness
+    assert c.complete and c.count == c.found and c.returned == 33
+    assert c.method == ("sturm" if beam == "appendix_b" else "continuation")
+    assert sol.frequency_hz[3] == pytest.approx(689.4 if beam == "appendix_b" else 689.65, abs=0.05)
