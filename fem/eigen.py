@@ -238,9 +238,9 @@ def lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int, *, sigma: float,
     def count_below(mu):
         return negative_count((K_elastic - mu * M).tocsr(), order)
 
-    def projection(mu):
+    def projection(mu, lam_next):
         """The projection count at mu (:func:`sandwich.spectrum.projection_count`)."""
-        cut = 2.0 * mu
+        cut = lam_next
         n1 = count_below(cut) - n_rigid
         lam_e, Phi, _ = lowest_modes(K_elastic, M, n1, sigma=sigma, deflate=deflate, order=order,
                                      tol=tol)

@@ -134,10 +134,10 @@ def lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int, massless: np.ndarray, *
             check_eigenpairs(Ks, Ms, lam, X)
             return lam, X
 
-        def projection(mu):
+        def projection(mu, lam_next):
             """The projection count at mu (:func:`sandwich.spectrum.projection_count`) on the
             elastic modes, with the shear stress condensed with the lossy moduli."""
-            cut = 2.0 * mu
+            cut = lam_next
             n1 = count_below(cut) - n_zero
             elastic = _Sparse(Ke, Ms, sigma, R)
             lam_e, Phi, _ = lowest_complete(elastic, n1, count_below=count_below, eta_max=0.0,

@@ -379,6 +379,34 @@ def projection_count(P11: np.ndarray, lam_elastic: np.ndarray, mu: float, eta_ma
 
 
 # ---------------------------------------------------------------- driver
+def projection_cuts(r: np.ndarray, mu: float, eta_max: float) -> list[float]:
+    """The ``lam_next`` to try for the projection count at ``mu``, fewest modes first.
+
+    Every elastic mode below ``lam_next`` is solved for and projected on, so
+    a lower ``lam_next`` costs less; the bound of :func:`projection_count`
+    grows as ``lam_next / (lam_next - mu)``. Its resolvent factor ``g`` is
+    about ``max lam / |lam - mu|`` over the eigenvalues near the cut, known
+    from the candidates ``r`` (real parts) before any projection: the lowest
+    of ``1.25 mu``, ``1.5 mu`` whose predicted bound is below half of
+    :data:`PROJECTION_LIMIT` comes first, and ``2 mu`` (a bound at most
+    ``2 g (eta_max / 2)^2``) stays as the fall-back when the prediction was
+    short.
+
+    Examples
+    --------
+    >>> projection_cuts(np.array([1.0, 1.2, 2.0]), 1.5, 0.05)  # far from the cut
+    [1.875, 3.0]
+    >>> projection_cuts(np.array([1.0, 1.499, 2.0]), 1.5, 0.05)  # near it
+    [3.0]
+    """
+    r = np.asarray(r, dtype=float)
+    g = float(np.max(r / np.abs(r - mu))) if r.size else 1.0
+    for c in (1.25, 1.5):
+        if g * (0.5 * eta_max) ** 2 * c / (c - 1.0) < 0.5 * PROJECTION_LIMIT:
+            return [c * mu, 2.0 * mu]
+    return [2.0 * mu]
+
+
 def lowest_complete(solve: Callable[[int], tuple[np.ndarray, np.ndarray]], k: int, *,
                     count_below: Callable[[float], int], eta_max: float, n_rigid: int,
                     available: int, first_extra: int | None = None,
@@ -388,7 +416,7 @@ def lowest_complete(solve: Callable[[int], tuple[np.ndarray, np.ndarray]], k: in
 
     Asks ``solve(m)`` for m > k candidates (ascending real part), and for more
     until :func:`certify` closes the count at a cut above the k-th; with
-    ``fallback(mu)`` (a projection count) when the loss factors are too large
+    ``fallback(mu, lam_next)`` (a projection count) when the loss factors are too large
     for any gap found.
 
     Parameters
@@ -404,8 +432,10 @@ def lowest_complete(solve: Callable[[int], tuple[np.ndarray, np.ndarray]], k: in
         Candidates past the k-th in the first solve (default: 2 for an elastic
         pencil, ``3 + k // 10`` for a lossy one).
     fallback : callable, optional
-        ``fallback(mu) -> (count, detail)`` for lossy pencils without a gap
-        wide enough for the continuation (:func:`projection_count`).
+        ``fallback(mu, lam_next) -> (count, detail)`` for lossy pencils without
+        a gap wide enough for the continuation: :func:`projection_count` at the
+        cut ``mu`` on every elastic mode below ``lam_next``
+        (:func:`projection_cuts` gives the ``lam_next`` to try).
 
     Returns
     -------
@@ -447,11 +477,15 @@ def lowest_complete(solve: Callable[[int], tuple[np.ndarray, np.ndarray]], k: in
             missed = IncompleteSpectrum("the loss factors are too large for the gaps of the "
                                         "spectrum, even for the projection count")
         elif mu is not None:
-            try:
-                count, detail = fallback(mu)
-            except IncompleteSpectrum as exc:
-                missed = exc
-            else:
+            for lam_next in projection_cuts(r, mu, eta_max):
+                try:
+                    count, detail = fallback(mu, lam_next)
+                except IncompleteSpectrum as exc:
+                    missed = exc
+                else:
+                    missed = None
+                    break
+            if missed is None:
                 if count == j + n_rigid:
                     return lam[:k], X[:, :k], Completeness("projection", mu, count, count,
                                                            k + n_rigid, solves, detail)
