@@ -36,8 +36,9 @@ import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy import stats
-from scipy.stats import qmc
+
+# scipy.stats (about a second to import) loads when a distribution or a design is
+# first used, not when the CLI builds its parser (cases.uq.spec imports this module)
 
 __all__ = ["Distribution", "DISTRIBUTIONS", "DESIGNS", "COMBINE", "grid", "unit_design",
            "to_parameters", "monte_carlo_design", "saltelli_design", "check_correlation"]
@@ -102,6 +103,8 @@ class Distribution:
     @property
     def frozen(self):
         """The scipy.stats frozen distribution."""
+        from scipy import stats
+
         p = self.params
         if self.kind == "normal":
             return stats.norm(loc=p["mean"], scale=p["std"])
@@ -194,6 +197,8 @@ def unit_design(d: int, n: int, method: str = "sobol", seed: int = 0) -> np.ndar
     is a power of two; scipy's warning about other n is silenced: the
     statistics are still unbiased).
     """
+    from scipy.stats import qmc
+
     if method == "sobol":
         eng = qmc.Sobol(d, scramble=True, rng=np.random.default_rng(seed))
         with warnings.catch_warnings():
@@ -210,6 +215,8 @@ def to_parameters(u: np.ndarray, dists: list[Distribution],
     Gaussian copula of ``correlation`` (None: independent) and the marginals."""
     u = np.atleast_2d(np.asarray(u, dtype=float))
     if correlation is not None:
+        from scipy import stats
+
         L = check_correlation(correlation, len(dists))
         z = stats.norm.ppf(np.clip(u, _U_EPS, 1.0 - _U_EPS))
         u = stats.norm.cdf(z @ L.T)
