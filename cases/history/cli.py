@@ -24,10 +24,15 @@ import json
 import math
 import sys
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from sandwich.errors import CaseError
-from . import db as hdb
-from .compare import DEFAULT_DRIFT, compare, is_run_ref, load_side, trend
+
+# The database modules (SQLAlchemy) load when a subcommand uses them, not when
+# ``sandwich-vv`` builds its parser: every command, ``modes`` and ``power`` too,
+# registers these parsers.
+if TYPE_CHECKING:
+    from . import db as hdb
 
 __all__ = ["add_parsers", "add_db_arguments", "db_from_args", "cmd_history", "cmd_compare",
            "main_history", "main_compare", "TREND_RUNS"]
@@ -90,6 +95,8 @@ def _add_compare_parser(sub) -> argparse.ArgumentParser:
                         "at all; only a previous comparison report is replaced)")
     c.add_argument("--json", action="store_true",
                    help='print {"changed": [...], "regressions": N, ...}')
+    from . import DEFAULT_DRIFT
+
     c.add_argument("--drift", type=float, default=DEFAULT_DRIFT, metavar="F",
                    help="report a passing value that moved by more than this fraction of its "
                         f"tolerance (default {DEFAULT_DRIFT:g})")
@@ -156,6 +163,8 @@ def format_series(check_id: str, series: list[dict]) -> str:
 # ------------------------------------------------------------------ history
 def _open_existing(args) -> hdb.History | None:
     """The database of ``--db`` (or default), or None when its SQLite file does not exist."""
+    from . import db as hdb
+
     try:
         return hdb.open_history(db_from_args(args), create=False)
     except hdb.NoHistoryError:
@@ -163,6 +172,8 @@ def _open_existing(args) -> hdb.History | None:
 
 
 def _check_case(history, case: str, found: list[dict]) -> None:
+    from . import db as hdb
+
     if found:
         return
     known = hdb.cases_known(history) if history is not None else []
@@ -171,6 +182,8 @@ def _check_case(history, case: str, found: list[dict]) -> None:
 
 
 def _series(history, check_id: str, last: int | None) -> list[dict]:
+    from . import db as hdb
+
     series = hdb.check_series(history, check_id, last=last) if history is not None else []
     if series:
         return series
@@ -182,6 +195,8 @@ def _series(history, check_id: str, last: int | None) -> list[dict]:
 
 def cmd_history(args) -> int:
     """``sandwich-vv history``: the runs, or one check over the runs."""
+    from . import db as hdb
+
     if args.last is not None and args.last < 1:
         raise hdb.HistoryError("--last", f"must be at least 1, got {args.last}")
     history = _open_existing(args)
@@ -211,6 +226,9 @@ def cmd_history(args) -> int:
 # ------------------------------------------------------------------ compare
 def _sides(args) -> tuple[dict, dict, hdb.History | None]:
     """(old, new, the history database if a side is a recorded run)."""
+    from . import db as hdb
+    from .compare import is_run_ref, load_side
+
     history = None
     if any(not Path(ref).is_dir() and is_run_ref(ref) for ref in (args.old, args.new)):
         try:
@@ -230,6 +248,8 @@ def _sides(args) -> tuple[dict, dict, hdb.History | None]:
 
 
 def _attach_trends(result: dict, history: hdb.History, quick) -> None:
+    from .compare import trend
+
     ids = [e["id"] for e in result["changed"]][:200]
     if ids:
         t = trend(history, ids, last=TREND_RUNS, quick=quick)
@@ -239,6 +259,8 @@ def _attach_trends(result: dict, history: hdb.History, quick) -> None:
 
 def _check_out_option(out: Path | None) -> None:
     from reports.compare import ReportDirError, check_out_dir
+
+    from . import db as hdb
 
     if out is None:
         return
@@ -265,6 +287,9 @@ def _summary_lines(result: dict, out: Path | None) -> list[str]:
 
 def cmd_compare(args) -> int:
     """``sandwich-vv compare OLD NEW``: exit 0 with no regression, 1 with any."""
+    from . import db as hdb
+    from .compare import compare
+
     if not (math.isfinite(args.drift) and args.drift > 0):
         raise hdb.HistoryError("--drift", f"must be a positive fraction, got {args.drift}")
     _check_out_option(args.out)

@@ -44,8 +44,8 @@ __all__ = ["compare", "load_side", "since_last_run", "since_previous", "headline
            "HEADLINE_CHECKS", "trend", "is_run_ref", "DEFAULT_DRIFT",
            "FORMAT", "tolerance_scale"]
 
-#: Drift threshold: a passing value that moved by more than this fraction of its tolerance.
-DEFAULT_DRIFT = 0.25
+from . import DEFAULT_DRIFT  # (defined in the package: the CLI's parser reads it, SQLAlchemy unloaded)
+
 #: The ``format`` key of a comparison (and the marker of a compare report directory).
 FORMAT = "sandwich-vv-compare"
 _COUNT_KINDS = ("status", "drift", "known-size", "new", "removed")
