@@ -5,6 +5,14 @@ import os
 
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
+# The processes the tests start (``python -m cases.cli`` in a temporary folder, dask
+# workers) import the packages of this checkout, as the tests themselves do: without
+# this an editable install of another checkout (a git worktree's main one) would be
+# what they ran.
+_ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+os.environ["PYTHONPATH"] = os.pathsep.join(
+    [_ROOT, *[p for p in os.environ.get("PYTHONPATH", "").split(os.pathsep) if p and p != _ROOT]])
+
 import pytest  # noqa: E402
 from hypothesis import HealthCheck, settings  # noqa: E402
 
@@ -71,6 +79,16 @@ def table2_published(appendix_b_case):
     ``abaqus``, ``hsapt`` and ``hsapt_kinds`` (the paper's HSAPT modes' kinds)."""
     studies = appendix_b_case.sections["studies"]
     return {"free": studies["table2_free"].params, "clamped": studies["table2_clamped"].params}
+
+
+@pytest.fixture(scope="session")
+def section4_full():
+    """The Section 4 system by the full model (no modal truncation) at 400 log-spaced
+    frequencies, 1 Hz - 1 kHz: the reference of tests/test_pfa_convergence.py and, at
+    every other frequency, of tests/test_pfa_system.py (computed once a session)."""
+    from _pfa_common import full_model_400
+
+    return full_model_400()
 
 
 @pytest.fixture

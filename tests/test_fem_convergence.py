@@ -80,14 +80,25 @@ def test_q9_converges_at_order_four_where_elements_are_not_longer_than_the_skins
         assert abs(e_ext) < 0.2 * abs(e_fine)
 
 
-def test_q9_in_the_thin_skins_of_appendix_b_is_preasymptotic(beam_b):
+#: The three q9 meshes of the Appendix B studies below (refined by two in every direction).
+THIN_SKIN_MESHES = [(20, 1, 2), (40, 2, 4), (80, 4, 8)]
+
+
+@pytest.fixture(scope="module")
+def q9_ss_study(beam_b):
+    """q9, simply supported, 6 modes on THIN_SKIN_MESHES: the study two tests below read
+    (computed once)."""
+    return fem.convergence_study(beam_b, SS, 6, "q9", THIN_SKIN_MESHES)
+
+
+def test_q9_in_the_thin_skins_of_appendix_b_is_preasymptotic(beam_b, q9_ss_study):
     """Non-regression of a finding: order about 3, not 4; the true order still
     falls with refinement (3.0, then 2.7), so the GCI with Roache's factor 1.25
     *under*-estimates the true error of the finest mesh, by up to about 10 %:
     here a GCI is not a bound. (Mode 1 is not checked: its finest error,
     3e-8, is where rounding in the assembly moves the observed orders.)"""
     exact = np.array([m.frequency_hz for m in simply_supported_modes(beam_b, 3000.0)])
-    study = fem.convergence_study(beam_b, SS, 6, "q9", [(20, 1, 2), (40, 2, 4), (80, 4, 8)])
+    study = q9_ss_study
     rows = report(study, exact)
     for m, (e_fine, e_ext, true_orders) in zip(study.modes, rows):
         if m.index == 0:
@@ -97,10 +108,9 @@ def test_q9_in_the_thin_skins_of_appendix_b_is_preasymptotic(beam_b):
         assert 0.9 < abs(e_fine) / m.gci < 1.3
 
 
-def test_clamped_ends_converge_more_slowly_than_simply_supported_ones(beam_b):
-    meshes = [(20, 1, 2), (40, 2, 4), (80, 4, 8)]
-    ss = fem.convergence_study(beam_b, SS, 6, "q9", meshes)
-    cl = fem.convergence_study(beam_b, ("clamped", "clamped"), 6, "q9", meshes)
+def test_clamped_ends_converge_more_slowly_than_simply_supported_ones(beam_b, q9_ss_study):
+    ss = q9_ss_study
+    cl = fem.convergence_study(beam_b, ("clamped", "clamped"), 6, "q9", THIN_SKIN_MESHES)
     for a, b in zip(ss.modes, cl.modes):
         assert b.order < a.order - 0.8, "\n" + ss.table() + "\n" + cl.table()
 

@@ -132,14 +132,27 @@ def test_with_hsapts_core_idealisation_the_loss_factors_agree(request, solutions
     assert worst[0] in de_anti and abs(de_anti[worst[0]]) < 0.2 * abs(worst[5])
 
 
+@pytest.fixture(scope="module")
+def hsapt_ss8(request):
+    """HSAPT, simply supported, 8 modes, per beam: the model both exact-solution tests
+    below judge (computed once per beam)."""
+    cache = {}
+
+    def get(beam):
+        if beam.name not in cache:
+            cache[beam.name] = hsapt.solve(beam, ("simply-supported", "simply-supported"), 8)
+        return cache[beam.name]
+    return get
+
+
 @pytest.mark.parametrize("beam_name", ["beam_b_lossy", "asymmetric_beam"])
-def test_loss_factors_against_the_exact_plane_solution(request, beam_name):
+def test_loss_factors_against_the_exact_plane_solution(request, hsapt_ss8, beam_name):
     """The judge of the two: simply supported, plane stress, exact."""
     beam = request.getfixturevalue(beam_name)
     exact = [m for m in simply_supported_modes(beam, 2500.0, plane="stress") if m.branch == 0
              and m.n > 0][:5]
     edges = ("simply-supported", "simply-supported")
-    h = hsapt.solve(beam, edges, 8)
+    h = hsapt_ss8(beam)
     f = fem.solve(beam, edges, 8, plane="stress")
     flex_h = [i for i in h.elastic if h.kinds[i] == "flexural"][:5]
     flex_f = [i for i in f.elastic if f.kinds[i] == "flexural"][:5]
@@ -152,7 +165,7 @@ def test_loss_factors_against_the_exact_plane_solution(request, beam_name):
 
 
 @pytest.mark.parametrize("beam_name", ["beam_b_lossy", "asymmetric_beam"])
-def test_hsapt_is_exact_plane_elasticity_with_its_own_core(request, beam_name):
+def test_hsapt_is_exact_plane_elasticity_with_its_own_core(request, hsapt_ss8, beam_name):
     """Closed form, simply supported, plane stress: the exact solution of plane
     elasticity with the antiplane core (fem.exact, core="antiplane") is matched
     by the FE model with that core (its implementation, to 1e-4) and by HSAPT in
@@ -164,7 +177,7 @@ def test_hsapt_is_exact_plane_elasticity_with_its_own_core(request, beam_name):
                                               n_max=5) if m.branch == 0 and m.n > 0]
     full = [m for m in simply_supported_modes(beam, 5000.0, plane="stress")
             if m.branch == 0 and m.n > 0][:5]
-    h = hsapt.solve(beam, edges, 8)
+    h = hsapt_ss8(beam)
     f = fem.solve(beam, edges, 8, plane="stress", core="antiplane")
     flex_h = [i for i in h.elastic if h.kinds[i] == "flexural"][:5]
     flex_f = [i for i in f.elastic if f.kinds[i] == "flexural"][:5]

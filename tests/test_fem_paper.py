@@ -116,8 +116,8 @@ def test_q4_is_calculix_cpe4_on_the_paper_mesh(beam_b):
         assert np.max(np.abs(dev)) < 1e-6, f"{edge}: q4 / CalculiX - 1 = {dev}"
 
 
-def test_plane_strain_stiffens_the_axial_mode_by_the_skins_factor(beam_b):
-    strain = fem.solve(beam_b, ("free", "free"), 11)
+def test_plane_strain_stiffens_the_axial_mode_by_the_skins_factor(beam_b, converged):
+    strain = converged["free"]      # fem.solve(beam_b, ("free", "free"), 11)
     stress = fem.solve(beam_b, ("free", "free"), 11, plane="stress")
     ax = [s.frequency_hz[[i for i in s.elastic if s.kinds[i] == "axial"][0]]
           for s in (strain, stress)]

@@ -13,8 +13,10 @@ KEYS = ("P1", "P3", "P5")
 
 
 @pytest.fixture(scope="module")
-def full():
-    return power_flow(section4(), F, method="full")
+def full(section4_full):
+    """``power_flow(section4(), F, method="full")`` (the session's shared result)."""
+    assert np.array_equal(section4_full.frequency_hz, F)
+    return section4_full
 
 
 def band_error(r, ref):

@@ -7,7 +7,7 @@ from sandwich.systems import BeamStage
 from pfa import beam_mobility, power_flow, progressive, stage_mobility
 from pfa.beams import beam_modes
 
-from _pfa_common import band_integral, max_rel, section4
+from _pfa_common import band_integral, every_other, max_rel, section4
 
 F = np.geomspace(1.0, 1000.0, 400)
 
@@ -19,8 +19,11 @@ def results():
 
 
 @pytest.fixture(scope="module")
-def full():
-    return power_flow(section4(), F[::2], method="full")
+def full(section4_full):
+    """``power_flow(section4(), F[::2], method="full")``: the session's full-model result
+    at F, at every other frequency (bit for bit the same: each frequency is solved alone)."""
+    assert np.array_equal(section4_full.frequency_hz, F)
+    return every_other(section4_full)
 
 
 def test_progressive_equals_direct_to_round_off(results):

@@ -142,9 +142,27 @@ def test_a_bad_check_or_parameter_is_refused_when_the_file_is_read(case_file, ol
     assert exc.value.key == key
 
 
-def test_statistics_are_checked_through_the_runner(case_file, tmp_path, cli):
-    out = tmp_path / "rep"
-    code, stdout, _ = cli("run", case_file, "--quick", "--out", out, "--no-progress")
+@pytest.fixture(scope="module")
+def quick_run(tmp_path_factory):
+    """``sandwich-vv run sdof_uq.toml --quick --no-progress`` (one engine: this process),
+    run once for the two tests that read its report: (exit status, stdout, report folder)."""
+    import contextlib
+    import io
+
+    from cases.cli import main
+
+    work = tmp_path_factory.mktemp("uq_quick_run")
+    case = work / "sdof_uq.toml"
+    case.write_text(CASE)
+    out = work / "rep"
+    stdout = io.StringIO()
+    with contextlib.redirect_stdout(stdout), contextlib.redirect_stderr(io.StringIO()):
+        code = main(["run", str(case), "--quick", "--out", str(out), "--no-progress"])
+    return code, stdout.getvalue(), out
+
+
+def test_statistics_are_checked_through_the_runner(quick_run):
+    code, stdout, out = quick_run
     assert code == 0, stdout
     r = rows(out)
     p95 = r["sdof_uq.mc.peak_p95[P1_peak_1]"]
@@ -201,9 +219,10 @@ def test_samples_below_two_is_a_usage_error(case_file, tmp_path, cli):
     assert code == 2 and "--samples" in err and not (tmp_path / "rep").exists()
 
 
-def test_jobs_2_runs_on_a_local_cluster_with_the_same_values(case_file, tmp_path, cli):
-    one, two = tmp_path / "one", tmp_path / "two"
-    code1, out1, _ = cli("run", case_file, "--quick", "--out", one, "--no-progress")
+def test_jobs_2_runs_on_a_local_cluster_with_the_same_values(case_file, tmp_path, cli,
+                                                            quick_run):
+    code1, out1, one = quick_run           # --jobs 1, the same case and options
+    two = tmp_path / "two"
     code2, out2, _ = cli("run", case_file, "--quick", "--out", two, "--no-progress",
                          "--jobs", "2")
     assert code1 == code2 == 0, out1 + out2
