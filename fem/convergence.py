@@ -130,7 +130,7 @@ class ConvergenceStudy:
 def convergence_study(beam: Beam, edges: tuple[str, str], n_modes: int, element: str,
                       meshes, *, plane: str = "strain", core: str = "plane",
                       min_mac: float = 0.9, extra_modes: int | None = None,
-                      finest_modes: int | None = None) -> ConvergenceStudy:
+                      finest_modes: int | None = None, solve=None) -> ConvergenceStudy:
     """Solve a sequence of meshes and estimate the discretization error per mode.
 
     Parameters
@@ -152,12 +152,17 @@ def convergence_study(beam: Beam, edges: tuple[str, str], n_modes: int, element:
     finest_modes : int, optional
         Modes to solve on the finest mesh (at least ``n_modes``), for a caller
         that uses :attr:`ConvergenceStudy.finest` beyond the modes followed.
+    solve : callable, optional
+        Solves one mesh, with :func:`fem.solve`'s signature and result;
+        default :func:`fem.solve` (a caller may pass a memoised one, so that
+        meshes it solves elsewhere are shared: :mod:`cases.cache`).
 
     Returns
     -------
     ConvergenceStudy
     """
-    from .solver import solve
+    if solve is None:
+        from .solver import solve
 
     meshes = sorted((tuple(int(v) for v in m) for m in meshes),
                     key=lambda m: m[0] * (2 * m[1] + m[2]))

@@ -94,9 +94,7 @@ class BeamReport(StudyType):
     def compute(self, case: Case, spec, ctx: RunContext) -> tuple[StudyResult, list[FigureSpec]]:
         """The quantities and one table per edge condition, and the figure specs."""
         import pandas as pd  # (loaded when a study runs, not when a case is read)
-        import fem
-        import hsapt
-
+        from .. import cache as cached
         from .femcfg import fem_solve
 
         p: ReportParams = spec.params
@@ -115,12 +113,12 @@ class BeamReport(StudyType):
         shapes_done = False
         for edges in p.bcs:
             bc = edges_text(edges)
-            hs = hsapt.solve(beam, edges, p.modes)
+            hs = cached.hsapt_solve(beam, edges, p.modes)
             ne, deg = hs.discretization["elements"], hs.discretization["degree_w"]
-            fine_hs = hsapt.solve(beam, edges, p.modes, elements=2 * ne, degree=deg + 2)
+            fine_hs = cached.hsapt_solve(beam, edges, p.modes, elements=2 * ne, degree=deg + 2)
             put("hsapt_refinement", float(np.max(np.abs(hs.eigenvalues[hs.elastic] /
                                                         fine_hs.eigenvalues[fine_hs.elastic] - 1))), bc)
-            cs = fem.convergence_study(beam, edges, p.modes + 2, p.element,
+            cs = cached.convergence_study(beam, edges, p.modes + 2, p.element,
                                        [(m.nx, m.ny_skin, m.ny_core) for m in meshes], plane=p.plane,
                                        finest_modes=p.modes + 6)
             fe = cs.finest

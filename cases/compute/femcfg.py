@@ -72,8 +72,9 @@ def read_fem(t: Table, *, default_element: str = "q9", default_plane: str = "str
 
 def fem_solve(beam, edges, n_modes: int, element: str, plane: str, mesh: FemMesh,
               core: str = "plane"):
-    """The plane FE modes of a beam (imports fem lazily)."""
-    import fem
+    """The plane FE modes of a beam (imports fem lazily), memoised across the run's
+    studies (:mod:`cases.cache`)."""
+    from ..cache import fem_solve as cached
 
-    return fem.solve(beam, edges, n_modes, element=element, plane=plane, nx=mesh.nx,
-                     ny_skin=mesh.ny_skin, ny_core=mesh.ny_core, core=core)
+    return cached(beam, edges, n_modes, element=element, plane=plane, nx=mesh.nx,
+                  ny_skin=mesh.ny_skin, ny_core=mesh.ny_core, core=core)

@@ -95,12 +95,11 @@ class HsaptVsFem(StudyType):
     @staticmethod
     def solve_pairs(case: Case, p: PairParams, ctx: RunContext):
         """(HSAPT solution, FE solution, FE mesh, the first ``modes`` MAC pairs)."""
-        import hsapt
-
+        from ..cache import hsapt_solve
         from .femcfg import fem_solve
 
         beam = case.beams[p.beam]
         mesh = p.fem.mesh_for(ctx.quick)
-        hs = hsapt.solve(beam, p.edges, p.modes)
+        hs = hsapt_solve(beam, p.edges, p.modes)
         fe = fem_solve(beam, p.edges, p.modes + 6, p.fem.element, p.fem.plane, mesh)
         return hs, fe, mesh, paired_rows(hs, fe)[:p.modes]

@@ -128,14 +128,14 @@ class Table2(StudyType):
 
     def compute(self, case: Case, spec, ctx: RunContext) -> tuple[StudyResult, list[FigureSpec]]:
         """The quantities and tables of the HSAPT and FE columns, and the figure specs."""
-        import hsapt
+        from ..cache import hsapt_solve
 
         p: Table2Params = spec.params
         res = StudyResult(spec.id, spec.title, spec.description)
         figures: list[FigureSpec] = []
         beam = case.beams[p.beam]
         res.add("published.abaqus", p.abaqus, label_modes(["mode"] * len(p.abaqus), "abaqus"), "Hz")
-        sol = hsapt.solve(beam, p.edges, p.hsapt_modes)
+        sol = hsapt_solve(beam, p.edges, p.hsapt_modes)
         if p.hsapt is not None:
             figures.append(self._hsapt_columns(res, spec, p, beam, sol))
         if p.fem is not None:
@@ -145,7 +145,8 @@ class Table2(StudyType):
     def _hsapt_columns(self, res, spec, p, beam, sol) -> FigureSpec:
         """The paper's HSAPT column against ours, stated inputs and stiff core."""
         import pandas as pd  # (loaded when a study runs, not when a case is read)
-        import hsapt
+
+        from ..cache import hsapt_solve
 
         n_pub = len(p.hsapt)
         labels = label_modes(list(p.hsapt_kinds))
@@ -157,7 +158,7 @@ class Table2(StudyType):
         res.add("hsapt.f", ours, labels, "Hz")
 
         stiff = beam.with_layer("core", material=beam.core.material.scaled(E=p.rigid_core_factor))
-        stiff_sol = hsapt.solve(stiff, p.edges, p.hsapt_modes)
+        stiff_sol = hsapt_solve(stiff, p.edges, p.hsapt_modes)
         rigid = by_kind(stiff_sol, p.hsapt_kinds)
         res.add("hsapt_rigid_core.f", rigid, labels, "Hz")
 
@@ -197,15 +198,15 @@ class Table2(StudyType):
         and GCI over three meshes), on the paper's own mesh with each element, and the
         plane-stress diagnosis; HSAPT against plane-stress FE (cross-model)."""
         import pandas as pd  # (loaded when a study runs, not when a case is read)
-        import fem
         from sandwich.modal import mac_matrix, pair_modes
 
+        from ..cache import convergence_study
         from .femcfg import fem_solve
 
         cfg = p.fem
         n_pub = len(p.abaqus)
         meshes = cfg.quick_converged_meshes if ctx.quick else cfg.converged_meshes
-        cs = fem.convergence_study(beam, p.edges, n_pub + 2, cfg.converged_element,
+        cs = convergence_study(beam, p.edges, n_pub + 2, cfg.converged_element,
                                    [(m.nx, m.ny_skin, m.ny_core) for m in meshes], plane="strain",
                                    finest_modes=n_pub + 6)
         fine = cs.finest
