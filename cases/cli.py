@@ -167,7 +167,8 @@ def cmd_run(args) -> int:
                       regen_gold=args.regen_gold, provenance=collect(argv),
                       progress=not args.no_progress, max_memory=max_memory(args),
                       scheduler=args.scheduler, samples=args.samples,
-                      report_extras=_history_sections(history) if history else None)
+                      report_extras=_history_sections(history) if history else None,
+                      measured_seconds=_history_seconds(history, args.quick))
         if history is not None:
             _record(history, outcome)
     finally:
@@ -198,6 +199,15 @@ def _open_run_history(args):
     from .history.cli import db_from_args
 
     return open_history(db_from_args(args))
+
+
+def _history_seconds(history, quick: bool) -> dict:
+    """The study times of the last recorded run of this kind, to order ``--jobs``."""
+    if history is None:
+        return {}
+    from .timings import from_history
+
+    return from_history(history, quick)
 
 
 def _warn(message: str) -> None:

@@ -13,12 +13,21 @@ study whose FE meshes or power-flow grids cannot fit in ``max_memory``
 removes the staging folder, terminates the worker processes of ``jobs > 1``
 and leaves a previous report as it was.
 
+Work shared between studies (the same beam's modes, the same FE mesh solved
+by two studies) is computed once per process (:mod:`cases.cache`); with
+``jobs > 1`` the studies that share a beam and edges, or a system, run as one
+task in one worker when that does not lengthen the schedule, and the tasks
+start longest first by the studies' times measured in earlier runs
+(:mod:`cases.timings`).
+
 Parallel runs have one engine, :class:`cases.uq.Engine` (dask.distributed):
 with ``jobs > 1`` a LocalCluster of ``jobs`` single-threaded worker processes
-runs the studies, one task each, results in submission order; the sweeps and
-Monte Carlo studies run their points on the same engine (with ``scheduler``,
-on that running cluster; the other studies then run in this process, since
-they write their figures into this machine's staging folder). With
+runs the studies (a task a study, or a group of studies that share work),
+results filed by study; the sweeps and Monte Carlo studies run their points on
+the same engine, from a thread of this process while the other studies run
+(with ``scheduler``, on that running cluster; the other studies then run in
+this process, since they write their figures into this machine's staging
+folder). With
 ``jobs = 1`` and no scheduler everything runs in this process. The engine's
 scheduler address and workers go into the provenance (key ``engine``).
 """
@@ -168,7 +177,8 @@ class _Progress:
 def run(paths: list[str | Path] | None = None, out: str | Path = "report", *, quick: bool = False,
         jobs: int = 1, regen_gold: bool = False, provenance: dict | None = None,
         progress: bool = True, max_memory: int | None = None, scheduler: str | None = None,
-        samples: int | None = None, report_extras=None) -> RunOutcome:
+        samples: int | None = None, report_extras=None, timings=True,
+        measured_seconds: dict | None = None) -> RunOutcome:
     """Run the studies of the given case files (default: every shipped case).
 
     Parameters
@@ -201,6 +211,14 @@ def run(paths: list[str | Path] | None = None, out: str | Path = "report", *, qu
         before the report is rendered; returns keyword arguments of
         :func:`reports.write_report` (``since``, ``trend``: the history's
         "since the last run" section).
+    timings : bool or path
+        Where the studies' measured seconds are read (to start the longest
+        first with ``jobs > 1``) and recorded after the run: ``True`` the
+        default file (:func:`cases.timings.default_path`), a path that file,
+        ``False`` none.
+    measured_seconds : dict, optional
+        More measured times (:func:`cases.timings.study_key` -> seconds, e.g.
+        :func:`cases.timings.from_history`), for the studies the file lacks.
 
     Returns
     -------
@@ -224,14 +242,23 @@ def run(paths: list[str | Path] | None = None, out: str | Path = "report", *, qu
     _admit_studies(cases, quick, min(jobs, max(1, len(work))),
                    default_max_memory() if max_memory is None else max_memory)
 
+    from . import timings as _timings
+    from .cache import CACHE
+
+    timings_path = (None if timings is False else
+                    _timings.default_path() if timings is True else Path(timings))
+    measured = {**(measured_seconds or {}),
+                **(_timings.load(timings_path) if timings_path is not None else {})}
     staging = staging_dir(out)
     engine = None
+    CACHE.clear()
     try:
         fig_dir = staging / "figures"
         fig_dir.mkdir()
         engine = _engine(work, jobs, scheduler)
         try:
-            results = _run_all(work, quick, engine, str(fig_dir), progress, samples, jobs)
+            results = _run_all(work, quick, engine, str(fig_dir), progress, samples, jobs,
+                               measured)
             engine_prov = engine.provenance()
         except BaseException:
             engine.terminate()   # an interruption: the workers go now
@@ -239,6 +266,10 @@ def run(paths: list[str | Path] | None = None, out: str | Path = "report", *, qu
             raise
         engine.close()
         engine = None
+        CACHE.clear()
+        if timings_path is not None:
+            _timings.record({_timings.study_key(k[0], k[1], quick): r.seconds
+                             for k, r in results.items() if r.error is None}, timings_path)
         rows: list[CheckRow] = []
         ordered: list[StudyResult] = []
         for c in cases:
@@ -269,6 +300,7 @@ def run(paths: list[str | Path] | None = None, out: str | Path = "report", *, qu
     except BaseException:
         if engine is not None:
             engine.terminate()
+        CACHE.clear()
         shutil.rmtree(staging, ignore_errors=True)
         raise
     return outcome
@@ -288,34 +320,80 @@ def _engine(work, jobs: int, scheduler: str | None):
 
 
 def _run_all(work, quick: bool, engine, fig_dir: str, progress: bool,
-             samples: int | None = None, jobs: int = 1) -> dict[tuple[str, str], StudyResult]:
+             samples: int | None = None, jobs: int = 1,
+             measured: dict | None = None) -> dict[tuple[str, str], StudyResult]:
     """Every study of ``work``: the others as tasks of the engine when it is a
-    LocalCluster (else in this process, in order), then the sweeps and Monte
-    Carlo studies from this process, their points on the engine."""
+    LocalCluster (else in this process, in order), and the sweeps and Monte
+    Carlo studies from this process, their points on the engine.
+
+    On a LocalCluster the engine's tasks are :func:`schedule`'s groups of
+    studies, longest first by ``measured`` (:mod:`cases.timings`), at a
+    higher priority than the points; the sweeps and Monte Carlo studies run
+    meanwhile, one after the other in a thread of this process, so that their
+    points fill the workers as the studies leave them (no worker waits for the
+    last study before the points start). Each point and study is a pure
+    function of its inputs, so the results are those of ``jobs = 1``.
+    """
+    import threading
+
     parallel = engine.kind == "LocalCluster" and len(work) > 1
     prog = _Progress(len(work), jobs=jobs if parallel else 1) if progress else None
     if prog:
         prog.start([f"{c.name}.{n}" for c, n in work])
     results: dict[tuple[str, str], StudyResult] = {}
+    lock = threading.Lock()
+    aborted = threading.Event()  # an interruption: the UQ thread's results are not wanted
 
     def done(key, res):
-        results[key] = res
-        if prog:
-            prog.finished(res)
+        with lock:
+            if aborted.is_set():
+                return
+            results[key] = res
+            if prog:
+                prog.finished(res)
 
     uq = [(c, n) for c, n in work if c.sections["studies"][n].type in ENGINE_STUDY_TYPES]
     plain = [(c, n) for c, n in work if (c, n) not in uq]
+
+    def run_uq():
+        for c, name in uq:
+            done((c.name, name), _run_study(str(c.path), name, quick, fig_dir, engine, samples,
+                                            progress))
+
     if engine.kind == "LocalCluster" and len(plain) > 1:
-        items = [(str(c.path), n, quick, fig_dir) for c, n in plain]
-        engine.map(_study_task, items, key_prefix="study",
-                   labels=[f"study {c.name}.{n}" for c, n in plain],
-                   on_result=lambda i, res: done((plain[i][0].name, plain[i][1]), res))
+        groups = schedule(plain, quick, measured or {}, jobs)
+        items = [tuple((str(c.path), n, quick, fig_dir) for c, n in g) for g in groups]
+
+        def group_done(i, results_of_group):
+            for (c, n), res in zip(groups[i], results_of_group):
+                done((c.name, n), res)
+
+        failure: list[BaseException] = []
+
+        def uq_thread():
+            try:
+                run_uq()
+            except BaseException as exc:  # pragma: no cover - re-raised below
+                failure.append(exc)
+
+        worker = threading.Thread(target=uq_thread, name="sandwich-vv-uq", daemon=True)
+        try:
+            engine.map(_group_task, items, key_prefix="study",
+                       labels=["study " + " + ".join(f"{c.name}.{n}" for c, n in g)
+                               for g in groups],
+                       on_result=group_done, priority=1,
+                       after_submit=worker.start if uq else None)
+            if uq:
+                worker.join()
+        except BaseException:
+            aborted.set()
+            raise
+        if failure:
+            raise failure[0]
     else:
         for c, name in plain:
             done((c.name, name), _run_study(str(c.path), name, quick, fig_dir))
-    for c, name in uq:
-        done((c.name, name), _run_study(str(c.path), name, quick, fig_dir, engine, samples,
-                                        progress))
+        run_uq()
     return results
 
 
@@ -325,6 +403,73 @@ def _study_task(item: tuple) -> StudyResult:
 
     with threadpool_limits(limits=1):  # one thread per worker process, as the points
         return _run_study(*item)
+
+
+def _group_task(items: tuple) -> list[StudyResult]:
+    """Studies that share work, one after the other in one worker (its
+    :data:`cases.cache.CACHE` shared between them), as one task of the engine."""
+    return [_study_task(item) for item in items]
+
+
+def share_keys(case: Case, spec) -> frozenset:
+    """What a study computes that another may share: ``("beam", case, beam, edges)``
+    for each beam and edge condition it solves, ``("system", case, system)``."""
+    p = spec.params
+    keys = set()
+    beam = getattr(p, "beam", None)
+    if isinstance(beam, str):
+        edges = getattr(p, "edges", None)
+        bcs = getattr(p, "bcs", None)
+        for e in ([edges] if edges is not None else list(bcs or [])):
+            keys.add(("beam", case.name, beam, tuple(e)))
+    system = getattr(p, "system", None)
+    if isinstance(system, str):
+        keys.add(("system", case.name, system))
+    return frozenset(keys)
+
+
+def schedule(work, quick: bool, measured: dict, jobs: int) -> list[list]:
+    """The tasks of ``work`` (pairs ``(case, study name)``) for ``jobs`` workers:
+    groups of studies, longest first.
+
+    Studies that share a beam and edges or a system (:func:`share_keys`) form
+    one group, run in one worker so that what they share is computed once,
+    unless the group would take longer than ``max(longest study, total /
+    jobs)``, the bound below which no schedule can end: then its studies go
+    apart. The groups are sorted by their cost, the sum of their studies'
+    measured seconds (:func:`cases.timings.study_seconds`), longest first,
+    so that dask, which starts tasks in submission order, balances the workers
+    by the longest-processing-time rule.
+    """
+    from .timings import longest_first, study_seconds
+
+    cost = {(c.name, n): study_seconds(c.name, c.sections["studies"][n], quick, measured)
+            for c, n in work}
+    keys = [share_keys(c, c.sections["studies"][n]) for c, n in work]
+    parent = list(range(len(work)))
+
+    def find(i):
+        while parent[i] != i:
+            parent[i] = parent[parent[i]]
+            i = parent[i]
+        return i
+
+    for i in range(len(work)):
+        for j in range(i):
+            if keys[i] & keys[j]:
+                parent[find(i)] = find(j)
+    bound = max([max(cost.values(), default=0.0), sum(cost.values()) / max(1, jobs)])
+    members: dict[int, list] = {}
+    for i in range(len(work)):
+        members.setdefault(find(i), []).append(work[i])
+    groups = []
+    for g in members.values():
+        total = sum(cost[(c.name, n)] for c, n in g)
+        if len(g) > 1 and total > bound:
+            groups.extend([w] for w in g)
+        else:
+            groups.append(g)
+    return longest_first(groups, lambda g: sum(cost[(c.name, n)] for c, n in g))
 
 
 def _objects(obj, kind, depth: int = 0):

@@ -240,12 +240,16 @@ class Engine:
     # --------------------------------------------------------------- running
     def map(self, fn: Callable, items: Sequence, *, key_prefix: str = "task",
             progress: Progress | None = None, labels: Sequence[str] | None = None,
-            on_result: Callable[[int, Any], None] | None = None) -> list:
+            on_result: Callable[[int, Any], None] | None = None, priority: int = 0,
+            after_submit: Callable[[], None] | None = None) -> list:
         """``[fn(item) for item in items]``, each call a task, in the items' order.
 
         ``on_result(i, result)`` is called as each task completes (in completion
         order; the returned list is in the items' order). An exception in the
-        caller (an interruption) cancels the tasks not yet done.
+        caller (an interruption) cancels the tasks not yet done. ``priority``:
+        dask's; tasks of a higher one start before any other waiting task (the
+        points of a study submitted meanwhile have 0). ``after_submit()`` is
+        called once the tasks are submitted, before waiting for them.
         """
         labels = list(labels) if labels is not None else [f"{key_prefix} {i}" for i in
                                                           range(len(items))]
@@ -256,11 +260,16 @@ class Engine:
                     on_result(i, r)
                 return r
 
+            if after_submit is not None:
+                after_submit()
             return _inline(one, len(items), labels, progress)
         run = uuid.uuid4().hex[:12]
         futs = self.client.map(fn, list(items), key=[f"{key_prefix}-{run}-{i}"
                                                      for i in range(len(items))],
+                               priority=priority,
                                pure=False, retries=self.retries)
+        if after_submit is not None:
+            after_submit()
         return self._gather(futs, labels, progress, on_result)
 
     def run_points(self, jobs: Sequence[PointJob], *, progress: Progress | None = None,
