@@ -25,8 +25,12 @@ cached solve is passed in as an argument.
 
 Results are shared, not copied: a study must not modify a solution it got
 (none does; the solutions are the solvers' frozen results). The cache holds
-at most ``max_entries`` results (least recently used dropped first), and
-counts its hits and misses (:meth:`SolveCache.stats`).
+results of at most ``max_bytes`` of arrays (default 512 MiB: :func:`nbytes`;
+least recently used dropped first; a larger result is returned, not kept),
+and counts its hits and misses (:meth:`SolveCache.stats`). On the shipped
+suite it serves one FE solve (fig11_12's mesh is table2_free's middle mesh):
+the other repeated solves differ in their number of modes, and a solve with
+more modes is not the same in its last bits, so it is not reused.
 """
 
 from __future__ import annotations
@@ -125,7 +129,7 @@ class SolveCache:
     """An in-process memo: ``key -> result``, bounded by the bytes its results hold
     (least recently used dropped first), with statistics."""
 
-    def __init__(self, max_bytes: int = 1 << 30):
+    def __init__(self, max_bytes: int = 512 << 20):
         self.max_bytes = int(max_bytes)
         self._data: OrderedDict = OrderedDict()
         self._size: dict = {}

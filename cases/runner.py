@@ -52,8 +52,9 @@ from .limits import (Estimate, admit, default_max_memory, fem_estimate, hsapt_es
 from .loader import Case, load_case, shipped_cases
 from .outputs import check_report_dir, staging_dir, write_manifest
 from .results import RunContext, StudyResult
+from .schedule import schedule, share_keys
 
-__all__ = ["run", "RunOutcome", "CaseInfo", "gold_path"]
+__all__ = ["run", "RunOutcome", "CaseInfo", "gold_path", "schedule", "share_keys"]
 
 
 @dataclass
@@ -409,67 +410,6 @@ def _group_task(items: tuple) -> list[StudyResult]:
     """Studies that share work, one after the other in one worker (its
     :data:`cases.cache.CACHE` shared between them), as one task of the engine."""
     return [_study_task(item) for item in items]
-
-
-def share_keys(case: Case, spec) -> frozenset:
-    """What a study computes that another may share: ``("beam", case, beam, edges)``
-    for each beam and edge condition it solves, ``("system", case, system)``."""
-    p = spec.params
-    keys = set()
-    beam = getattr(p, "beam", None)
-    if isinstance(beam, str):
-        edges = getattr(p, "edges", None)
-        bcs = getattr(p, "bcs", None)
-        for e in ([edges] if edges is not None else list(bcs or [])):
-            keys.add(("beam", case.name, beam, tuple(e)))
-    system = getattr(p, "system", None)
-    if isinstance(system, str):
-        keys.add(("system", case.name, system))
-    return frozenset(keys)
-
-
-def schedule(work, quick: bool, measured: dict, jobs: int) -> list[list]:
-    """The tasks of ``work`` (pairs ``(case, study name)``) for ``jobs`` workers:
-    groups of studies, longest first.
-
-    Studies that share a beam and edges or a system (:func:`share_keys`) form
-    one group, run in one worker so that what they share is computed once,
-    unless the group would take longer than ``max(longest study, total /
-    jobs)``, the bound below which no schedule can end: then its studies go
-    apart. The groups are sorted by their cost, the sum of their studies'
-    measured seconds (:func:`cases.timings.study_seconds`), longest first,
-    so that dask, which starts tasks in submission order, balances the workers
-    by the longest-processing-time rule.
-    """
-    from .timings import longest_first, study_seconds
-
-    cost = {(c.name, n): study_seconds(c.name, c.sections["studies"][n], quick, measured)
-            for c, n in work}
-    keys = [share_keys(c, c.sections["studies"][n]) for c, n in work]
-    parent = list(range(len(work)))
-
-    def find(i):
-        while parent[i] != i:
-            parent[i] = parent[parent[i]]
-            i = parent[i]
-        return i
-
-    for i in range(len(work)):
-        for j in range(i):
-            if keys[i] & keys[j]:
-                parent[find(i)] = find(j)
-    bound = max([max(cost.values(), default=0.0), sum(cost.values()) / max(1, jobs)])
-    members: dict[int, list] = {}
-    for i in range(len(work)):
-        members.setdefault(find(i), []).append(work[i])
-    groups = []
-    for g in members.values():
-        total = sum(cost[(c.name, n)] for c, n in g)
-        if len(g) > 1 and total > bound:
-            groups.extend([w] for w in g)
-        else:
-            groups.append(g)
-    return longest_first(groups, lambda g: sum(cost[(c.name, n)] for c, n in g))
 
 
 def _objects(obj, kind, depth: int = 0):
