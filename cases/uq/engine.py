@@ -188,9 +188,16 @@ class Engine:
         """Stop now: SIGTERM to the worker processes of the LocalCluster this
         engine started (their running tasks are abandoned), then :meth:`close`.
         For an interruption; a running cluster (``tcp://``) is left running,
-        only its tasks of this run are cancelled (by :meth:`map`)."""
+        only its tasks of this run are cancelled (by :meth:`map`).
+
+        The process's logging stays switched off afterwards (``logging.disable``):
+        dask's comms to the killed workers fail while the cluster closes, on its
+        event loop's thread and after ``close`` has restored the log levels it
+        had silenced, and would print their tracebacks below the one line the
+        interruption is owed."""
         import signal
 
+        logging.disable(logging.CRITICAL)
         for pid in self._pids:
             try:
                 os.kill(pid, signal.SIGTERM)
