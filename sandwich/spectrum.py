@@ -382,15 +382,11 @@ def projection_count(P11: np.ndarray, lam_elastic: np.ndarray, mu: float, eta_ma
 def projection_cuts(r: np.ndarray, mu: float, eta_max: float) -> list[float]:
     """The ``lam_next`` to try for the projection count at ``mu``, fewest modes first.
 
-    Every elastic mode below ``lam_next`` is solved for and projected on, so
-    a lower ``lam_next`` costs less; the bound of :func:`projection_count`
-    grows as ``lam_next / (lam_next - mu)``. Its resolvent factor ``g`` is
-    about ``max lam / |lam - mu|`` over the eigenvalues near the cut, known
-    from the candidates ``r`` (real parts) before any projection: the lowest
-    of ``1.25 mu``, ``1.5 mu`` whose predicted bound is below half of
-    :data:`PROJECTION_LIMIT` comes first, and ``2 mu`` (a bound at most
-    ``2 g (eta_max / 2)^2``) stays as the fall-back when the prediction was
-    short.
+    Every elastic mode below ``lam_next`` is solved for and projected on, and
+    the bound of :func:`projection_count` grows as ``lam_next / (lam_next - mu)``
+    times ``g``, about ``max lam / |lam - mu|`` over the candidates ``r`` (real
+    parts). The lower of ``1.25 mu``, ``1.5 mu`` whose predicted bound is below
+    half of :data:`PROJECTION_LIMIT` comes first; ``2 mu`` is the fall-back.
 
     Examples
     --------
