@@ -73,14 +73,17 @@ def test_generated_chains_are_consistent_reciprocal_balanced_and_passive(chain):
     n = system.n_stages
     P1 = p.P(1)
     assert np.all(P1 > 0), why
-    # progressive == direct, powers (on the scale of the input power) and every
-    # port force and velocity
-    # (on a floor of 1e-6 of the input power's peak: the two solves' round-off is
-    # relative to the chain's largest mobilities, and P1 of a generated chain spans 11
-    # decades over the grid; the 1e-9 then holds to 1.01e-9 at its tail, at 4e-13 W)
-    scale = np.maximum(P1, 1e-6 * np.max(P1))
-    for k in p.power_w:
-        assert np.max(np.abs(p.power_w[k] - d.power_w[k]) / scale) < 1e-9, (why, k)
+    # progressive == direct, powers and every port force and velocity. A power is
+    # the real part of F^* V / 2, so its round-off is relative to the apparent power
+    # sum |F| |V| / 2 at the same ports, not to the power itself: above the
+    # resonances the reactive part dominates by decades (a generated chain had
+    # P1 / apparent = 1e-7 at its tail, where the two methods' P1 differ by 1e-9 of
+    # P1 and 1e-16 of the apparent power).
+    S = [0.5 * np.sum(np.abs(f) * np.abs(v), axis=1)
+         for f, v in zip(p.response.f_in, p.response.v_in)] + [np.zeros(F.size)]
+    for i in range(n):
+        k = f"P{i + 1}"
+        assert np.max(np.abs(p.power_w[k] - d.power_w[k]) / S[i]) < 1e-9, (why, k)
     for a, b in zip(p.response.f_in + p.response.v_in, d.response.f_in + d.response.v_in):
         if a.size:
             assert rel(a, b) < 1e-9, why
@@ -98,7 +101,8 @@ def test_generated_chains_are_consistent_reciprocal_balanced_and_passive(chain):
     for i, s in enumerate(system.stages):
         if isinstance(s, (MachineSet, IsolatorSet)):
             D = p.dissipated(f"S{i + 1}")
-            assert np.max(np.abs(P[i] - P[i + 1] - D) / P1) <= 1e-9, (why, i)
+            # on the scale of the apparent powers in and out (as above)
+            assert np.max(np.abs(P[i] - P[i + 1] - D) / (S[i] + S[i + 1])) <= 1e-9, (why, i)
             assert np.all(D >= -1e-12 * P1), (why, i)
         if isinstance(s, MachineSet):
             assert np.all(p.dissipated(f"S{i + 1}") == 0.0)
