@@ -10,12 +10,25 @@ sign convention, is in ``DERIVATION.md`` beside this file.
 
 Examples
 --------
->>> from cases.loader import load_case, CASES_DIR
+A 10 kg machine on one lossy mount on a free-free sandwich raft:
+
+>>> import numpy as np
 >>> from pfa import power_flow
->>> system = load_case(CASES_DIR / "section4_raft.toml").sections["systems"]["section4"]
->>> r = power_flow(system, [5.0, 50.0], n_modes=10)
+>>> from sandwich.model import Beam, Layer, Material
+>>> from sandwich.systems import (BeamStage, Excitation, FrequencyGrid, IsolatorSet,
+...                               MachineSet, Ports, System)
+>>> skin = Material("glass_ceramic", E=36e9, nu=0.3, rho=4400.0)
+>>> foam = Material("pvc", E=50e6, nu=0.25, rho=52.06, G=20e6, eta=0.05)
+>>> raft = Beam("raft", 0.3, 0.03, Layer(skin, 1e-3), Layer(foam, 0.02), Layer(skin, 1e-3))
+>>> system = System("demo", (MachineSet("machine", (10.0,), (0.1,), ((0.0,),)),
+...                          IsolatorSet("mount", 1, 1e4, 0.1, 0.05),
+...                          BeamStage("raft", raft, ("free", "free"), Ports("top", (0.15,)))),
+...                 Excitation((1.0,)), FrequencyGrid(1.0, 1000.0, 100), n_modes=10)
+>>> r = power_flow(system, [5.0, 50.0])
 >>> sorted(r.power_w)
-['P1', 'P2', 'P3', 'P4', 'P5']
+['P1', 'P2', 'P3']
+>>> bool(np.allclose(r.P(2) - r.P(3), r.dissipated("mount"), rtol=1e-9))   # the mount's share
+True
 """
 
 # The light modules (numpy only) load now; the functions ``direct`` and
