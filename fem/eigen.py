@@ -251,7 +251,7 @@ def lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int, *, sigma: float,
     try:
         return lowest_complete(solve, k, count_below=count_below,
                                eta_max=eta_max if is_complex else 0.0, n_rigid=n_rigid,
-                               available=n - n_rigid - 2, fallback=fallback)
+                               available=n - n_rigid - 2, total=n - n_rigid, fallback=fallback)
     except IncompleteSpectrum as exc:
         if n <= DENSE_FALLBACK:
             return _dense_all(K, M, k, n_rigid)

@@ -405,7 +405,7 @@ def projection_cuts(r: np.ndarray, mu: float, eta_max: float) -> list[float]:
 
 def lowest_complete(solve: Callable[[int], tuple[np.ndarray, np.ndarray]], k: int, *,
                     count_below: Callable[[float], int], eta_max: float, n_rigid: int,
-                    available: int, first_extra: int | None = None,
+                    available: int, total: int | None = None, first_extra: int | None = None,
                     fallback: Callable[[float], tuple[int, int]] | None = None, max_solves: int = 5
                     ) -> tuple[np.ndarray, np.ndarray, Completeness]:
     """The k lowest elastic eigenpairs, with a proof that none is missing.
@@ -423,7 +423,10 @@ def lowest_complete(solve: Callable[[int], tuple[np.ndarray, np.ndarray]], k: in
     count_below, eta_max, n_rigid
         As :func:`certify`.
     available : int
-        Elastic eigenvalues the pencil has (m is capped there).
+        Most candidates ``solve`` can give (m is capped there).
+    total : int, optional
+        Elastic eigenvalues the pencil has (default ``available``); only a list
+        that long is complete without a count (ARPACK gives n - 2 of n).
     first_extra : int, optional
         Candidates past the k-th in the first solve (default: 2 for an elastic
         pencil, ``3 + k // 10`` for a lossy one).
@@ -455,7 +458,7 @@ def lowest_complete(solve: Callable[[int], tuple[np.ndarray, np.ndarray]], k: in
         if missed is None and fallback is not None and lam.size > k:
             break  # no gap wide enough for the loss factors: the projection count instead
         m = min(available, max(m + 4, int(math.ceil(1.6 * m))))
-    if lam.size >= available and lam.size >= k:
+    if lam.size >= (available if total is None else total) and lam.size >= k:
         # every eigenvalue of the pencil is in the list
         n = lam.size + n_rigid
         return lam[:k], X[:, :k], Completeness("dense-all", float(np.max(lam.real)), n, n,

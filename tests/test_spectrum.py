@@ -221,6 +221,27 @@ def test_lowest_complete_reports_the_lost_tenth_mode():
                         eta_max=0.0, n_rigid=0, available=values.size, max_solves=1)
 
 
+def test_a_list_as_long_as_the_solver_can_give_is_not_all_of_a_larger_pencil():
+    """ARPACK gives at most n - 2 of n eigenpairs. A list that long, short of one
+    copy of a triple eigenvalue, with no gap past the k-th to close a count at,
+    was taken for the whole spectrum ('dense-all'; the nightly profile found it
+    through fem.eigen: 15.58 three times, returned twice, 23.67 in its place)."""
+    values = np.array([4.3, 4.3, 4.3, 15.6, 15.6, 15.6, 16.5, 16.5, 16.5, 23.7, 23.7, 23.7, 25.1])
+    n = values.size
+    solve = diagonal_solver(values, drop=[5, 8])        # n - 2 candidates, two copies lost
+
+    def count_below(mu):
+        return negative_count(np.diag(values - mu))
+
+    with pytest.raises(IncompleteSpectrum):
+        lowest_complete(solve, 9, count_below=count_below, eta_max=0.0, n_rigid=0,
+                        available=n - 2, total=n)
+    # all n given: complete without a count, and right
+    lam, _, c = lowest_complete(diagonal_solver(values), 9, count_below=count_below,
+                                eta_max=0.0, n_rigid=0, available=n, total=n)
+    assert c.count == c.found and np.array_equal(lam.real, values[:9])
+
+
 @settings(deadline=None, max_examples=budget(30))
 @given(seed=SEEDS, n=st.integers(8, 30), k=st.integers(1, 12), mult=st.integers(2, 3))
 def test_double_eigenvalues_are_kept_as_often_as_they_occur(seed, n, k, mult):
