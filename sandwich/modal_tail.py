@@ -123,6 +123,11 @@ def stack_modes(lam: np.ndarray, vec: np.ndarray, free: np.ndarray, M, rigid: np
     """
     full = np.zeros((M.shape[0], vec.shape[1]), dtype=vec.dtype)
     full[free] = vec
+    if rigid.shape[1]:
+        # an elastic mode is M-orthogonal to every rigid one (r^T M x = r^T K x / lambda
+        # = 0, unconjugated, K r = 0): what the solve left along them is round-off
+        # (1e-10 of the mass on a slender asymmetric free beam), taken out
+        full = full - rigid @ (rigid.T @ (M @ full))
     norms = np.einsum("ij,ij->j", full, M @ full)
     full = full / np.sqrt(norms.astype(complex) if np.iscomplexobj(full) else norms)
     eigenvalues = np.concatenate([np.zeros(rigid.shape[1]), lam]).astype(complex)

@@ -80,6 +80,11 @@ def condensed_elastic_spectrum(sol):
                    Layer(Material("glass_epoxy", 25e9, 0.28, 1900.0, eta=0.002),
                          0.0005712747980022578)),
          edges=("free", "clamped"), n=33)  # sparse lossy path: X^T M X off by 1.6e-10 (fixed)
+@example(beam=Beam("generated", 1.8125, 0.046558271383057154,
+                   Layer(Material("aluminium", 70e9, 0.33, 2700.0), 0.00029567580602060705),
+                   Layer(Material("core", 5e6, 0.296875, 30.0, G=963855.421686747), 0.003),
+                   Layer(Material("glass_epoxy", 25e9, 0.28, 1900.0, G=9765625000.0), 0.0002)),
+         edges=("free", "free"), n=1)  # nightly: an elastic mode 1.1e-10 along a rigid one (fixed)
 def test_every_modal_list_is_ordered_complete_and_orthonormal(beam, edges, n):
     """For any beam, edges and number of modes: the rigid modes the edges admit
     first, then n elastic ones in ascending frequency; the count at the cut
