@@ -30,7 +30,7 @@ Examples
 (['flexural'], 422)
 """
 
-import importlib
+from sandwich.lazy import lazy_exports
 
 _EXPORTS = {
     "solve": "solver", "default_mesh": "solver",
@@ -47,11 +47,4 @@ _EXPORTS = {
 __all__ = sorted(_EXPORTS)
 
 
-def __getattr__(name):
-    if name in _EXPORTS:
-        return getattr(importlib.import_module(f".{_EXPORTS[name]}", __name__), name)
-    raise AttributeError(f"module 'fem' has no attribute {name!r}")
-
-
-def __dir__():
-    return __all__
+__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)

@@ -31,6 +31,8 @@ A 10 kg machine on one lossy mount on a free-free sandwich raft:
 True
 """
 
+from sandwich.lazy import lazy_exports
+
 # The light modules (numpy only) load now; the functions ``direct`` and
 # ``progressive`` share their modules' names, and importing them here makes the
 # names mean the functions whatever is imported later.
@@ -53,19 +55,7 @@ _LAZY = {
     **dict.fromkeys(("CLAIMS", "ClaimMetric", "evaluate_claims"), "claims"),
 }
 
-
-def __dir__():
-    return sorted(set(globals()) | set(__all__))
-
-
-def __getattr__(name):
-    if name not in _LAZY:
-        raise AttributeError(f"module 'pfa' has no attribute {name!r}")
-    import importlib
-
-    value = getattr(importlib.import_module(f".{_LAZY[name]}", __name__), name)
-    globals()[name] = value
-    return value
+__getattr__, __dir__ = lazy_exports(__name__, _LAZY)
 
 __all__ = [
     "power_flow", "PowerResult", "METHODS", "chain_mobilities", "stage_mobility",

@@ -6,7 +6,7 @@ import importlib
 import pytest
 
 MODULES = ["fem", "fem.mesh", "fem.constitutive", "fem.eigen", "fem.exact", "fem.convergence",
-           "fem.solver", "sandwich.inertia", "sandwich.spectrum"]
+           "fem.solver", "sandwich.inertia", "sandwich.spectrum", "sandwich.lazy"]
 
 
 @pytest.mark.parametrize("name", MODULES)

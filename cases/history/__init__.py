@@ -13,7 +13,7 @@ line's parser (every ``sandwich-vv`` call) imports only
 :mod:`cases.history.parsers`.
 """
 
-import importlib
+from sandwich.lazy import lazy_exports
 
 #: Drift threshold: a passing value that moved by more than this fraction of its tolerance.
 DEFAULT_DRIFT = 0.25
@@ -27,14 +27,4 @@ _EXPORTS = {
 __all__ = ["History", "HistoryError", "default_db_path", "load_side", "DEFAULT_DRIFT",
            "open_history", "record_run", "resolve_url", "since_last_run", "trend"]
 
-
-def __getattr__(name: str):
-    if name in _EXPORTS:
-        value = getattr(importlib.import_module(f".{_EXPORTS[name]}", __name__), name)
-        globals()[name] = value
-        return value
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-
-
-def __dir__():
-    return sorted(set(globals()) | set(__all__))
+__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)

@@ -35,6 +35,8 @@ __all__ = ["add_parsers", "add_db_arguments", "db_from_args", "cmd_history", "cm
 
 #: Runs shown in the sparklines of a comparison report.
 TREND_RUNS = 20
+
+
 # ------------------------------------------------------------------ output
 def _clean(v):
     """JSON-safe: non-finite floats to None."""

@@ -23,7 +23,7 @@ SALib or dask.
 
 from __future__ import annotations
 
-import importlib
+from sandwich.lazy import lazy_exports
 
 _EXPORTS = {
     **dict.fromkeys(("Engine", "UQError", "default_workers", "stderr_progress"), "engine"),
@@ -37,14 +37,4 @@ __all__ = ["Engine", "INLINE", "UQError", "default_workers", "stderr_progress",
            "StudyOutput", "run_sweep", "run_monte_carlo", "add_uq_arguments",
            "engine_from_arguments"]
 
-
-def __getattr__(name: str):
-    if name in _EXPORTS:
-        value = getattr(importlib.import_module(f".{_EXPORTS[name]}", __name__), name)
-        globals()[name] = value
-        return value
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-
-
-def __dir__():
-    return sorted(set(globals()) | set(__all__))
+__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
