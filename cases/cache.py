@@ -213,17 +213,13 @@ def fem_solve(beam, edges, n_modes: int, **options):
     return CACHE.get("fem.solve", fem.solve, beam, tuple(edges), int(n_modes), **options)
 
 
-def _fem_solve_positional(beam, edges, n_modes, **options):
-    return fem_solve(beam, edges, n_modes, **options)
-
-
 def convergence_study(beam, edges, n_modes: int, element: str, meshes, **options):
     """:func:`fem.convergence_study` with its every mesh solved by the memoised
     :func:`fem_solve`, so that a mesh another study solves is shared."""
     import fem
 
     return fem.convergence_study(beam, edges, n_modes, element, meshes,
-                                 solve=_fem_solve_positional, **options)
+                                 solve=fem_solve, **options)
 
 
 def beam_modes(beam, edges, n_modes: int, elements: int | None = None,

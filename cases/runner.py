@@ -52,9 +52,9 @@ from .limits import (Estimate, admit, default_max_memory, fem_estimate, hsapt_es
 from .loader import Case, load_case, shipped_cases
 from .outputs import check_report_dir, staging_dir, write_manifest
 from .results import RunContext, StudyResult
-from .schedule import schedule, share_keys
+from .schedule import schedule
 
-__all__ = ["run", "RunOutcome", "CaseInfo", "gold_path", "schedule", "share_keys"]
+__all__ = ["run", "RunOutcome", "CaseInfo", "gold_path"]
 
 
 @dataclass

@@ -49,7 +49,11 @@ def default_path() -> Path:
 
 def study_key(case: str, study: str, quick: bool) -> str:
     """``appendix_b.table2_free|full``."""
-    return f"{case}.{study}|{'quick' if quick else 'full'}"
+    return _key(f"{case}.{study}", quick)
+
+
+def _key(study_id: str, quick: bool) -> str:
+    return f"{study_id}|{'quick' if quick else 'full'}"
 
 
 def load(path: str | os.PathLike | None = None) -> dict[str, float]:
@@ -106,10 +110,9 @@ def study_seconds(case_name: str, spec, quick: bool, measured: dict[str, float])
 
 
 def longest_first(items: list, cost) -> list:
-    """``items`` sorted by ``cost(item)``, longest first; ties keep their order."""
-    indexed = list(enumerate(items))
-    indexed.sort(key=lambda t: (-cost(t[1]), t[0]))
-    return [it for _, it in indexed]
+    """``items`` sorted by ``cost(item)``, longest first; ties keep their order
+    (the sort is stable)."""
+    return sorted(items, key=lambda it: -cost(it))
 
 
 def from_history(history, quick: bool, last: int = 50) -> dict[str, float]:
@@ -126,7 +129,7 @@ def from_history(history, quick: bool, last: int = 50) -> dict[str, float]:
             info = run_info(history, r["id"]) or {}
             seconds = info.get("study_seconds") or {}
             if seconds:
-                return {f"{sid}|{'quick' if quick else 'full'}": float(v)
+                return {_key(sid, quick): float(v)
                         for sid, v in seconds.items() if isinstance(v, (int, float))}
     except (HistoryError, OSError, KeyError, ValueError):
         return {}

@@ -9,7 +9,7 @@ import pytest
 
 from cases import runner, timings
 from cases.loader import CASES_DIR, load_case
-from cases.runner import schedule, share_keys
+from cases.schedule import schedule, share_keys
 
 from _cli_common import STIFF, one_study_case
 
