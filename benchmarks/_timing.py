@@ -41,6 +41,20 @@ def alternating(fns: dict, repeat: int = 7, warmup: int = 1) -> dict:
     return {name: {"median_s": statistics.median(v), "best_s": min(v)} for name, v in times.items()}
 
 
+def machine() -> dict:
+    """nproc, the CPU model (``/proc/cpuinfo``) and the load averages now: the
+    figures of a benchmark mean something only beside them."""
+    model = "unknown CPU"
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                model = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    return {"nproc": os.cpu_count(), "cpu": model, "load_average": list(os.getloadavg())}
+
+
 def emit(results: dict) -> None:
     """Print the results as the last line, one JSON object of seconds."""
     print(json.dumps(results, sort_keys=True))

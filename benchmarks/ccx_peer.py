@@ -82,11 +82,12 @@ def write_input(smesh: SandwichMesh, path: Path, n_modes: int, plane: str = "str
     return path
 
 
-def run_ccx(inp: Path) -> float:
-    """Run ``ccx`` on a deck; return the wall time [s]."""
+def run_ccx(inp: Path, env: dict | None = None) -> float:
+    """Run ``ccx`` on a deck (in the environment ``env``, default this one's);
+    return the wall time [s]."""
     inp = Path(inp)
     t = time.perf_counter()
-    subprocess.run(["ccx", "-i", inp.stem], cwd=inp.parent, check=True,
+    subprocess.run(["ccx", "-i", inp.stem], cwd=inp.parent, check=True, env=env,
                    stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     return time.perf_counter() - t
 

@@ -39,7 +39,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from _timing import emit  # first: sets OPENBLAS_NUM_THREADS=1 before numpy loads
+from _timing import emit, machine  # first: sets OPENBLAS_NUM_THREADS=1 before numpy loads
 
 import numpy as np
 
@@ -59,19 +59,6 @@ def env_for(root: Path) -> dict:
             .rstrip(os.pathsep)}
 
 
-def machine() -> dict:
-    """nproc, the CPU model and the load average now."""
-    model = "unknown"
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                model = line.split(":", 1)[1].strip()
-                break
-    except OSError:
-        pass
-    return {"nproc": os.cpu_count(), "cpu": model, "load_average": list(os.getloadavg())}
-
-
 def ours_argv(mesh=MESH, modes=MODES) -> list[str]:
     """The ``sandwich-vv modes`` command line of the issue's row (run as ``python -m cases.cli``
     from this checkout, the same entry point as the ``sandwich-vv`` script)."""
@@ -86,13 +73,6 @@ def run_ours(argv, root: Path = ROOT) -> tuple[float, str]:
     out = subprocess.run(argv, check=True, capture_output=True, text=True, env=env_for(root),
                          cwd=root).stdout
     return time.perf_counter() - t, out
-
-
-def run_ccx(inp: Path) -> float:
-    t = time.perf_counter()
-    subprocess.run(["ccx", "-i", inp.stem], cwd=inp.parent, check=True, env=ENV,
-                   stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    return time.perf_counter() - t
 
 
 _PROFILE = r"""
@@ -155,7 +135,7 @@ def peer(rounds: int = 3, mesh=MESH, modes=MODES, results: dict | None = None,
           f"alternately, {rounds} rounds, one core each")
     t_ccx, t_ours, t_base, out = [], [], [], None
     for r in range(rounds):
-        t_ccx.append(run_ccx(inp))
+        t_ccx.append(ccx_peer.run_ccx(inp, env=ENV))
         if baseline is not None:
             t, out_base = run_ours(argv, baseline)
             t_base.append(t)

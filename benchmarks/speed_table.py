@@ -30,25 +30,11 @@ import tempfile
 import time
 from pathlib import Path
 
-from _timing import emit
+from _timing import emit, machine
 
 ROOT = Path(__file__).resolve().parents[1]
 EXE = shutil.which("sandwich-vv") or str(Path(sys.executable).with_name("sandwich-vv"))
 FLOOR = [sys.executable, "-c", "import numpy, scipy.sparse.linalg"]
-
-
-def machine() -> str:
-    cpu = "unknown CPU"
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                cpu = line.split(":", 1)[1].strip()
-                break
-    except OSError:
-        pass
-    load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
-    return (f"{os.cpu_count()} CPUs ({cpu}), {platform.system()} {platform.release()}, "
-            f"Python {platform.python_version()}, load average {load:.2f}")
 
 
 def wall(cmd: list[str], **kw) -> float:
@@ -69,20 +55,14 @@ def alternate(a: list[str], b: list[str], rounds: int) -> tuple[float, float]:
 
 
 def ccx_row(rounds: int) -> dict | None:
-    sys.path.insert(0, str(Path(__file__).resolve().parent))
-    from ccx_peer import ccx_available
+    """The CalculiX row, by :func:`fem_vs_calculix.peer` (None without ``ccx``)."""
+    import fem_vs_calculix
 
-    if ccx_available() is None:
+    res = fem_vs_calculix.peer(rounds, profile=False)
+    if "process_over_ccx" not in res:
         return None
-    import fem_bench
-
-    res: dict = {}
-    fem_bench.peer(res, rounds)
-    ours = res.get("sandwich_vv_process_600x48_q4_30modes")
-    theirs = res.get("ccx_600x48_q4_30modes")
-    if ours is None or theirs is None:
-        return None
-    return {"ours_s": ours, "peer_s": theirs}
+    return {"ours_s": res["sandwich_vv_process_600x48_q4_30modes"],
+            "peer_s": res["ccx_600x48_q4_30modes"]}
 
 
 def main() -> None:
@@ -92,7 +72,9 @@ def main() -> None:
                     help="also time the test suite and the validation runs (minutes)")
     ap.add_argument("--no-ccx", action="store_true", help="leave out the CalculiX row")
     args = ap.parse_args()
-    print(f"machine: {machine()}")
+    m = machine()
+    print(f"machine: {m['nproc']} CPUs ({m['cpu']}), {platform.system()} {platform.release()}, "
+          f"Python {platform.python_version()}, load average {m['load_average'][0]:.2f}")
     rows, out = [], {}
     if not args.no_ccx:
         r = ccx_row(args.rounds)
