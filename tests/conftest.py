@@ -59,17 +59,21 @@ def asymmetric_beam():
 
 @pytest.fixture(autouse=True, scope="session")
 def _history_db_of_the_tests(tmp_path_factory):
-    """Every ``sandwich-vv run`` of the tests records into a database of the test session's
-    own, never into the user's data directory (tests that need another pass ``--db`` or
-    set ``SANDWICH_VV_DB`` themselves)."""
-    path = tmp_path_factory.mktemp("history") / "history.sqlite"
-    old = os.environ.get("SANDWICH_VV_DB")
-    os.environ["SANDWICH_VV_DB"] = str(path)
+    """Every ``sandwich-vv run`` of the tests records into a database, and its studies'
+    times into a timings file (:mod:`cases.timings`), of the test session's own, never
+    into the user's data or cache directory (tests that need another pass ``--db`` or
+    set ``SANDWICH_VV_DB`` / ``SANDWICH_VV_TIMINGS`` themselves)."""
+    folder = tmp_path_factory.mktemp("history")
+    path = folder / "history.sqlite"
+    values = {"SANDWICH_VV_DB": str(path), "SANDWICH_VV_TIMINGS": str(folder / "timings.json")}
+    old = {k: os.environ.get(k) for k in values}
+    os.environ.update(values)
     yield path
-    if old is None:
-        os.environ.pop("SANDWICH_VV_DB", None)
-    else:
-        os.environ["SANDWICH_VV_DB"] = old
+    for k, v in old.items():
+        if v is None:
+            os.environ.pop(k, None)
+        else:
+            os.environ[k] = v
 
 
 @pytest.fixture(scope="session")
