@@ -228,7 +228,7 @@ class PowerClaims(StudyType):
 
     def run(self, case: Case, spec, ctx: RunContext) -> StudyResult:
         import pandas as pd  # (loaded when a study runs, not when a case is read)
-        from pfa.claims import CLAIMS
+        from pfa.claims import evaluate_claims
         from pfa.studies import STUDIES, Studies
         from reports.figures import spectra_plot
 
@@ -237,10 +237,9 @@ class PowerClaims(StudyType):
         res = StudyResult(spec.id, spec.title, spec.description)
         studies = Studies(system, frequencies_hz=p.grid.values(system, ctx.quick))
         rows = []
-        for name, fn in CLAIMS.items():
-            c = fn(studies, **({"band_hz": p.bands[name]} if name in p.bands else {}))
-            res.add(f"claim.{name}", [c.value], [""], c.unit)
-            rows.append({"claim": name, "section": c.section, "figure": c.figure,
+        for c in evaluate_claims(studies, {n: {"band_hz": b} for n, b in p.bands.items()}):
+            res.add(f"claim.{c.name}", [c.value], [""], c.unit)
+            rows.append({"claim": c.name, "section": c.section, "figure": c.figure,
                          "the paper says": c.claim, "metric": c.metric,
                          "band [Hz]": f"{c.band_hz[0]:g}-{c.band_hz[1]:g}", "value": c.value,
                          "unit": c.unit})
