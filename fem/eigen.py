@@ -28,14 +28,15 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 from sandwich.arpack import ShiftInvert
-from sandwich.spectrum import (Completeness, IncompleteSpectrum, check_eigenpairs, lowest_complete,
-                               negative_count, projection_count)
+from sandwich.spectrum import (Completeness, IncompleteSpectrum, check_eigenpairs, coupling_matrix,
+                               lowest_complete, negative_count, projection_count)
 
 __all__ = ["lowest_modes", "factorize", "BandedCholesky", "BandedLU", "bandwidth"]
 
 #: Largest pencil solved densely when no count closes (loss factors too large for
-#: the gaps of the spectrum); dense QZ takes about 10 s at this size here. A larger
-#: one returns its modes with completeness 'none' and a warning.
+#: the gaps of the spectrum even for the projection count with the computed
+#: coupling); dense QZ takes about 10 s at this size here. A larger one returns its
+#: modes with completeness 'none' and a warning.
 DENSE_FALLBACK = 1500
 
 #: Largest ``n kd^2`` for a banded Cholesky (real) and a banded LU (complex, about
@@ -152,7 +153,7 @@ def factorize(A: sp.spmatrix, order: np.ndarray | None = None):
 
 def lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int, *, sigma: float,
                  deflate: np.ndarray | None = None, order: np.ndarray | None = None,
-                 tol: float = 1e-10, eta_max: float = 0.0, prove: bool = True
+                 tol: float = 1e-10, eta_max: float = 0.0, prove: bool = True, factor=None
                  ) -> tuple[np.ndarray, np.ndarray, Completeness]:
     """The ``k`` lowest eigenpairs of ``K x = lambda M x`` outside span(deflate), shown complete.
 
@@ -162,7 +163,9 @@ def lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int, *, sigma: float,
     the k-th: by a Sturm count of ``Re K - mu M`` (elastic), by the
     continuation from the elastic pencil (lossy; ``Re K`` is the elastic
     stiffness, ``Im K <= eta_max Re K``), or, with loss factors too large for
-    the gaps of the spectrum, by the projection count; if that fails too, a
+    the gaps of the spectrum, by the projection count (with the coupling to the
+    modes left out computed from the kept ones,
+    :func:`sandwich.spectrum.coupling_matrix`); if that fails too, a
     pencil of at most :data:`DENSE_FALLBACK` unknowns is solved densely (every
     eigenvalue), and a larger one returns the modes found with completeness
     ``none`` (not established), which :func:`fem.solve` turns into a warning.
@@ -185,6 +188,8 @@ def lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int, *, sigma: float,
         False only for a diagnostic model whose discrete spectrum accumulates
         (the antiplane core): the k nearest the shift, by ``Re lambda``, with
         completeness ``none``.
+    factor : optional
+        A factorization of ``K - sigma M`` (:func:`factorize`) to use.
 
     Returns
     -------
@@ -210,7 +215,7 @@ def lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int, *, sigma: float,
     K = K.tocsr()
     M = M.tocsr()
     is_complex = np.iscomplexobj(K.data)
-    F = factorize((K - sigma * M).tocsc(), order)
+    F = factor if factor is not None else factorize((K - sigma * M).tocsc(), order)
     arpack = ShiftInvert(K, M, sigma, F, None if not n_rigid else np.asarray(deflate, dtype=float))
 
     def solve(m):
@@ -222,12 +227,14 @@ def lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int, *, sigma: float,
     def _solve(m):
         ncv = min(n - n_rigid - 1, max(2 * m + 1, 20))
         lam, X = arpack(m, ncv=ncv, tol=tol, rayleigh=True)
-        check_eigenpairs(K, M, lam, X)
-        return lam, X
+        return check_eigenpairs(K, M, lam, X, wanted=k,
+                                shift_invert=(sigma, F.solve))
 
     def unproven(detail=None):
-        """The k lowest the eigensolver finds, with completeness 'none'."""
-        lam, X = solve(min(k + 2, n - n_rigid - 2))
+        """The k lowest the eigensolver finds, with completeness 'none' (unchecked: the
+        reason, with the warning fem.solve makes of it, says why)."""
+        m = min(k + 2, n - n_rigid - 2)
+        lam, X = arpack(m, ncv=min(n - n_rigid - 1, max(2 * m + 1, 20)), tol=tol, rayleigh=True)
         return lam[:k], X[:, :k], Completeness("none", float(lam.real[k - 1]), 0, k + n_rigid,
                                                k + n_rigid, 1, detail or {})
 
@@ -238,20 +245,34 @@ def lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int, *, sigma: float,
     def count_below(mu):
         return negative_count((K_elastic - mu * M).tocsr(), order)
 
+    elastic = {}  # the elastic modes of the highest cut solved so far: (cut, lam, Phi, F)
+
     def projection(mu, lam_next):
-        """The projection count at mu (:func:`sandwich.spectrum.projection_count`)."""
-        cut = lam_next
-        n1 = count_below(cut) - n_rigid
-        lam_e, Phi, _ = lowest_modes(K_elastic, M, n1, sigma=sigma, deflate=deflate, order=order,
-                                     tol=tol)
-        Phi = Phi / np.sqrt(np.einsum("ij,ij->j", Phi, M @ Phi))
-        return projection_count(Phi.T @ (K @ Phi), lam_e.real, mu, eta_max, cut, n_rigid)
+        """The projection count at mu (:func:`sandwich.spectrum.projection_count`), with
+        the coupling to the modes left out computed from the kept ones
+        (:func:`sandwich.spectrum.coupling_matrix`, with the elastic solve's factorization).
+        Every elastic mode below the highest cut asked so far is kept, so a lower cut
+        takes its modes from them without a solve."""
+        if not elastic or lam_next > elastic["cut"]:
+            n1 = count_below(lam_next) - n_rigid
+            F_e = elastic.get("F") or factorize((K_elastic - sigma * M).tocsc(), order)
+            lam_e, Phi, _ = lowest_modes(K_elastic, M, n1, sigma=sigma, deflate=deflate,
+                                         order=order, tol=tol, factor=F_e)
+            Phi = Phi / np.sqrt(np.einsum("ij,ij->j", Phi, M @ Phi))
+            elastic.update(cut=lam_next, lam=lam_e.real, Phi=Phi, F=F_e)
+        keep = elastic["lam"] < lam_next
+        lam_e, Phi = elastic["lam"][keep], elastic["Phi"][:, keep]
+        gamma = coupling_matrix(Phi, lam_e, K.imag @ Phi, M @ Phi, elastic["F"].solve, sigma,
+                                lam_next)
+        return projection_count(Phi.T @ (K @ Phi), lam_e, mu, eta_max, lam_next, n_rigid,
+                                coupling=gamma)
 
     fallback = projection if is_complex else None
     try:
         return lowest_complete(solve, k, count_below=count_below,
                                eta_max=eta_max if is_complex else 0.0, n_rigid=n_rigid,
-                               available=n - n_rigid - 2, total=n - n_rigid, fallback=fallback)
+                               available=n - n_rigid - 2, total=n - n_rigid, fallback=fallback,
+                               computed_coupling=True)
     except IncompleteSpectrum as exc:
         if n <= DENSE_FALLBACK:
             return _dense_all(K, M, k, n_rigid)

@@ -40,8 +40,8 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 from sandwich.arpack import ShiftInvert
-from sandwich.spectrum import (Completeness, IncompleteSpectrum, check_eigenpairs, lowest_complete,
-                               negative_count, projection_count)
+from sandwich.spectrum import (Completeness, IncompleteSpectrum, check_eigenpairs, coupling_matrix,
+                               lowest_complete, negative_count, projection_count)
 
 __all__ = ["lowest_modes", "DENSE_LIMIT"]
 
@@ -131,27 +131,48 @@ def lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int, massless: np.ndarray, *
 
         def solve(m):
             lam, X = arpack(m)
-            check_eigenpairs(Ks, Ms, lam, X)
-            return lam, X
+            return check_eigenpairs(Ks, Ms, lam, X, wanted=k,
+                                    shift_invert=(sigma, arpack.factor.solve))
+
+        elastic = {}  # the elastic modes of the highest cut solved so far
 
         def projection(mu, lam_next):
             """The projection count at mu (:func:`sandwich.spectrum.projection_count`) on the
-            elastic modes, with the shear stress condensed with the lossy moduli."""
-            cut = lam_next
-            n1 = count_below(cut) - n_zero
-            elastic = _Sparse(Ke, Ms, sigma, R)
-            lam_e, Phi, _ = lowest_complete(elastic, n1, count_below=count_below, eta_max=0.0,
-                                            n_rigid=n_zero, available=available)
-            Phi = Phi.real / np.sqrt(np.einsum("ij,ij->j", Phi.real, Ms @ Phi.real))
+            elastic modes, with the shear stress condensed with the lossy moduli, and the
+            coupling to the modes left out computed from the kept ones
+            (:func:`sandwich.spectrum.coupling_matrix`; the condensed elastic solve is the
+            mixed one with no load on the shear stress). Every elastic mode below the
+            highest cut asked so far is kept, so a lower cut needs no solve."""
+            if not elastic or lam_next > elastic["cut"]:
+                n1 = count_below(lam_next) - n_zero
+                solver = elastic.get("solver") or _Sparse(Ke, Ms, sigma, R)
+                lam_e, Phi, _ = lowest_complete(solver, n1, count_below=count_below,
+                                                eta_max=0.0, n_rigid=n_zero, available=available)
+                Phi = Phi.real / np.sqrt(np.einsum("ij,ij->j", Phi.real, Ms @ Phi.real))
+                elastic.update(cut=lam_next, lam=lam_e.real, Phi=Phi, solver=solver)
+            keep = elastic["lam"] < lam_next
+            lam_e, Phi = elastic["lam"][keep], elastic["Phi"][:, keep]
             Y = Phi.astype(complex)
             if t.size:
                 Y[t] = -spla.splu(Ks[t][:, t].tocsc()).solve(Ks[t][:, dd] @ Phi[dd])
-            return projection_count(Y.T @ (Ks @ Y), lam_e.real, mu, eta_max, cut, n_zero)
+            KY = Ks @ Y
+            factor = elastic["solver"].factor
+
+            def condensed_solve(B):
+                rhs = np.zeros((n, B.shape[1]))
+                rhs[dd] = B
+                return factor.solve(rhs)[dd]
+
+            gamma = coupling_matrix(Phi[dd], lam_e, KY[dd].imag, Ms[dd][:, dd] @ Phi[dd],
+                                    condensed_solve, sigma, lam_next)
+            return projection_count(Y.T @ KY, lam_e, mu, eta_max, lam_next, n_zero,
+                                    coupling=gamma)
 
         fallback = projection if is_complex else None
         try:
             lam, X, cert = lowest_complete(solve, k, count_below=count_below, eta_max=eta_max,
-                                           n_rigid=n_zero, available=available, fallback=fallback)
+                                           n_rigid=n_zero, available=available, fallback=fallback,
+                                           computed_coupling=True)
             if is_complex:
                 lam, X = _ritz(Ks, Ms, lam, X)
         except IncompleteSpectrum:

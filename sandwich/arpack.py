@@ -103,6 +103,9 @@ class ShiftInvert:
                                         dtype=float)
             lam, X = spla.eigsh(K, k=k, M=M, sigma=sigma, OPinv=opinv, which="LM", tol=tol,
                                 v0=v0, ncv=ncv)
+        # the rigid-body part the solves' round-off left in the vectors, amplified by the
+        # shift-invert (1/|sigma| against 1/(lambda - sigma)); exact eigenvectors have none
+        X = self.deflated(X)
         if rayleigh:
             lam = np.einsum("ij,ij->j", X, K @ X) / np.einsum("ij,ij->j", X, M @ X)
         lam = lam.astype(complex)

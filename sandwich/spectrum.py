@@ -59,7 +59,9 @@ Fallbacks
   projected on every elastic mode below a higher Sturm-counted cut, the
   small projected pencil is counted densely, and the coupling to the modes
   left out is bounded; it enters at second order in the loss factor
-  (:func:`projection_count`). It costs an elastic solve, so it comes second.
+  (:mod:`sandwich.projection`), and the FE solver computes it from the modes
+  rather than taking its worst case. It costs an elastic solve, so it comes
+  second.
 
 Every solver records how its list was shown complete in a
 :class:`Completeness`, which the command line and the reports print.
@@ -74,9 +76,11 @@ from typing import Callable
 import numpy as np
 
 from .inertia import IncompleteSpectrum, negative_count
+from .projection import PROJECTION_LIMIT, coupling_matrix, projection_count, projection_cuts
 
 __all__ = ["Completeness", "negative_count", "crossing_bound", "certify", "projection_count",
-           "IncompleteSpectrum", "METHODS", "lowest_complete", "check_eigenpairs"]
+           "IncompleteSpectrum", "METHODS", "lowest_complete", "check_eigenpairs",
+           "coupling_matrix", "projection_cuts", "PROJECTION_LIMIT"]
 
 #: How a list of modes can be shown complete.
 METHODS = {
@@ -88,9 +92,6 @@ METHODS = {
                   "cut, counted densely, with a bound on the coupling to the modes left out",
     "none": "not established (a diagnostic model whose discrete spectrum has no gaps to cut in)",
 }
-
-#: The sampled projection bound must stay below this (:func:`projection_count`).
-PROJECTION_LIMIT = 0.8
 
 #: Two computed eigenvalues closer than this (relative) are taken as one
 #: cluster: a cut is never placed between them.
@@ -276,7 +277,9 @@ def certify(lam: np.ndarray, k: int, count_below: Callable[[float], int], *, eta
 
 
 def check_eigenpairs(K, M, lam: np.ndarray, X: np.ndarray, *, residual: float = 1e-2,
-                     independence: float = 1e-8) -> None:
+                     independence: float = 1e-8, wanted: int | None = None,
+                     shift_invert: tuple[float, Callable] | None = None
+                     ) -> tuple[np.ndarray, np.ndarray]:
     """Refuse computed pairs that could make a count close falsely.
 
     A count closes when as many pairs were found below the cut as the pencil
@@ -291,18 +294,67 @@ def check_eigenpairs(K, M, lam: np.ndarray, X: np.ndarray, *, residual: float = 
     3 mm core keeps residuals of 4e-3), whose eigenvalues, taken as Rayleigh
     quotients, are accurate to about the residual squared.
 
+    That residual's floor is the rounding of ``K x``, ``eps |K| |x| / |K x|``,
+    which on a coarse mesh of stiff thin skins reaches order one for true pairs
+    (a 1.6 m beam of 1.8 and 0.7 mm CFRP skins on a 7 MPa core, q4 with 66
+    elements along: 0.49 for the 24th mode, whose vector agrees with a dense
+    solve's to 1e-12). With ``shift_invert = (sigma, solve)`` (``solve`` applies
+    ``(K - sigma M)^-1``) the residual is taken where the eigensolver works,
+    on the shift-inverted operator ``OP = (K - sigma M)^-1 M``:
+
+        e = x - c OP x  (c the least-squares multiple),   |e|_M / |x|_M < residual,
+        |lambda - sigma - c| / |lambda - sigma| < residual,
+
+    which forms no ``K x``; for a symmetric pencil an eigenvalue of OP then lies
+    within ``|e|_M / |x|_M`` (relative) of ``1 / c`` (OP is self-adjoint in the
+    M inner product), and a spurious pair has ``|e|`` of order one. The
+    eigenvalue, a Rayleigh quotient through ``K x``, carries the same rounding
+    as the pointwise residual, at second order: about 1e-6 relative on that
+    beam. Arnoldi's eigenvectors of a lossy pencil in a dense cluster of its
+    spectrum are mixed within the cluster to about 1e-3 (their span is accurate,
+    their eigenvalues to about 1e-6), so the default ``residual`` stays 1e-2
+    with this measure too, a hundredth of a spurious pair's.
+
+    With ``wanted``, a pair past the first ``wanted`` that fails the residual
+    test is cut off with every pair above it (candidates past the wanted ones
+    only place a cut, and a shorter list of true pairs is still a list of true
+    pairs: a missing one shows in the count); a failing pair among the first
+    ``wanted`` is refused.
+
+    Returns
+    -------
+    (lam, X)
+        The pairs kept (all of them without ``wanted``).
+
     Raises
     ------
     IncompleteSpectrum
     """
     if lam.size == 0:
-        return
-    KX, MX = K @ X, M @ X
-    r = np.linalg.norm(KX - MX * lam[None, :], axis=0)
-    scale = np.linalg.norm(KX, axis=0) + np.abs(lam) * np.linalg.norm(MX, axis=0)
-    worst = float(np.max(r / np.where(scale > 0, scale, 1.0)))
-    if worst > residual:
-        raise IncompleteSpectrum(f"an eigenpair has a relative residual of {worst:.1e}")
+        return lam, X
+    MX = M @ X
+    if shift_invert is None:
+        KX = K @ X
+        r = np.linalg.norm(KX - MX * lam[None, :], axis=0)
+        scale = np.linalg.norm(KX, axis=0) + np.abs(lam) * np.linalg.norm(MX, axis=0)
+    else:
+        sigma, solve = shift_invert
+        Y = np.asarray(solve(MX))  # OP x
+        MY = M @ Y
+        c = np.einsum("ij,ij->j", Y.conj(), MX) / np.einsum("ij,ij->j", Y.conj(), MY)
+        E = X - Y * c[None, :]  # x against the nearest multiple of OP x
+        xx = np.abs(np.einsum("ij,ij->j", X.conj(), MX))
+        r = np.sqrt(np.abs(np.einsum("ij,ij->j", E.conj(), M @ E)) / xx)
+        # and lambda against sigma + c, the eigenvalue of OP that x shows
+        r = np.maximum(r, np.abs(lam - sigma - c) / np.abs(lam - sigma))
+        scale = np.ones_like(r)
+    rel = r / np.where(scale > 0, scale, 1.0)
+    bad = np.flatnonzero(~(rel <= residual))
+    if wanted is not None and bad.size and bad[0] >= wanted:
+        keep = int(bad[0])
+        lam, X, MX, rel = lam[:keep], X[:, :keep], MX[:, :keep], rel[:keep]
+    elif bad.size:
+        raise IncompleteSpectrum(f"an eigenpair has a relative residual of {float(np.max(rel)):.1e}")
     G = X.conj().T @ MX
     d = np.sqrt(np.abs(np.diag(G)).real)
     G = G / d[:, None] / d[None, :]
@@ -310,104 +362,15 @@ def check_eigenpairs(K, M, lam: np.ndarray, X: np.ndarray, *, residual: float = 
     if g < independence:
         raise IncompleteSpectrum("two computed eigenvectors are (nearly) the same mode "
                                  f"(smallest Gram eigenvalue {g:.1e})")
-
-
-# ------------------------------------------------------------- projection
-def projection_count(P11: np.ndarray, lam_elastic: np.ndarray, mu: float, eta_max: float,
-                     lam_next: float, n_rigid: int = 0) -> tuple[int, dict]:
-    """Eigenvalues of the lossy pencil below ``mu``, from its projection on the elastic modes.
-
-    Let ``Phi_1`` be *every* elastic mode below ``lam_next`` (M-orthonormal,
-    rigid-body modes excluded; Sturm-counted), ``P11 = Phi_1^T K Phi_1`` the
-    lossy stiffness projected on them (complex, small), and ``Lambda_1`` their
-    elastic eigenvalues. In the complete elastic basis the lossy pencil is
-    ``[[P11, i C12], [i C21, Lambda_2 + i C22]]``; the continuation
-    ``t: 0 -> 1`` on the coupling ``C12`` starts from a block-diagonal pencil
-    whose count below ``mu`` is that of ``P11`` (dense) plus none of the second
-    block (its real parts are at least ``lam_next > mu``), and keeps the
-    sector bound on the way. No eigenvalue crosses ``Re z = mu`` while, for
-    every ``z = mu + i s``,
-
-        g(z) (eta_max / 2)^2 lam_next / (lam_next - mu) < 1,
-        g(z) = || Lambda_1^(1/2) (P11 - z)^-1 Lambda_1^(1/2) ||_2
-
-    (the off-diagonal block of ``Lambda^-1/2 C Lambda^-1/2`` has norm at most
-    ``eta_max / 2``; the second block's scaled resolvent at most
-    ``lam_next / (lam_next - mu)``; ``s`` runs over ``[0, eta_max mu]`` by the
-    sector bound). The coupling to the modes left out enters at second order
-    in the loss factor: a cut needs a relative clearance of about
-    ``eta_max^2 / 4`` from the spectrum, where the plain continuation
-    (:func:`crossing_bound`) needs ``eta_max / 2``. ``g`` is bounded above by
-    ``sqrt(||G||_1 ||G||_inf)`` at points of the segment half the distance from
-    the cut to the spectrum of ``P11`` apart and at the imaginary parts of that
-    spectrum (where it peaks), and that sampled bound must stay below
-    :data:`PROJECTION_LIMIT`, a margin for the sampling.
-
-    Returns
-    -------
-    (count, detail)
-        Eigenvalues below ``mu``, rigid-body modes included.
-
-    Raises
-    ------
-    IncompleteSpectrum
-        When the bound is not below 1.
-    """
-    lam1 = np.asarray(lam_elastic, dtype=float)
-    d, V = np.linalg.eig(P11)
-    count = int(np.count_nonzero(d.real < mu)) + n_rigid
-    root = np.sqrt(lam1)
-    left = V * root[:, None]
-    right = np.linalg.inv(V) * root[None, :]
-    dist = float(np.min(np.abs(d.real - mu))) if d.size else mu
-    n = max(8, int(math.ceil(eta_max * mu / (0.5 * dist))) + 1) if eta_max > 0 else 1
-    if n > 4000:
-        raise IncompleteSpectrum("the cut is too close to the spectrum for the projection count")
-    s_grid = np.unique(np.concatenate([np.linspace(0.0, eta_max * mu, n),
-                                       np.clip(d.imag, 0.0, eta_max * mu)]))
-    g = 0.0
-    for s in s_grid:
-        G = np.abs((left / (d - (mu + 1j * s))[None, :]) @ right)
-        g = max(g, math.sqrt(float(G.sum(axis=0).max() * G.sum(axis=1).max())))
-    bound = g * (0.5 * eta_max) ** 2 * lam_next / (lam_next - mu)
-    if not bound < PROJECTION_LIMIT:
-        raise IncompleteSpectrum(f"the projection bound is {bound:.3g} (>= {PROJECTION_LIMIT}) "
-                                 "at the cut")
-    return count, {"projected_modes": int(lam1.size),
-                   "projection_hz": math.sqrt(lam_next) / (2 * math.pi),
-                   "projection_bound": bound, "eta_max": eta_max}
+    return lam, X
 
 
 # ---------------------------------------------------------------- driver
-def projection_cuts(r: np.ndarray, mu: float, eta_max: float) -> list[float]:
-    """The ``lam_next`` to try for the projection count at ``mu``, fewest modes first.
-
-    Every elastic mode below ``lam_next`` is solved for and projected on, and
-    the bound of :func:`projection_count` grows as ``lam_next / (lam_next - mu)``
-    times ``g``, about ``max lam / |lam - mu|`` over the candidates ``r`` (real
-    parts). The lower of ``1.25 mu``, ``1.5 mu`` whose predicted bound is below
-    half of :data:`PROJECTION_LIMIT` comes first; ``2 mu`` is the fall-back.
-
-    Examples
-    --------
-    >>> projection_cuts(np.array([1.0, 1.2, 2.0]), 1.5, 0.05)  # far from the cut
-    [1.875, 3.0]
-    >>> projection_cuts(np.array([1.0, 1.499, 2.0]), 1.5, 0.05)  # near it
-    [3.0]
-    """
-    r = np.asarray(r, dtype=float)
-    g = float(np.max(r / np.abs(r - mu))) if r.size else 1.0
-    for c in (1.25, 1.5):
-        if g * (0.5 * eta_max) ** 2 * c / (c - 1.0) < 0.5 * PROJECTION_LIMIT:
-            return [c * mu, 2.0 * mu]
-    return [2.0 * mu]
-
-
 def lowest_complete(solve: Callable[[int], tuple[np.ndarray, np.ndarray]], k: int, *,
                     count_below: Callable[[float], int], eta_max: float, n_rigid: int,
                     available: int, total: int | None = None, first_extra: int | None = None,
-                    fallback: Callable[[float], tuple[int, int]] | None = None, max_solves: int = 5
-                    ) -> tuple[np.ndarray, np.ndarray, Completeness]:
+                    fallback: Callable[[float], tuple[int, int]] | None = None, max_solves: int = 5,
+                    computed_coupling: bool = False) -> tuple[np.ndarray, np.ndarray, Completeness]:
     """The k lowest elastic eigenpairs, with a proof that none is missing.
 
     Asks ``solve(m)`` for m > k candidates (ascending real part), and for more
@@ -435,6 +398,13 @@ def lowest_complete(solve: Callable[[int], tuple[np.ndarray, np.ndarray]], k: in
         a gap wide enough for the continuation: :func:`projection_count` at the
         cut ``mu`` on every elastic mode below ``lam_next``
         (:func:`projection_cuts` gives the ``lam_next`` to try).
+    computed_coupling : bool
+        The fallback computes the coupling to the modes left out
+        (:func:`sandwich.projection.coupling_matrix`) instead of taking its worst
+        case ``eta_max / 2``: the estimate from that worst case, which skips a
+        projection that cannot succeed, does not hold, and ``3 mu`` and ``5 mu``
+        are tried after ``2 mu`` (the coupling, and the factor
+        ``lam_next / (lam_next - mu)``, fall as more modes are kept).
 
     Returns
     -------
@@ -443,6 +413,13 @@ def lowest_complete(solve: Callable[[int], tuple[np.ndarray, np.ndarray]], k: in
     extra = first_extra if first_extra is not None else (2 if eta_max == 0.0 else 3 + k // 10)
     m = min(k + extra, available)
     missed: IncompleteSpectrum | None = None
+    projected = 0
+
+    def project():
+        mu, count, detail = _projection(lam.real, k, n_rigid, eta_max, fallback, computed_coupling)
+        return lam[:k], X[:, :k], Completeness("projection", mu, count, count, k + n_rigid,
+                                               solves, detail)
+
     for solves in range(1, max_solves + 1):
         lam, X = solve(m)
         missed, cert = None, None
@@ -456,44 +433,74 @@ def lowest_complete(solve: Callable[[int], tuple[np.ndarray, np.ndarray]], k: in
         if m >= available:
             break
         if missed is None and fallback is not None and lam.size > k:
-            break  # no gap wide enough for the loss factors: the projection count instead
+            # no gap wide enough for the loss factors: the projection count instead; with
+            # the coupling computed, once more on more candidates (more gaps to cut in)
+            projected += 1
+            try:
+                return project()
+            except IncompleteSpectrum as exc:
+                missed = exc
+            if not computed_coupling or projected >= 2:
+                break
         m = min(available, max(m + 4, int(math.ceil(1.6 * m))))
     if lam.size >= (available if total is None else total) and lam.size >= k:
         # every eigenvalue of the pencil is in the list
         n = lam.size + n_rigid
         return lam[:k], X[:, :k], Completeness("dense-all", float(np.max(lam.real)), n, n,
                                                k + n_rigid, solves, {"eigenvalues_computed": n})
-    if missed is None and fallback is not None and lam.size > k:
-        r = lam.real
-        gaps = (r[k:] - r[k - 1:-1]) / np.abs(r[k:])  # the widest gap past the k-th
-        j = k + int(np.argmax(gaps)) if gaps.size and gaps.max() > CLUSTER_RTOL else None
-        mu = 0.5 * (r[j - 1] + r[j]) if j is not None else None
-        # the projection's bound is at least about (eta/2)^2 lam_next / (lam_next - mu) times
-        # the computed spectrum's scaled distance to the cut; where that estimate is already
-        # above 1, the elastic solve it needs is skipped (the caller's dense fallback follows)
-        if mu is not None and (0.5 * eta_max) ** 2 * 2.0 * max(
-                r[j - 1] / (mu - r[j - 1]), r[j] / (r[j] - mu)) >= 1.0:
-            missed = IncompleteSpectrum("the loss factors are too large for the gaps of the "
-                                        "spectrum, even for the projection count")
-        elif mu is not None:
-            for lam_next in projection_cuts(r, mu, eta_max):
-                try:
-                    count, detail = fallback(mu, lam_next)
-                except IncompleteSpectrum as exc:
-                    missed = exc
-                else:
-                    missed = None
-                    break
-            if missed is None:
-                if count == j + n_rigid:
-                    return lam[:k], X[:, :k], Completeness("projection", mu, count, count,
-                                                           k + n_rigid, solves, detail)
-                missed = IncompleteSpectrum(
-                    f"the projection counts {count} eigenvalues below "
-                    f"{math.sqrt(mu) / (2 * math.pi):.6g} Hz and the eigensolver found {j + n_rigid}")
+    if missed is None and fallback is not None and lam.size > k and not projected:
+        try:
+            return project()
+        except IncompleteSpectrum as exc:
+            missed = exc
     raise IncompleteSpectrum(
         f"could not show that the {k} lowest modes are complete after {solves} solves "
         f"({m} candidates)" + (f": {missed}" if missed else ""))
+
+
+def _projection(r: np.ndarray, k: int, n_rigid: int, eta_max: float, fallback, computed_coupling,
+                tries: int = 3) -> tuple[float, int, dict]:
+    """The projection count at a cut in one of the widest gaps past the k-th candidate.
+
+    Up to ``tries`` gaps, widest (relative) first, below the top tenth of the
+    candidates (at least two), each with the ``lam_next`` of
+    :func:`projection_cuts`. Returns ``(mu, count, detail)`` when a count closes;
+    raises :class:`IncompleteSpectrum` when none does, or at once when a count
+    shows an eigenvalue the candidates lack.
+    """
+    # not among the top candidates, where a Krylov solve's list is least reliable (it may
+    # step over an eigenvalue there: the count then shows it, and the cut is lost)
+    top = max(k + 1, r.size - max(2, r.size // 10))
+    gaps = (r[k:top] - r[k - 1:top - 1]) / np.abs(r[k:top])
+    order = [k + int(i) for i in np.argsort(-gaps, kind="stable")[:tries]
+             if gaps[i] > CLUSTER_RTOL]
+    if not order:
+        raise IncompleteSpectrum("no gap past the wanted modes to cut in")
+    missed = None
+    for j in order:
+        mu = 0.5 * (r[j - 1] + r[j])
+        # the projection's bound is at least about (eta/2)^2 lam_next / (lam_next - mu) times
+        # the computed spectrum's scaled distance to the cut when the coupling is taken at its
+        # worst case; where that estimate is already above 1, the elastic solve it needs is
+        # skipped (the caller's dense fallback follows)
+        if not computed_coupling and (0.5 * eta_max) ** 2 * 2.0 * max(
+                r[j - 1] / (mu - r[j - 1]), r[j] / (r[j] - mu)) >= 1.0:
+            missed = IncompleteSpectrum("the loss factors are too large for the gaps of the "
+                                        "spectrum, even for the projection count")
+            continue
+        cuts = projection_cuts(r, mu, eta_max) + ([3.0 * mu, 5.0 * mu] if computed_coupling else [])
+        for lam_next in cuts:
+            try:
+                count, detail = fallback(mu, lam_next)
+            except IncompleteSpectrum as exc:
+                missed = exc
+                continue
+            if count != j + n_rigid:
+                raise IncompleteSpectrum(
+                    f"the projection counts {count} eigenvalues below "
+                    f"{math.sqrt(mu) / (2 * math.pi):.6g} Hz and the eigensolver found {j + n_rigid}")
+            return mu, count, detail
+    raise missed
 
 
 def _with_solves(c: Completeness, solves: int) -> Completeness:

@@ -26,7 +26,7 @@ import hsapt.eigen
 from cases.cli import main
 from cases.loader import CASES_DIR
 from strategies import budget
-from sandwich.spectrum import (IncompleteSpectrum, check_eigenpairs, crossing_bound,
+from sandwich.spectrum import (IncompleteSpectrum, check_eigenpairs, coupling_matrix, crossing_bound,
                                lowest_complete, negative_count, projection_count)
 
 SEEDS = st.integers(0, 2 ** 32 - 1)
@@ -162,6 +162,77 @@ def test_projection_count_equals_the_dense_count(seed, n, layers, eta, j, where)
     assert detail["projection_bound"] < 0.8
 
 
+@settings(deadline=None, max_examples=budget(60))
+@given(seed=SEEDS, n=st.integers(3, 16), layers=st.integers(1, 3), eta=st.floats(0.01, 0.5),
+       split=st.floats(0.1, 0.9), shift=st.floats(1e-3, 1.0), rank_deficient=st.booleans())
+def test_coupling_matrix_bounds_the_coupling_to_the_modes_left_out(seed, n, layers, eta, split,
+                                                                   shift, rank_deficient):
+    """``Gamma >= E E^T`` (Loewner order), ``E = Lambda_1^-1/2 C12 Lambda_2^-1/2`` from the
+    whole elastic basis, though Gamma is computed from the kept modes alone; equal to it
+    when every left-out eigenvalue is the lowest of them (the shift factor is exact there)."""
+    KR, KI, M = hysteretic_pencil(seed, n, layers, eta, rank_deficient)
+    lam, Phi = elastic_spectrum(KR, M)
+    scale = lam.max()
+    elastic = lam > 1e-9 * scale
+    assume(np.count_nonzero(elastic) >= 2)
+    lam, Phi = lam[elastic], Phi[:, elastic]
+    n1 = min(max(1, int(split * lam.size)), lam.size - 1)
+    assume(lam[n1] - lam[n1 - 1] > 1e-6 * scale)
+    s = -shift * lam[0]
+    lam_next = float(lam[n1])
+    Phi1 = Phi[:, :n1]
+    gamma = coupling_matrix(Phi1, lam[:n1], KI @ Phi1, M @ Phi1,
+                            lambda B: np.linalg.solve(KR - s * M, B), s, lam_next)
+    C = Phi.T @ KI @ Phi
+    E = C[:n1, n1:] / np.sqrt(lam[:n1])[:, None] / np.sqrt(lam[n1:])[None, :]
+    gap = np.linalg.eigvalsh(gamma - E @ E.T)
+    assert gap[0] >= -1e-9 * max(1.0, np.abs(gamma).max()), gap
+    assert np.linalg.norm(E, 2) <= 0.5 * eta * (1 + 1e-9)  # the worst case of the class
+    if lam.size - n1 == 1:
+        np.testing.assert_allclose(gamma, E @ E.T, atol=1e-9 * max(1.0, np.abs(gamma).max()))
+
+
+@settings(deadline=None, max_examples=budget(60))
+@given(seed=SEEDS, n=st.integers(3, 16), layers=st.integers(1, 3), eta=st.floats(0.0, 0.5),
+       j=st.integers(0, 15), where=st.floats(0.05, 0.95), ratio=st.sampled_from([1.25, 1.5, 2.0]))
+def test_projection_count_with_the_computed_coupling_equals_the_dense_count(seed, n, layers, eta,
+                                                                            j, where, ratio):
+    """With Gamma from :func:`coupling_matrix`, the projection counts, where it does not
+    refuse, what dense ``eig`` of the whole lossy pencil counts below mu; and it refuses
+    no cut that the worst case ``eta_max / 2`` accepts."""
+    KR, KI, M = hysteretic_pencil(seed, n, layers, eta)
+    lam, Phi = elastic_spectrum(KR, M)
+    assume(j < n - 1)
+    scale = lam.max()
+    mu = float(lam[j] + where * (lam[j + 1] - lam[j]))
+    cut = ratio * mu
+    assume(np.min(np.abs(lam - cut)) > 1e-6 * scale)
+    inside = lam < cut
+    Phi1 = Phi[:, inside]
+    P11 = Phi1.T @ (KR + 1j * KI) @ Phi1
+    z = sla.eigvals(KR + 1j * KI, M)
+    assume(np.min(np.abs(z.real - mu)) > 1e-9 * scale)
+    lam_next = min(cut, float(lam[~inside][0]) if np.any(~inside) else 10.0 * cut)
+    s = -0.01 * lam[0]
+    gamma = coupling_matrix(Phi1, lam[inside], KI @ Phi1, M @ Phi1,
+                            lambda B: np.linalg.solve(KR - s * M, B), s, lam_next)
+    try:
+        worst = projection_count(P11, lam[inside], mu, eta, lam_next)
+    except IncompleteSpectrum:
+        worst = None
+    try:
+        count, detail = projection_count(P11, lam[inside], mu, eta, lam_next, coupling=gamma)
+    except IncompleteSpectrum:
+        assert worst is None
+        event("projection refused")
+        return
+    event("counted" + (" where the worst case refused" if worst is None else ""))
+    assert count == int(np.count_nonzero(z.real < mu)), detail
+    assert detail["projection_bound"] < 0.8
+    if worst is not None:
+        assert detail["projection_bound"] <= worst[1]["projection_bound"] * (1 + 1e-12)
+
+
 # ----------------------------------------------------------------- driver
 def diagonal_solver(values, drop=(), duplicate=None):
     """``solve(m)``: the m lowest eigenpairs of ``diag(values)`` (M = I), ascending,
@@ -277,6 +348,34 @@ def test_check_eigenpairs_refuses_a_duplicated_vector():
     with pytest.raises(IncompleteSpectrum, match="residual"):
         check_eigenpairs(K, M, np.array([1.0, 4.0, 5.0]), np.eye(3))
     check_eigenpairs(K, M, np.array([1.0, 4.0, 9.0]), np.eye(3))  # the true pairs pass
+
+
+def test_check_eigenpairs_cuts_off_a_bad_candidate_past_the_wanted_ones():
+    """A pair that is no eigenpair past the ``wanted`` first is cut off with every pair
+    above it (the candidates only place a cut); among the wanted ones it is refused."""
+    K, M = np.diag([1.0, 4.0, 9.0, 16.0, 25.0]), np.eye(5)
+    lam = np.array([1.0, 4.0, 9.0, 17.0, 25.0])  # the 4th is wrong
+    kept, X = check_eigenpairs(K, M, lam, np.eye(5), wanted=3)
+    np.testing.assert_array_equal(kept, [1.0, 4.0, 9.0])
+    assert X.shape == (5, 3)
+    with pytest.raises(IncompleteSpectrum, match="residual"):
+        check_eigenpairs(K, M, lam, np.eye(5), wanted=4)
+    with pytest.raises(IncompleteSpectrum, match="residual"):
+        check_eigenpairs(K, M, lam, np.eye(5))
+    # and a list cut that way still shows a missing eigenvalue in the count
+    solve_calls = []
+
+    def solve(m):
+        solve_calls.append(m)
+        values = np.array([1.0, 4.0, 9.0, 17.0, 25.0, 36.0, 49.0])[:m]
+        return check_eigenpairs(np.diag([1.0, 4.0, 9.0, 16.0, 25.0, 36.0, 49.0])[:, :m][:m],
+                                np.eye(m), values.astype(complex), np.eye(m), wanted=2)
+
+    lam2, _, c = lowest_complete(solve, 2, count_below=lambda mu: int(np.sum(
+        np.array([1.0, 4.0, 9.0, 16.0, 25.0, 36.0, 49.0]) < mu)), eta_max=0.0, n_rigid=0,
+        available=7)
+    np.testing.assert_array_equal(lam2.real, [1.0, 4.0])
+    assert c.count == c.found
 
 
 def test_a_duplicated_vector_cannot_close_the_count():

@@ -1,0 +1,219 @@
+"""The projection count: lossy pencils whose spectrum is too dense for the continuation.
+
+Where the gaps of the elastic spectrum are too narrow for the crossing bound
+of :mod:`sandwich.spectrum` (high modes, whose relative spacing falls below
+``eta_max / 2``; a very lossy layer), the lossy stiffness is projected on
+*every* elastic mode below a Sturm-counted cut ``lam_next``, the small
+projected pencil is counted densely, and a continuation in the coupling to
+the modes left out shows that no eigenvalue crosses the cut on the way from
+the block-diagonal pencil to the whole one (:func:`projection_count`).
+
+In the M-orthonormal elastic modal basis the lossy pencil is
+``[[P11, i C12], [i C21, Lambda_2 + i C22]]``. The coupling enters at second
+order, through ``E = Lambda_1^(-1/2) C12 Lambda_2^(-1/2)``. Every pencil with
+``0 <= K_I <= eta_max K_R`` has ``||E|| <= eta_max / 2``, the worst case, which
+for a very lossy layer is too large for any cut. What matters is the coupling of
+the modes *near the cut*, which to the modes far above it is weak; and
+``E E^T`` is computable from the kept modes alone (:func:`coupling_matrix`):
+with the residual ``R = K_I Phi_1 - M Phi_1 C11 = M Phi_2 C21`` of the kept
+modes and a shift ``s < 0``,
+
+    R^T (K_R - s M)^-1 R = C12 (Lambda_2 - s)^-1 C21,
+
+and ``Lambda_2^-1 <= (1 + |s| / lam_next) (Lambda_2 - s)^-1`` since every
+left-out eigenvalue is at least ``lam_next``; one block solve with the
+factorization the elastic solve already has.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Callable
+
+import numpy as np
+import scipy.linalg as sla
+
+from .inertia import IncompleteSpectrum
+
+__all__ = ["PROJECTION_LIMIT", "projection_count", "projection_cuts", "coupling_matrix"]
+
+#: The sampled projection bound must stay below this (:func:`projection_count`).
+PROJECTION_LIMIT = 0.8
+
+
+def coupling_matrix(Phi1: np.ndarray, lam1: np.ndarray, KI_Phi1: np.ndarray, M_Phi1: np.ndarray,
+                    solve: Callable[[np.ndarray], np.ndarray], shift: float, lam_next: float
+                    ) -> np.ndarray:
+    """``Gamma >= E E^T``: the coupling of the kept modes to the rest, from the kept modes.
+
+    Parameters
+    ----------
+    Phi1 : ndarray (n, n1), real
+        Every elastic mode below ``lam_next``, M-orthonormal (rigid-body modes excluded).
+    lam1 : ndarray (n1,)
+        Their eigenvalues.
+    KI_Phi1, M_Phi1 : ndarray (n, n1)
+        The loss stiffness (``Im K``) and the mass applied to ``Phi1``.
+    solve : callable
+        ``solve(B)``: ``(K_R - shift M)^-1 B`` for a block ``B``.
+    shift : float
+        Negative.
+    lam_next : float
+
+    Returns
+    -------
+    ndarray (n1, n1)
+        ``(1 + |shift| / lam_next) Lambda_1^(-1/2) R^T (K_R - shift M)^-1 R Lambda_1^(-1/2)``
+        (module docstring), symmetric positive semi-definite.
+
+    Examples
+    --------
+    Two decoupled modes: nothing couples the kept one to the other.
+
+    >>> import numpy as np
+    >>> K_I = np.diag([0.1, 0.4]); M = np.eye(2)
+    >>> solve = lambda B: B / (np.array([1.0, 4.0]) + 0.5)[:, None]
+    >>> Phi1 = np.eye(2)[:, :1]
+    >>> coupling_matrix(Phi1, np.array([1.0]), K_I @ Phi1, M @ Phi1, solve, -0.5, 2.0)
+    array([[0.]])
+    """
+    if not shift < 0:
+        raise ValueError("the shift must be negative")
+    KP = np.asarray(KI_Phi1)
+    C11 = Phi1.T @ KP
+    R = KP - np.asarray(M_Phi1) @ (0.5 * (C11 + C11.T))
+    G = R.T @ np.asarray(solve(R))
+    scale = 1.0 / np.sqrt(np.asarray(lam1, dtype=float))
+    return (1.0 + abs(shift) / lam_next) * (0.5 * (G + G.T)) * scale[:, None] * scale[None, :]
+
+
+def projection_count(P11: np.ndarray, lam_elastic: np.ndarray, mu: float, eta_max: float,
+                     lam_next: float, n_rigid: int = 0, coupling: np.ndarray | None = None
+                     ) -> tuple[int, dict]:
+    """Eigenvalues of the lossy pencil below ``mu``, from its projection on the elastic modes.
+
+    Let ``Phi_1`` be *every* elastic mode below ``lam_next`` (M-orthonormal,
+    rigid-body modes excluded; Sturm-counted), ``P11 = Phi_1^T K Phi_1`` the
+    lossy stiffness projected on them (complex, small), and ``Lambda_1`` their
+    elastic eigenvalues. The continuation ``t: 0 -> 1`` on the coupling
+    (``t C12``) starts from a block-diagonal pencil whose count below ``mu`` is
+    that of ``P11`` (dense) plus none of the second block (its real parts are at
+    least ``lam_next > mu``). Along ``t`` the loss stiffness is a convex
+    combination of ``C`` and its block diagonal, so it stays between 0 and
+    ``eta_max`` times the elastic one, and every eigenvalue in the sector
+    ``0 <= Im z <= eta_max Re z``. An eigenvalue crosses ``Re z = mu`` only at
+    some ``z = mu + i s``, ``0 <= s <= eta_max mu``, where the Schur complement
+    ``P11 - z + t^2 C12 (Lambda_2 + i C22 - z)^-1 C21`` is singular, which needs
+
+        rho(R(z) E T(z) E^T) >= 1,   R(z) = Lambda_1^(1/2) (P11 - z)^-1 Lambda_1^(1/2),
+                                     T(z) = Lambda_2^(1/2) (Lambda_2 + i C22 - z)^-1 Lambda_2^(1/2).
+
+    ``||T|| <= lam_next / (lam_next - mu)`` (its real part is at least
+    ``1 - mu / lam_next``), and ``rho(R E T E^T) = rho(T E^T R E)`` with
+    ``||E^T R E|| <= ||Gamma^(1/2) R Gamma^(1/2)||`` for any ``Gamma >= E E^T``
+    (the polar factor of ``E``). So no eigenvalue crosses while
+
+        ||Gamma^(1/2) R(z) Gamma^(1/2)|| lam_next / (lam_next - mu) < 1.
+
+    With the worst case ``Gamma = (eta_max / 2)^2 I`` (``coupling`` None) the
+    cut needs a relative clearance of about ``eta_max^2 / 4`` from the
+    spectrum, where the plain continuation (:func:`crossing_bound`) needs
+    ``eta_max / 2``; with ``Gamma`` computed (:func:`coupling_matrix`) the
+    smaller of the two bounds is taken. The norm (its 2-norm, or where that
+    suffices the bound ``sqrt(||G||_1 ||G||_inf)``) is sampled at the imaginary
+    parts of the spectrum of ``P11`` (where it peaks) and at points each a fifth
+    of its distance to that spectrum past the one before; between two such points
+    the resolvent of a normal ``P11`` grows by at most ``1 / (1 - 1/5) = 1.25``,
+    which the limit on the sampled bound, :data:`PROJECTION_LIMIT` = 0.8, covers
+    (``P11 = Lambda_1 + i C11`` is close to normal for moderate loss factors; the
+    sampling is the one step of the count that is not a strict bound).
+
+    Returns
+    -------
+    (count, detail)
+        Eigenvalues below ``mu``, rigid-body modes included.
+
+    Raises
+    ------
+    IncompleteSpectrum
+        When the bound is not below :data:`PROJECTION_LIMIT`.
+    """
+    lam1 = np.asarray(lam_elastic, dtype=float)
+    d, V = np.linalg.eig(P11)
+    count = int(np.count_nonzero(d.real < mu)) + n_rigid
+    root = np.sqrt(lam1)
+    left = V * root[:, None]
+    right = np.linalg.inv(V) * root[None, :]
+    worst = (0.5 * eta_max) ** 2
+    sides = [(left, right, worst)]
+    if coupling is not None and lam1.size:
+        w, Q = np.linalg.eigh(0.5 * (coupling + coupling.T))
+        half = (Q * np.sqrt(np.clip(w, 0.0, None))[None, :]) @ Q.T
+        sides.append((half @ left, right @ half, 1.0))
+    top = eta_max * mu
+    s_grid = [0.0]
+    if d.size and top > 0:
+        # steps of a fifth of the distance from the point to the spectrum of P11 (more points
+        # where the resolvent changes fast, near an eigenvalue), and every Im of it
+        while s_grid[-1] < top:
+            step = 0.2 * float(np.min(np.abs(d - (mu + 1j * s_grid[-1]))))
+            if step <= 1e-6 * top or len(s_grid) > 20000:
+                raise IncompleteSpectrum("the cut is too close to the spectrum for the "
+                                         "projection count")
+            s_grid.append(min(top, s_grid[-1] + step))
+        s_grid = np.unique(np.concatenate([s_grid, np.clip(d.imag, 0.0, top)]))
+    # the peaks first (the imaginary parts of the eigenvalues nearest the cut), so that a
+    # cut that fails fails at once
+    if d.size:
+        peaks = np.clip(d.imag[np.argsort(np.abs(d.real - mu))], 0.0, top)
+        s_grid = np.concatenate([peaks[:4], np.setdiff1d(s_grid, peaks[:4])])
+    ratio = lam_next / (lam_next - mu)
+    bound = 0.0
+    for s in s_grid:
+        inv = 1.0 / (d - (mu + 1j * s))
+        here = math.inf
+        for lf, rt, c in sides:
+            A = (lf * inv[None, :]) @ rt
+            G = np.abs(A)
+            # the 1-inf bound of the 2-norm where it suffices, the 2-norm itself where not
+            here = min(here, math.sqrt(float(G.sum(axis=0).max() * G.sum(axis=1).max())) * c * ratio)
+            if here >= PROJECTION_LIMIT:
+                top_sv = sla.eigh(A.conj().T @ A, eigvals_only=True, subset_by_index=[
+                    A.shape[0] - 1, A.shape[0] - 1], check_finite=False)[0]
+                here = min(here, math.sqrt(max(float(top_sv), 0.0)) * c * ratio)
+        bound = max(bound, here)
+        if not bound < PROJECTION_LIMIT:
+            raise IncompleteSpectrum(f"the projection bound is {bound:.3g} "
+                                     f"(>= {PROJECTION_LIMIT}) at the cut")
+    detail = {"projected_modes": int(lam1.size),
+              "projection_hz": math.sqrt(lam_next) / (2 * math.pi),
+              "projection_bound": float(bound), "eta_max": eta_max}
+    if coupling is not None:
+        detail["coupling"] = "computed"
+    return count, detail
+
+
+def projection_cuts(r: np.ndarray, mu: float, eta_max: float) -> list[float]:
+    """The ``lam_next`` to try for the projection count at ``mu``, fewest modes first.
+
+    Every elastic mode below ``lam_next`` is solved for and projected on, and
+    the bound of :func:`projection_count` grows as ``lam_next / (lam_next - mu)``
+    times ``g``, about ``max lam / |lam - mu|`` over the candidates ``r`` (real
+    parts). The lower of ``1.25 mu``, ``1.5 mu`` whose predicted bound is below
+    half of :data:`PROJECTION_LIMIT` comes first; ``2 mu`` is the fall-back.
+
+    Examples
+    --------
+    >>> projection_cuts(np.array([1.0, 1.2, 2.0]), 1.5, 0.05)  # far from the cut
+    [1.875, 3.0]
+    >>> projection_cuts(np.array([1.0, 1.499, 2.0]), 1.5, 0.05)  # near it
+    [3.0]
+    """
+    r = np.asarray(r, dtype=float)
+    g = float(np.max(r / np.abs(r - mu))) if r.size else 1.0
+    for c in (1.25, 1.5):
+        if g * (0.5 * eta_max) ** 2 * c / (c - 1.0) < 0.5 * PROJECTION_LIMIT:
+            return [c * mu, 2.0 * mu]
+    return [2.0 * mu]
+
+
