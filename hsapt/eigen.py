@@ -187,9 +187,19 @@ def _ritz(K, M, lam, X):
     the non-normal shift-inverted operator are M-orthogonal (unconjugated) only
     to about 1e-10; those of the small complex symmetric pencil, to round-off
     (as on the dense path)."""
-    mu, W = sla.eig(X.T @ (K @ X), X.T @ (M @ X), check_finite=False)
+    mu, W = sla.eig(_sym(X.T @ (K @ X)), _sym(X.T @ (M @ X)), check_finite=False)
     order = np.argsort(mu.real)
     return mu[order].astype(complex), X @ W[:, order]
+
+
+def _sym(A):
+    """The symmetric part of a projected matrix ``X^T K X``, symmetric but for the
+    rounding of ``K X``: about 1e-11 of its largest entry on a slender beam, which
+    in the small eigenproblem would leave two modes' vectors M-orthogonal only to
+    about that times the largest eigenvalue over their gap (1.1e-10 for the first
+    two modes of a 2 m beam of 0.3 and 2 mm skins, free-clamped; the nightly
+    Hypothesis profile found it)."""
+    return 0.5 * (A + A.T)
 
 
 def _condense(K, M, dd, t):
@@ -249,7 +259,7 @@ def _dense_condensed(K, M, Ke, dd, t, k, n_zero, sigma, eta_max, prove=True):
         # Rayleigh-Ritz in span(Y) with the pencil itself: the eigenvectors of the
         # non-normal B are M-orthogonal (unconjugated) only to about 1e-10; those of
         # the small complex symmetric pencil are, to round-off
-        mu, W = sla.eig(Y.T @ Ksh @ Y, Y.T @ Mdd @ Y, check_finite=False)
+        mu, W = sla.eig(_sym(Y.T @ Ksh @ Y), _sym(Y.T @ Mdd @ Y), check_finite=False)
         Y = Y @ W
         lam = (sigma + mu).astype(complex)
         order = np.argsort(lam.real)

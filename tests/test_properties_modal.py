@@ -85,6 +85,14 @@ def condensed_elastic_spectrum(sol):
                    Layer(Material("core", 5e6, 0.296875, 30.0, G=963855.421686747), 0.003),
                    Layer(Material("glass_epoxy", 25e9, 0.28, 1900.0, G=9765625000.0), 0.0002)),
          edges=("free", "free"), n=1)  # nightly: an elastic mode 1.1e-10 along a rigid one (fixed)
+@example(beam=Beam("generated", 2.0, 0.0625,
+                   Layer(Material("glass_ceramic", 36e9, 0.3, 4400.0, G=13846153846.153845),
+                         0.00029567580602060705),
+                   Layer(Material("core", 57891131.0, 0.0, 47.0, G=28945565.5), 0.00390625),
+                   Layer(Material("glass_ceramic", 36e9, 0.3, 4400.0, G=13846153846.153845,
+                                  eta=0.002), 0.001953125)),
+         edges=("free", "clamped"), n=3)  # nightly: X^T M X off by 1.1e-10, the rounding
+# of X^T K X's symmetry in the Rayleigh-Ritz step (fixed: its symmetric part)
 def test_every_modal_list_is_ordered_complete_and_orthonormal(beam, edges, n):
     """For any beam, edges and number of modes: the rigid modes the edges admit
     first, then n elastic ones in ascending frequency; the count at the cut
