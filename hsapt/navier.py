@@ -69,6 +69,24 @@ def navier_matrices(s: Section, n: int) -> tuple[np.ndarray, np.ndarray]:
     return K, M
 
 
+def _family(s: Section, n: int) -> np.ndarray:
+    """The Navier eigenvalues of half-wave number n (complex)."""
+    K, M = navier_matrices(s, n)
+    keep = [0, 1, 2, 3, 4] if n else [2, 3, 4]
+    K, M = K[np.ix_(keep, keep)], M[np.ix_(keep, keep)]
+    # condense the massless shear stress
+    Kd, kdt, ktt = K[:-1, :-1], K[:-1, -1], K[-1, -1]
+    Kc = Kd - np.outer(kdt, kdt) / ktt
+    Md = M[:-1, :-1]
+    return sla.eigvals(Kc, Md)
+
+
+def navier_family(s: Section, n: int) -> list[float]:
+    """``Re lambda`` of the Navier eigenvalues of half-wave number n (n = 0: the
+    uniform modes, the rigid axial one included as 0)."""
+    return [float(v.real) for v in _family(s, n)]
+
+
 def navier_modes(beam: Beam, n_max: int) -> list[tuple[float, complex, int]]:
     """All Navier eigenvalues for n = 0 .. n_max, as (Re lambda, lambda, n), sorted.
 
@@ -77,15 +95,7 @@ def navier_modes(beam: Beam, n_max: int) -> list[tuple[float, complex, int]]:
     s = Section.of(beam)
     out = []
     for n in range(0, n_max + 1):
-        K, M = navier_matrices(s, n)
-        keep = [0, 1, 2, 3, 4] if n else [2, 3, 4]
-        K, M = K[np.ix_(keep, keep)], M[np.ix_(keep, keep)]
-        # condense the massless shear stress
-        Kd, kdt, ktt = K[:-1, :-1], K[:-1, -1], K[-1, -1]
-        Kc = Kd - np.outer(kdt, kdt) / ktt
-        Md = M[:-1, :-1]
-        lam = sla.eigvals(Kc, Md)
-        for v in lam:
+        for v in _family(s, n):
             out.append((float(v.real), complex(v), n))
     out.sort(key=lambda t: t[0])
     return out

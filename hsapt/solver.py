@@ -36,7 +36,7 @@ from .assembly import Mesh
 from .eigen import lowest_modes
 from .section import Section
 
-__all__ = ["HsaptSolution", "solve", "default_mesh", "shear_lag_length", "RIGID_ORDER"]
+__all__ = ["HsaptSolution", "solve", "default_mesh", "half_waves", "shear_lag_length", "RIGID_ORDER"]
 
 @dataclass
 class HsaptSolution(ModalSolution):
@@ -78,15 +78,22 @@ def default_mesh(n_modes: int, beam: Beam | None = None) -> tuple[int, int]:
     """(n_elements, degree) for the lowest ``n_modes`` elastic modes.
 
     Degree 16 deflections (degree 15 axial displacements and shear stress),
-    one element per five modes, at least four, and (given the beam) at least
-    one per shear-lag length ``l = sqrt(t_c / (G_c (1/(E_t t_t) + 1/(E_b t_b))))``,
+    at least four elements, one per five modes, one per three half-waves of
+    the shortest wave among the ``n_modes`` lowest modes, and (given the beam) one
+    per shear-lag length ``l = sqrt(t_c / (G_c (1/(E_t t_t) + 1/(E_b t_b))))``,
     over which the skins' relative slip, and so the core shear stress, decays
-    from a clamped end. On the Appendix B beam (free, clamped, clamped-skins
-    and simply supported ends, lossy core; L / l = 3.2) this gives the lowest
-    20 frequencies to better than 5e-7 relative and the lowest 40 to better
-    than 1e-9 (``tests/test_hsapt_convergence.py``); the clamped ends are the
+    from a clamped end. The half-waves are those of the simply supported beam's
+    modes (:func:`half_waves`, closed form; without a beam, the worst case: one
+    more a mode). On the Appendix B beam (free, clamped, clamped-skins and
+    simply supported ends, lossy core; L / l = 3.2) this gives the lowest 20
+    frequencies to better than 5e-7 relative and the lowest 40 to better than
+    1e-9 (``tests/test_hsapt_convergence.py``); the clamped ends are the
     slowest. Without the shear-lag rule the asymmetric beam of
-    ``cases/asymmetric_beam.toml`` (L / l = 5.7), clamped, kept 3e-6.
+    ``cases/asymmetric_beam.toml`` (L / l = 5.7), clamped, kept 3e-6. The rule
+    of one element per five modes that came before left the 18th mode of a 2 m
+    aluminium beam on a 31 mm, 5 MPa core, simply supported, 1.0e-9 from Navier
+    (4 elements for 17 half-waves; the nightly Hypothesis profile found it);
+    five give 5e-12, and the rule six.
 
     Examples
     --------
@@ -97,10 +104,38 @@ def default_mesh(n_modes: int, beam: Beam | None = None) -> tuple[int, int]:
     >>> round(b.length / shear_lag_length(b), 2), default_mesh(10, b), default_mesh(10, long)
     (3.24, (4, 16), (7, 16))
     """
-    ne = max(4, math.ceil(n_modes / 5))
+    waves = n_modes if beam is None else half_waves(beam, n_modes)
+    ne = max(4, math.ceil(n_modes / 5), math.ceil(waves / 3))
     if beam is not None:
         ne = max(ne, math.ceil(beam.length / shear_lag_length(beam)))
     return ne, 16
+
+
+def half_waves(beam: Beam, n_modes: int) -> int:
+    """The most half-waves among the ``n_modes`` lowest elastic modes of the beam
+    simply supported (Navier: the modes are ``sin(m pi x / L)`` families, a few
+    eigenvalues for each m, the lowest of each rising with m).
+
+    Examples
+    --------
+    >>> from sandwich.model import Beam, Layer, Material
+    >>> gc = Material("gc", 36e9, 0.3, 4400.0); pvc = Material("pvc", 50e6, 0.25, 52.06, G=20e6)
+    >>> half_waves(Beam("b", 0.3, 0.02, Layer(gc, 5e-4), Layer(pvc, 0.01905), Layer(gc, 5e-4)), 10)
+    10
+    """
+    from .navier import navier_family
+
+    s = Section.of(beam)
+    uniform = navier_family(s, 0)  # the rigid axial motion (0 to round-off) left out
+    found: list[tuple[float, int]] = [(v, 0) for v in uniform if v > 1e-9 * max(uniform)]
+    m = 0
+    while True:
+        m += 1
+        values = navier_family(s, m)
+        found.sort()
+        if len(found) >= n_modes and min(values) > found[n_modes - 1][0]:
+            return max(w for _, w in found[:n_modes])
+        found.extend((v, m) for v in values)
 
 
 def shear_lag_length(beam: Beam) -> float:

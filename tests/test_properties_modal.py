@@ -165,6 +165,12 @@ def test_prefix_stability(beam, edges, n, more):
 
 @settings(deadline=None, max_examples=budget(4))
 @given(beam=beams(), n=st.integers(1, 40))
+@example(beam=Beam("generated", 2.0, 0.0625,
+                   Layer(Material("aluminium", 70e9, 0.33, 2700.0, G=26315789473.684208), 0.00390625),
+                   Layer(Material("core", 5e6, 0.0, 30.0, G=2.5e6), 0.03125),
+                   Layer(Material("aluminium", 70e9, 0.33, 2700.0, G=26315789473.684208), 0.00390625)),
+         n=18)  # nightly: the 18th mode 1.0e-9 off on 4 elements for its 17 half-waves (fixed:
+# hsapt.default_mesh counts half-waves)
 def test_simply_supported_equals_navier(beam, n):
     """Both ends simply supported: the discretized HSAPT pencil against the
     Navier solution of the same functional, every eigenvalue to 1e-9."""
