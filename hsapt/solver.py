@@ -36,7 +36,7 @@ from .assembly import Mesh
 from .eigen import lowest_modes
 from .section import Section
 
-__all__ = ["HsaptSolution", "solve", "default_mesh", "half_waves", "shear_lag_length", "RIGID_ORDER"]
+__all__ = ["HsaptSolution", "solve", "default_mesh", "half_waves", "shear_lag_length", "foundation_length", "RIGID_ORDER"]
 
 @dataclass
 class HsaptSolution(ModalSolution):
@@ -82,7 +82,8 @@ def default_mesh(n_modes: int, beam: Beam | None = None) -> tuple[int, int]:
     the shortest wave among the ``n_modes`` lowest modes, and (given the beam) one
     per shear-lag length ``l = sqrt(t_c / (G_c (1/(E_t t_t) + 1/(E_b t_b))))``,
     over which the skins' relative slip, and so the core shear stress, decays
-    from a clamped end. The half-waves are those of the simply supported beam's
+    from a clamped end, and one per 20 foundation lengths (:func:`foundation_length`,
+    the skins' bending boundary layer on the core). The half-waves are those of the simply supported beam's
     modes (:func:`half_waves`, closed form; without a beam, the worst case: one
     more a mode). On the Appendix B beam (free, clamped, clamped-skins and
     simply supported ends, lossy core; L / l = 3.2) this gives the lowest 20
@@ -102,13 +103,30 @@ def default_mesh(n_modes: int, beam: Beam | None = None) -> tuple[int, int]:
     >>> b = Beam("b", 0.3, 0.02, Layer(gc, 5e-4), Layer(pvc, 0.01905), Layer(gc, 5e-4))
     >>> long = Beam("long", 0.6, 0.02, b.top, b.core, b.bottom)
     >>> round(b.length / shear_lag_length(b), 2), default_mesh(10, b), default_mesh(10, long)
-    (3.24, (4, 16), (7, 16))
+    (3.24, (5, 16), (9, 16))
     """
     waves = n_modes if beam is None else half_waves(beam, n_modes)
     ne = max(4, math.ceil(n_modes / 5), math.ceil(waves / 3))
     if beam is not None:
-        ne = max(ne, math.ceil(beam.length / shear_lag_length(beam)))
+        ne = max(ne, math.ceil(beam.length / shear_lag_length(beam)),
+                 math.ceil(beam.length / (20.0 * foundation_length(beam))))
     return ne, 16
+
+
+def foundation_length(beam: Beam) -> float:
+    """The shortest length [m] over which a skin's bending on the core decays:
+    ``(D t_c / E_c)^(1/4)``, ``D = E t^3 / 12`` of the thinner-walled skin (a skin
+    on the core's transverse stiffness ``E_c / t_c``, an elastic foundation).
+    At a clamped end the core's transverse strain has a boundary layer that
+    short; a degree-16 element resolves about 20 of it. A 1 m beam of 0.55 and
+    0.2 mm aluminium skins on a 31 mm, 5 MPa core, free-clamped (l = 4.1 mm):
+    its lowest modes are 1.4e-5 off on 4 elements, 3.4e-7 on 8, 2.6e-9 on 12,
+    2.6e-11 on 16 (against 48); the rule gives 13. (The nightly Hypothesis
+    profile found it: the first 3 modes of ``--modes 13`` and ``--modes 3``
+    differed by 1.1e-5.)"""
+    c = beam.core
+    return min((l.material.E * l.thickness ** 3 / 12.0 * c.thickness / c.material.E) ** 0.25
+               for l in (beam.top, beam.bottom))
 
 
 def half_waves(beam: Beam, n_modes: int) -> int:

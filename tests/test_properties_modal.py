@@ -147,6 +147,14 @@ def test_the_sturm_count_is_the_number_of_eigenvalues_below_the_cut(beam, edges,
 
 @settings(deadline=None, max_examples=budget(3))
 @given(beam=beams(), edges=edge_pairs(), n=st.integers(1, 30), more=st.integers(1, 10))
+@example(beam=Beam("generated", 1.0, 0.0625,
+                   Layer(Material("aluminium", 70e9, 0.33, 2700.0, G=26315789473.684208),
+                         0.0005528258563006884),
+                   Layer(Material("core", 5e6, 0.0, 30.0, G=2.5e6), 0.03125),
+                   Layer(Material("aluminium", 70e9, 0.33, 2700.0, G=26315789473.684208), 0.0002)),
+         edges=("free", "clamped"), n=3, more=10)  # nightly: 1.1e-5 between the default meshes
+# of 3 and 13 modes, the clamped end's boundary layer of the 0.2 mm skin on the core
+# (4.1 mm) unresolved (fixed: hsapt.foundation_length in the default mesh)
 def test_prefix_stability(beam, edges, n, more):
     """The first N modes of ``--modes N+k`` are those of ``--modes N``: on the
     same mesh to 1e-9 (a skipped or duplicated mode would shift every later one
