@@ -189,7 +189,22 @@ def _ritz(K, M, lam, X):
     (as on the dense path)."""
     mu, W = sla.eig(_sym(X.T @ (K @ X)), _sym(X.T @ (M @ X)), check_finite=False)
     order = np.argsort(mu.real)
-    return mu[order].astype(complex), X @ W[:, order]
+    return mu[order].astype(complex), _orthonormal(X @ W[:, order], M)
+
+
+def _orthonormal(Y, M):
+    """Y with ``Y^T M Y = I`` (unconjugated) to second order in its defect.
+
+    Two eigenvalues of a lossy pencil close together (relative gap g) leave
+    their computed vectors M-orthogonal only to about eps / g (2.2e-10 for a
+    free-free beam on a 5 MPa core with eta = 0.5, 12 modes; the nightly
+    Hypothesis profile found it). With ``Y^T M Y = I + E``, ``Y (I - E / 2)``
+    has a defect of order ``E^2``; each vector moves by about ``|E|``, within
+    what those vectors are determined to."""
+    d = np.einsum("ij,ij->j", Y, M @ Y)
+    Y = Y / np.sqrt(d.astype(complex) if np.iscomplexobj(Y) else d)[None, :]
+    E = _sym(Y.T @ (M @ Y)) - np.eye(Y.shape[1])
+    return Y - 0.5 * (Y @ E)
 
 
 def _sym(A):
@@ -260,7 +275,7 @@ def _dense_condensed(K, M, Ke, dd, t, k, n_zero, sigma, eta_max, prove=True):
         # non-normal B are M-orthogonal (unconjugated) only to about 1e-10; those of
         # the small complex symmetric pencil are, to round-off
         mu, W = sla.eig(_sym(Y.T @ Ksh @ Y), _sym(Y.T @ Mdd @ Y), check_finite=False)
-        Y = Y @ W
+        Y = _orthonormal(Y @ W, Mdd)
         lam = (sigma + mu).astype(complex)
         order = np.argsort(lam.real)
         lam, Y = lam[order], Y[:, order]

@@ -93,6 +93,12 @@ def condensed_elastic_spectrum(sol):
                                   eta=0.002), 0.001953125)),
          edges=("free", "clamped"), n=3)  # nightly: X^T M X off by 1.1e-10, the rounding
 # of X^T K X's symmetry in the Rayleigh-Ritz step (fixed: its symmetric part)
+@example(beam=Beam("generated", 1.0, 0.0625,
+                   Layer(Material("aluminium", 70e9, 0.33, 2700.0, G=26315789473.684208), 0.00390625),
+                   Layer(Material("core", 5e6, 0.0, 30.0, G=2.5e6, eta=0.5), 0.03125),
+                   Layer(Material("aluminium", 70e9, 0.33, 2700.0, G=26315789473.684208), 0.00390625)),
+         edges=("free", "free"), n=12)  # nightly: modes at 870.241 and 870.242 Hz M-orthogonal
+# only to 2.2e-10 (fixed: the vectors orthonormalised to second order after Rayleigh-Ritz)
 def test_every_modal_list_is_ordered_complete_and_orthonormal(beam, edges, n):
     """For any beam, edges and number of modes: the rigid modes the edges admit
     first, then n elastic ones in ascending frequency; the count at the cut
