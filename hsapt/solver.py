@@ -105,7 +105,9 @@ def default_mesh(n_modes: int, beam: Beam | None = None) -> tuple[int, int]:
     >>> round(b.length / shear_lag_length(b), 2), default_mesh(10, b), default_mesh(10, long)
     (3.24, (5, 16), (9, 16))
     """
-    waves = n_modes if beam is None else half_waves(beam, n_modes)
+    # (beyond the 500 modes a solve may ask, the worst case: a size estimate of a
+    # request about to be refused should not count 10^5 Navier families first)
+    waves = n_modes if beam is None or n_modes > 500 else half_waves(beam, n_modes)
     ne = max(4, math.ceil(n_modes / 5), math.ceil(waves / 3))
     if beam is not None:
         ne = max(ne, math.ceil(beam.length / shear_lag_length(beam)),
