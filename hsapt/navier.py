@@ -78,7 +78,16 @@ def _family(s: Section, n: int) -> np.ndarray:
     Kd, kdt, ktt = K[:-1, :-1], K[:-1, -1], K[-1, -1]
     Kc = Kd - np.outer(kdt, kdt) / ktt
     Md = M[:-1, :-1]
-    return sla.eigvals(Kc, Md)
+    # an eigenvalue of (Kc, Md) comes out with an absolute error of about eps times the
+    # largest, and one of the inverse pencil (Md, Kc) likewise: each eigenvalue is taken
+    # from the pencil in which it is the larger (the flexural one of a 2 m beam, 1e7
+    # below the core's thickness mode, was 1.3e-9 off directly; the nightly Hypothesis
+    # profile found it against HSAPT, which agreed with the inverse to 3e-11)
+    direct = sla.eigvals(Kc, Md)
+    inverse = 1.0 / sla.eigvals(Md, Kc)
+    direct, inverse = direct[np.argsort(direct.real)], inverse[np.argsort(inverse.real)]
+    middle = np.sqrt(abs(direct[0]) * abs(direct[-1]))
+    return np.where(np.abs(direct) < middle, inverse, direct)
 
 
 def navier_family(s: Section, n: int) -> list[float]:

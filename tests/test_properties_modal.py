@@ -185,6 +185,12 @@ def test_prefix_stability(beam, edges, n, more):
                    Layer(Material("aluminium", 70e9, 0.33, 2700.0, G=26315789473.684208), 0.00390625)),
          n=18)  # nightly: the 18th mode 1.0e-9 off on 4 elements for its 17 half-waves (fixed:
 # hsapt.default_mesh counts half-waves)
+@example(beam=Beam("generated", 2.0, 0.0625,
+                   Layer(Material("aluminium", 70e9, 0.33, 2700.0, G=26315789473.684208), 0.001953125),
+                   Layer(Material("core", 195246014.0, 0.0, 30.0, G=97623007.0), 0.00390625),
+                   Layer(Material("aluminium", 70e9, 0.33, 2700.0, G=26315789473.684208), 0.00390625)),
+         n=1)  # nightly: 1.3e-9 off, the Navier reference's round-off (its flexural eigenvalue
+# 1e7 below the thickness mode's; fixed: each taken from the pencil where it is the larger)
 def test_simply_supported_equals_navier(beam, n):
     """Both ends simply supported: the discretized HSAPT pencil against the
     Navier solution of the same functional, every eigenvalue to 1e-9."""
