@@ -297,7 +297,12 @@ class _Sparse(ShiftInvert):
         super().__init__(K, M, sigma, spla.splu((K - sigma * M).tocsc()), R)
 
     def __call__(self, m):
-        """m + 2 candidates, ascending real part."""
+        """m + 2 candidates, ascending real part (an ARPACK failure, such as no shift
+        applicable in a cycle on a pencil of double eigenvalues, is an
+        :class:`IncompleteSpectrum`: the caller then counts otherwise, or solves densely)."""
         n = self.K.shape[0]
         kk = min(m + 2, n - 2)
-        return super().__call__(kk, ncv=min(n - 1, 2 * kk + 20), tol=1e-13)
+        try:
+            return super().__call__(kk, ncv=min(n - 1, 2 * kk + 20), tol=1e-13)
+        except spla.ArpackError as exc:
+            raise IncompleteSpectrum(f"ARPACK failed: {exc}") from exc

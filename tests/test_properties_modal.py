@@ -10,6 +10,7 @@ a minute); ``HYPOTHESIS_PROFILE=nightly`` a thousand.
 import math
 
 import numpy as np
+import pytest
 import scipy.linalg as sla
 import scipy.sparse as sp
 from hypothesis import assume, event, example, given, settings
@@ -232,6 +233,21 @@ def test_double_eigenvalues_are_kept_twice(beam, edges, n):
     np.testing.assert_allclose(lam[0::2], single, rtol=1e-8)
     np.testing.assert_allclose(lam[1::2], single, rtol=1e-8)
     assert c.count == c.found >= 2 * (n + r)
+
+
+@pytest.mark.slow
+def test_double_eigenvalues_where_arpack_found_no_shift():
+    """The nightly profile's counterexample, in the slow tier (a minute and a half: the
+    doubled lossy pencil ends in a dense solve): ARPACK error 3 (no shift applicable
+    in a cycle) in the projection's elastic solve escaped as a crash; it is an
+    IncompleteSpectrum now, and the count closes otherwise."""
+    gc = Material("glass_ceramic", 36e9, 0.3, 4400.0, G=13846153846.153845)
+    beam = Beam("generated", 1.4090913354321366, 0.01, Layer(gc, 0.0038985762062067075),
+                Layer(Material("core", 125e6, 0.0, 30.0, G=23096780.49754762,
+                               eta=0.1960218511978044), 0.0038985762062067075),
+                Layer(gc, 0.003037410322371537))
+    test_double_eigenvalues_are_kept_twice.hypothesis.inner_test(
+        beam=beam, edges=("free", "clamped-skins"), n=8)
 
 
 def test_rigid_mode_count_of_every_edge_pair():
