@@ -5,8 +5,10 @@ the meshes and grids of ``sandwich-vv run``) must give every check row of
 those studies again: the same ids, the same status, and the same computed
 value, reference and error, identical or within 1e-10 relative, as
 ``tests/data/report_values.json``. That file holds those studies' rows as the
-code before the layers redesign (issue 11, commit f63041a) computed them;
-rewrite it only for a deliberate change of the numbers, with
+code before the layers redesign (issue 11, commit f63041a) computed them,
+rewritten on purpose after the finer HSAPT default meshes (the asymmetric beam's
+HSAPT refinement difference from 3.0e-7 to 7.5e-10) and the eigensolver changes
+of the same session; rewrite it only for a deliberate change of the numbers, with
 ``python tests/test_report_values.py --write`` (single-threaded BLAS, as the
 tests run: with threaded BLAS the FE loss factors move by about 5e-10
 relative and the grid convergence indices by up to 1e-5).
