@@ -45,8 +45,11 @@ from sandwich.spectrum import (Completeness, IncompleteSpectrum, check_eigenpair
 
 __all__ = ["lowest_modes", "DENSE_LIMIT"]
 
-#: Largest condensed size solved densely: (real K, complex K).
-DENSE_LIMIT = (2000, 700)
+#: Largest condensed size solved densely: (real K, complex K). Complex: the lossy
+#: Appendix B beam, 20 modes on its 6-element default mesh, took 0.22 s densely and
+#: 0.098 s by ARPACK (one process, single-threaded BLAS); on 4 elements the two were
+#: even (0.068 / 0.071 s), so the crossing is near 300.
+DENSE_LIMIT = (2000, 300)
 
 
 def lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int, massless: np.ndarray, *,
