@@ -133,27 +133,38 @@ def test_crossing_bound_is_sharp_enough_to_be_useful_and_refuses_cuts_outside():
 
 
 # ------------------------------------------------------------- projection
-@settings(deadline=None, max_examples=budget(60))
-@given(seed=SEEDS, n=st.integers(3, 16), layers=st.integers(1, 3), eta=st.floats(0.0, 0.5),
-       j=st.integers(0, 15), where=st.floats(0.05, 0.95))
-def test_projection_count_equals_the_dense_count(seed, n, layers, eta, j, where):
-    """The projection on every elastic mode below ``2 mu`` counts, where it does
-    not refuse, what dense ``eig`` of the whole lossy pencil counts below mu."""
+def projection_case(seed, n, layers, eta, j, where, ratio):
+    """A projection count's inputs: a random hysteretic pencil, a cut ``mu`` between its
+    j-th and (j+1)-th elastic eigenvalues, every elastic mode below ``ratio * mu`` kept.
+    Returns ``(KR, KI, M, lam_kept, Phi_kept, mu, lam_next, P11, z)``, ``lam_next`` a
+    bound below every left-out eigenvalue and ``z`` every eigenvalue of the lossy pencil
+    (dense ``eig``)."""
     KR, KI, M = hysteretic_pencil(seed, n, layers, eta)
     lam, Phi = elastic_spectrum(KR, M)
     assume(j < n - 1)
     scale = lam.max()
     mu = float(lam[j] + where * (lam[j + 1] - lam[j]))
-    cut = 2.0 * mu
+    cut = ratio * mu
     assume(np.min(np.abs(lam - cut)) > 1e-6 * scale)
     inside = lam < cut
     Phi1 = Phi[:, inside]
     P11 = Phi1.T @ (KR + 1j * KI) @ Phi1
     z = sla.eigvals(KR + 1j * KI, M)
     assume(np.min(np.abs(z.real - mu)) > 1e-9 * scale)
-    lam_next = float(lam[~inside][0]) if np.any(~inside) else 10.0 * cut
+    lam_next = min(cut, float(lam[~inside][0]) if np.any(~inside) else 10.0 * cut)
+    return KR, KI, M, lam[inside], Phi1, mu, lam_next, P11, z
+
+
+@settings(deadline=None, max_examples=budget(60))
+@given(seed=SEEDS, n=st.integers(3, 16), layers=st.integers(1, 3), eta=st.floats(0.0, 0.5),
+       j=st.integers(0, 15), where=st.floats(0.05, 0.95))
+def test_projection_count_equals_the_dense_count(seed, n, layers, eta, j, where):
+    """The projection on every elastic mode below ``2 mu`` counts, where it does
+    not refuse, what dense ``eig`` of the whole lossy pencil counts below mu."""
+    KR, KI, M, lam, Phi1, mu, lam_next, P11, z = projection_case(seed, n, layers, eta, j,
+                                                                  where, 2.0)
     try:
-        count, detail = projection_count(P11, lam[inside], mu, eta, min(cut, lam_next))
+        count, detail = projection_count(P11, lam, mu, eta, lam_next)
     except IncompleteSpectrum:
         event("projection refused")
         return  # refused: the bound could not be shown below 1 (a permitted answer)
@@ -200,28 +211,17 @@ def test_projection_count_with_the_computed_coupling_equals_the_dense_count(seed
     """With Gamma from :func:`coupling_matrix`, the projection counts, where it does not
     refuse, what dense ``eig`` of the whole lossy pencil counts below mu; and it refuses
     no cut that the worst case ``eta_max / 2`` accepts."""
-    KR, KI, M = hysteretic_pencil(seed, n, layers, eta)
-    lam, Phi = elastic_spectrum(KR, M)
-    assume(j < n - 1)
-    scale = lam.max()
-    mu = float(lam[j] + where * (lam[j + 1] - lam[j]))
-    cut = ratio * mu
-    assume(np.min(np.abs(lam - cut)) > 1e-6 * scale)
-    inside = lam < cut
-    Phi1 = Phi[:, inside]
-    P11 = Phi1.T @ (KR + 1j * KI) @ Phi1
-    z = sla.eigvals(KR + 1j * KI, M)
-    assume(np.min(np.abs(z.real - mu)) > 1e-9 * scale)
-    lam_next = min(cut, float(lam[~inside][0]) if np.any(~inside) else 10.0 * cut)
+    KR, KI, M, lam, Phi1, mu, lam_next, P11, z = projection_case(seed, n, layers, eta, j,
+                                                                  where, ratio)
     s = -0.01 * lam[0]
-    gamma = coupling_matrix(Phi1, lam[inside], KI @ Phi1, M @ Phi1,
+    gamma = coupling_matrix(Phi1, lam, KI @ Phi1, M @ Phi1,
                             lambda B: np.linalg.solve(KR - s * M, B), s, lam_next)
     try:
-        worst = projection_count(P11, lam[inside], mu, eta, lam_next)
+        worst = projection_count(P11, lam, mu, eta, lam_next)
     except IncompleteSpectrum:
         worst = None
     try:
-        count, detail = projection_count(P11, lam[inside], mu, eta, lam_next, coupling=gamma)
+        count, detail = projection_count(P11, lam, mu, eta, lam_next, coupling=gamma)
     except IncompleteSpectrum:
         assert worst is None
         event("projection refused")
