@@ -22,14 +22,17 @@ when that band is narrow enough, otherwise by SuperLU in its symmetric mode.
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 import scipy.linalg as sla
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 from sandwich.arpack import ShiftInvert
-from sandwich.spectrum import (Completeness, IncompleteSpectrum, check_eigenpairs, coupling_matrix,
-                               lowest_complete, negative_count, projection_count)
+from sandwich.spectrum import (Completeness, IncompleteSpectrum, KeptModes, check_eigenpairs,
+                               coupling_matrix, lowest_complete, negative_count,
+                               projection_count)
 
 __all__ = ["lowest_modes", "factorize", "BandedCholesky", "BandedLU", "bandwidth"]
 
@@ -224,17 +227,18 @@ def lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int, *, sigma: float,
         except spla.ArpackError as exc:  # e.g. a Krylov space invariant before m modes
             raise IncompleteSpectrum(f"ARPACK failed: {exc}") from exc
 
+    def _arpack(m):
+        return arpack(m, ncv=min(n - n_rigid - 1, max(2 * m + 1, 20)), tol=tol, rayleigh=True)
+
     def _solve(m):
-        ncv = min(n - n_rigid - 1, max(2 * m + 1, 20))
-        lam, X = arpack(m, ncv=ncv, tol=tol, rayleigh=True)
+        lam, X = _arpack(m)
         return check_eigenpairs(K, M, lam, X, wanted=k,
                                 shift_invert=(sigma, F.solve))
 
     def unproven(detail=None):
         """The k lowest the eigensolver finds, with completeness 'none' (unchecked: the
         reason, with the warning fem.solve makes of it, says why)."""
-        m = min(k + 2, n - n_rigid - 2)
-        lam, X = arpack(m, ncv=min(n - n_rigid - 1, max(2 * m + 1, 20)), tol=tol, rayleigh=True)
+        lam, X = _arpack(min(k + 2, n - n_rigid - 2))
         return lam[:k], X[:, :k], Completeness("none", float(lam.real[k - 1]), 0, k + n_rigid,
                                                k + n_rigid, 1, detail or {})
 
@@ -245,24 +249,24 @@ def lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int, *, sigma: float,
     def count_below(mu):
         return negative_count((K_elastic - mu * M).tocsr(), order)
 
-    elastic = {}  # the elastic modes of the highest cut solved so far: (cut, lam, Phi, F)
+    @functools.cache
+    def elastic_factor():
+        return factorize((K_elastic - sigma * M).tocsc(), order)
+
+    def elastic_below(cut):
+        lam_e, Phi, _ = lowest_modes(K_elastic, M, count_below(cut) - n_rigid, sigma=sigma,
+                                     deflate=deflate, order=order, tol=tol,
+                                     factor=elastic_factor())
+        return lam_e.real, Phi / np.sqrt(np.einsum("ij,ij->j", Phi, M @ Phi))
+
+    kept = KeptModes(elastic_below)
 
     def projection(mu, lam_next):
         """The projection count at mu (:func:`sandwich.spectrum.projection_count`), with
         the coupling to the modes left out computed from the kept ones
-        (:func:`sandwich.spectrum.coupling_matrix`, with the elastic solve's factorization).
-        Every elastic mode below the highest cut asked so far is kept, so a lower cut
-        takes its modes from them without a solve."""
-        if not elastic or lam_next > elastic["cut"]:
-            n1 = count_below(lam_next) - n_rigid
-            F_e = elastic.get("F") or factorize((K_elastic - sigma * M).tocsc(), order)
-            lam_e, Phi, _ = lowest_modes(K_elastic, M, n1, sigma=sigma, deflate=deflate,
-                                         order=order, tol=tol, factor=F_e)
-            Phi = Phi / np.sqrt(np.einsum("ij,ij->j", Phi, M @ Phi))
-            elastic.update(cut=lam_next, lam=lam_e.real, Phi=Phi, F=F_e)
-        keep = elastic["lam"] < lam_next
-        lam_e, Phi = elastic["lam"][keep], elastic["Phi"][:, keep]
-        gamma = coupling_matrix(Phi, lam_e, K.imag @ Phi, M @ Phi, elastic["F"].solve, sigma,
+        (:func:`sandwich.spectrum.coupling_matrix`, with the elastic solve's factorization)."""
+        lam_e, Phi = kept.below(lam_next)
+        gamma = coupling_matrix(Phi, lam_e, K.imag @ Phi, M @ Phi, elastic_factor().solve, sigma,
                                 lam_next)
         return projection_count(Phi.T @ (K @ Phi), lam_e, mu, eta_max, lam_next, n_rigid,
                                 coupling=gamma)

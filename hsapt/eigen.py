@@ -34,14 +34,17 @@ by many orders of magnitude.
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 import scipy.linalg as sla
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 from sandwich.arpack import ShiftInvert
-from sandwich.spectrum import (Completeness, IncompleteSpectrum, check_eigenpairs, coupling_matrix,
-                               lowest_complete, negative_count, projection_count)
+from sandwich.spectrum import (Completeness, IncompleteSpectrum, KeptModes, check_eigenpairs,
+                               coupling_matrix, lowest_complete, negative_count,
+                               projection_count)
 
 __all__ = ["lowest_modes", "DENSE_LIMIT"]
 
@@ -137,29 +140,31 @@ def lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int, massless: np.ndarray, *
             return check_eigenpairs(Ks, Ms, lam, X, wanted=k,
                                     shift_invert=(sigma, arpack.factor.solve))
 
-        elastic = {}  # the elastic modes of the highest cut solved so far
+        @functools.cache
+        def elastic_solver():
+            return _Sparse(Ke, Ms, sigma, R)
+
+        def elastic_below(cut):
+            lam_e, Phi, _ = lowest_complete(elastic_solver(), count_below(cut) - n_zero,
+                                            count_below=count_below, eta_max=0.0,
+                                            n_rigid=n_zero, available=available)
+            Phi = Phi.real
+            return lam_e.real, Phi / np.sqrt(np.einsum("ij,ij->j", Phi, Ms @ Phi))
+
+        kept = KeptModes(elastic_below)
 
         def projection(mu, lam_next):
             """The projection count at mu (:func:`sandwich.spectrum.projection_count`) on the
             elastic modes, with the shear stress condensed with the lossy moduli, and the
             coupling to the modes left out computed from the kept ones
             (:func:`sandwich.spectrum.coupling_matrix`; the condensed elastic solve is the
-            mixed one with no load on the shear stress). Every elastic mode below the
-            highest cut asked so far is kept, so a lower cut needs no solve."""
-            if not elastic or lam_next > elastic["cut"]:
-                n1 = count_below(lam_next) - n_zero
-                solver = elastic.get("solver") or _Sparse(Ke, Ms, sigma, R)
-                lam_e, Phi, _ = lowest_complete(solver, n1, count_below=count_below,
-                                                eta_max=0.0, n_rigid=n_zero, available=available)
-                Phi = Phi.real / np.sqrt(np.einsum("ij,ij->j", Phi.real, Ms @ Phi.real))
-                elastic.update(cut=lam_next, lam=lam_e.real, Phi=Phi, solver=solver)
-            keep = elastic["lam"] < lam_next
-            lam_e, Phi = elastic["lam"][keep], elastic["Phi"][:, keep]
+            mixed one with no load on the shear stress)."""
+            lam_e, Phi = kept.below(lam_next)
             Y = Phi.astype(complex)
             if t.size:
                 Y[t] = -spla.splu(Ks[t][:, t].tocsc()).solve(Ks[t][:, dd] @ Phi[dd])
             KY = Ks @ Y
-            factor = elastic["solver"].factor
+            factor = elastic_solver().factor
 
             def condensed_solve(B):
                 rhs = np.zeros((n, B.shape[1]))

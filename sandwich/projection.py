@@ -35,10 +35,32 @@ import scipy.linalg as sla
 
 from .inertia import IncompleteSpectrum
 
-__all__ = ["PROJECTION_LIMIT", "projection_count", "projection_cuts", "coupling_matrix"]
+__all__ = ["PROJECTION_LIMIT", "projection_count", "projection_cuts", "coupling_matrix", "KeptModes"]
 
 #: The sampled projection bound must stay below this (:func:`projection_count`).
 PROJECTION_LIMIT = 0.8
+
+
+class KeptModes:
+    """The elastic modes a projection count keeps: every one below a cut.
+
+    ``solve_below(cut) -> (lam, Phi)`` gives every elastic mode below ``cut``
+    (M-orthonormal, Sturm-counted). The modes of the highest cut asked so far
+    are kept, so that a lower cut takes its modes from them without a solve.
+    """
+
+    def __init__(self, solve_below: Callable[[float], tuple[np.ndarray, np.ndarray]]):
+        self._solve_below = solve_below
+        self.cut = -math.inf
+        self.lam = self.Phi = None
+
+    def below(self, cut: float) -> tuple[np.ndarray, np.ndarray]:
+        """``(lam, Phi)``: every elastic mode below ``cut``."""
+        if cut > self.cut:
+            self.lam, self.Phi = self._solve_below(cut)
+            self.cut = cut
+        keep = self.lam < cut
+        return self.lam[keep], self.Phi[:, keep]
 
 
 def coupling_matrix(Phi1: np.ndarray, lam1: np.ndarray, KI_Phi1: np.ndarray, M_Phi1: np.ndarray,

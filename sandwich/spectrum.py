@@ -77,11 +77,12 @@ import numpy as np
 
 from .inertia import IncompleteSpectrum, negative_count
 from .pairs import check_eigenpairs
-from .projection import PROJECTION_LIMIT, coupling_matrix, projection_count, projection_cuts
+from .projection import (PROJECTION_LIMIT, KeptModes, coupling_matrix, projection_count,
+                         projection_cuts)
 
 __all__ = ["Completeness", "negative_count", "crossing_bound", "certify", "projection_count",
            "IncompleteSpectrum", "METHODS", "lowest_complete", "check_eigenpairs",
-           "coupling_matrix", "projection_cuts", "PROJECTION_LIMIT"]
+           "coupling_matrix", "projection_cuts", "PROJECTION_LIMIT", "KeptModes"]
 
 #: How a list of modes can be shown complete.
 METHODS = {

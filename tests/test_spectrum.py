@@ -426,3 +426,25 @@ def test_lossy_appendix_b_simply_supported_10_modes_by_the_cli(capsys):
     c = data["completeness"]
     assert c["complete"] and c["count_below_cut"] == c["found_below_cut"]
     assert c["returned"] == 11 <= c["found_below_cut"]
+
+
+def test_kept_modes_solve_only_for_a_higher_cut():
+    """A lower cut takes its modes from those of the highest cut solved so far; a higher
+    one solves again; each answer is every mode below its cut."""
+    from sandwich.spectrum import KeptModes
+
+    values, calls = np.arange(1.0, 11.0) ** 2, []
+
+    def below(cut):
+        calls.append(cut)
+        keep = values < cut
+        return values[keep], np.eye(values.size)[:, keep]
+
+    kept = KeptModes(below)
+    lam, Phi = kept.below(50.0)
+    np.testing.assert_array_equal(lam, values[values < 50.0])
+    lam, Phi = kept.below(20.0)
+    np.testing.assert_array_equal(lam, [1.0, 4.0, 9.0, 16.0])
+    assert Phi.shape == (10, 4) and calls == [50.0]
+    lam, _ = kept.below(70.0)
+    assert lam.size == 8 and calls == [50.0, 70.0]
