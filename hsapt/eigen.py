@@ -123,9 +123,7 @@ def lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int, massless: np.ndarray, *
     elif not prove:
         R = None if deflate is None or deflate.shape[1] == 0 else deflate / d[:, None]
         lam, X = _Sparse(Ks, Ms, sigma, R)(k)
-        lam, X = lam[:k], X[:, :k]
-        if is_complex:
-            lam, X = _ritz(Ks, Ms, lam, X)
+        lam, X = _ritz(Ks, Ms, lam[:k], X[:, :k])
         cert = Completeness("none", float(lam.real[-1]), 0, k + n_zero, k + n_zero)
     else:
         R = None if deflate is None or deflate.shape[1] == 0 else deflate / d[:, None]
@@ -181,8 +179,7 @@ def lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int, massless: np.ndarray, *
             lam, X, cert = lowest_complete(solve, k, count_below=count_below, eta_max=eta_max,
                                            n_rigid=n_zero, available=available, fallback=fallback,
                                            computed_coupling=True)
-            if is_complex:
-                lam, X = _ritz(Ks, Ms, lam, X)
+            lam, X = _ritz(Ks, Ms, lam, X)
         except IncompleteSpectrum:
             # loss factors too large for any gap of the spectrum (a core with eta = 0.5):
             # the whole condensed pencil, densely, is complete by construction
@@ -191,11 +188,22 @@ def lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int, massless: np.ndarray, *
 
 
 def _ritz(K, M, lam, X):
-    """Rayleigh-Ritz in span(X) with the pencil itself: ARPACK's eigenvectors of
-    the non-normal shift-inverted operator are M-orthogonal (unconjugated) only
-    to about 1e-10; those of the small complex symmetric pencil, to round-off
-    (as on the dense path)."""
-    mu, W = sla.eig(_sym(X.T @ (K @ X)), _sym(X.T @ (M @ X)), check_finite=False)
+    """Rayleigh-Ritz in span(X) with the pencil itself.
+
+    Complex: ARPACK's eigenvectors of the non-normal shift-inverted operator are
+    M-orthogonal (unconjugated) only to about 1e-10; those of the small complex
+    symmetric pencil, to round-off (as on the dense path). Real and complex: an
+    eigenvalue taken from ``theta = 1 / (lambda - sigma)`` carries the error of
+    theta relative to the largest theta, i.e. ``tol * lambda_j / |sigma|``
+    relative to ``lambda_j``: 2.9e-10 at the 29th mode of a 1 m beam on a
+    49 MPa core (the nightly Hypothesis profile found two meshes' prefixes
+    1.03e-9 apart); the Rayleigh quotient with K itself is exact to the
+    square of the vector's error."""
+    A, B = _sym(X.T @ (K @ X)), _sym(X.T @ (M @ X))
+    if np.iscomplexobj(A):
+        mu, W = sla.eig(A, B, check_finite=False)
+    else:
+        mu, W = sla.eigh(A, B, check_finite=False)
     order = np.argsort(mu.real)
     return mu[order].astype(complex), _orthonormal(X @ W[:, order], M)
 
@@ -266,6 +274,7 @@ def _dense_condensed(K, M, Ke, dd, t, k, n_zero, sigma, eta_max, prove=True):
         else:
             lam, Y = solve(k)
             cert = Completeness("none", float(lam.real[-1]), 0, k + n_zero, k + n_zero)
+        lam, Y = _ritz(Kc, Mdd, lam, Y)
     else:
         B = sla.solve(Ksh, Mdd, assume_a="sym", check_finite=False)
         theta, Z = sla.eig(B, overwrite_a=True, check_finite=False)

@@ -36,7 +36,9 @@ from .assembly import Mesh
 from .eigen import lowest_modes
 from .section import Section
 
-__all__ = ["HsaptSolution", "solve", "default_mesh", "half_waves", "shear_lag_length", "foundation_length", "RIGID_ORDER"]
+__all__ = ["HsaptSolution", "solve", "default_mesh", "default_nodes", "graded_nodes",
+           "half_waves", "shear_lag_length", "foundation_length", "boundary_layer_length",
+           "RIGID_ORDER"]
 
 @dataclass
 class HsaptSolution(ModalSolution):
@@ -75,26 +77,9 @@ class HsaptSolution(ModalSolution):
 
 
 def default_mesh(n_modes: int, beam: Beam | None = None) -> tuple[int, int]:
-    """(n_elements, degree) for the lowest ``n_modes`` elastic modes.
-
-    Degree 16 deflections (degree 15 axial displacements and shear stress),
-    at least four elements, one per five modes, one per three half-waves of
-    the shortest wave among the ``n_modes`` lowest modes, and (given the beam) one
-    per shear-lag length ``l = sqrt(t_c / (G_c (1/(E_t t_t) + 1/(E_b t_b))))``,
-    over which the skins' relative slip, and so the core shear stress, decays
-    from a clamped end, and one per 20 foundation lengths (:func:`foundation_length`,
-    the skins' bending boundary layer on the core). The half-waves are those of the simply supported beam's
-    modes (:func:`half_waves`, closed form; without a beam, the worst case: one
-    more a mode). On the Appendix B beam (free, clamped, clamped-skins and
-    simply supported ends, lossy core; L / l = 3.2) this gives the lowest 20
-    frequencies to better than 5e-7 relative and the lowest 40 to better than
-    1e-9 (``tests/test_hsapt_convergence.py``); the clamped ends are the
-    slowest. Without the shear-lag rule the asymmetric beam of
-    ``cases/asymmetric_beam.toml`` (L / l = 5.7), clamped, kept 3e-6. The rule
-    of one element per five modes that came before left the 18th mode of a 2 m
-    aluminium beam on a 31 mm, 5 MPa core, simply supported, 1.0e-9 from Navier
-    (4 elements for 17 half-waves; the nightly Hypothesis profile found it);
-    five give 5e-12, and the rule six.
+    """(n_elements, degree) of the default mesh for the lowest ``n_modes`` elastic
+    modes: the element count of :func:`default_nodes` (the end grading included)
+    and degree 16.
 
     Examples
     --------
@@ -103,16 +88,80 @@ def default_mesh(n_modes: int, beam: Beam | None = None) -> tuple[int, int]:
     >>> b = Beam("b", 0.3, 0.02, Layer(gc, 5e-4), Layer(pvc, 0.01905), Layer(gc, 5e-4))
     >>> long = Beam("long", 0.6, 0.02, b.top, b.core, b.bottom)
     >>> round(b.length / shear_lag_length(b), 2), default_mesh(10, b), default_mesh(10, long)
-    (3.24, (5, 16), (9, 16))
+    (3.24, (6, 16), (9, 16))
     """
-    # (beyond the 500 modes a solve may ask, the worst case: a size estimate of a
-    # request about to be refused should not count 10^5 Navier families first)
+    return default_nodes(n_modes, beam).size - 1, 16
+
+
+def default_nodes(n_modes: int, beam: Beam | None = None) -> np.ndarray:
+    """The node coordinates [m] of the default mesh for the lowest ``n_modes`` modes.
+
+    Degree 16 deflections (degree 15 axial displacements and shear stress).
+    Uniform elements: at least four, one per five modes, one per three
+    half-waves of the shortest wave among the ``n_modes`` lowest modes, and
+    (given the beam) one per shear-lag length ``l = sqrt(t_c / (G_c (1/(E_t
+    t_t) + 1/(E_b t_b))))``, over which the skins' relative slip, and so the
+    core shear stress, decays from an end. The half-waves are those of the
+    simply supported beam's modes (:func:`half_waves`, closed form; without a
+    beam, the worst case: one more a mode). Then, given the beam, each end
+    graded (:func:`graded_nodes`) down to an element of ten
+    :func:`boundary_layer_length`: the short boundary layers of a skin
+    bending on the core and of the core's shear stress, which every end has
+    (free ones too) and which uniform elements resolve only slowly.
+
+    On the Appendix B beam (free, clamped, clamped-skins and simply supported
+    ends, lossy core; L / l = 3.2) this gives the lowest 20 frequencies to
+    better than 5e-7 relative and the lowest 40 to better than 1e-9
+    (``tests/test_hsapt_convergence.py``). History, each found wanting by the
+    nightly Hypothesis profile: without the shear-lag rule the asymmetric beam
+    of ``cases/asymmetric_beam.toml`` (L / l = 5.7), clamped, kept 3e-6; the
+    rule of one element per five modes left the 18th mode of a 2 m aluminium
+    beam on a 31 mm, 5 MPa core, simply supported, 1.0e-9 from Navier (4
+    elements for 17 half-waves; five give 5e-12); a uniform rule of one element
+    per 20 foundation lengths left the same beam free-free 6.7e-7 off on 5
+    elements (3e-12 graded, on 9).
+    """
     waves = n_modes if beam is None or n_modes > 500 else half_waves(beam, n_modes)
     ne = max(4, math.ceil(n_modes / 5), math.ceil(waves / 3))
-    if beam is not None:
-        ne = max(ne, math.ceil(beam.length / shear_lag_length(beam)),
-                 math.ceil(beam.length / (20.0 * foundation_length(beam))))
-    return ne, 16
+    if beam is None:
+        return np.linspace(0.0, 1.0, ne + 1)
+    ne = max(ne, math.ceil(beam.length / shear_lag_length(beam)))
+    return graded_nodes(beam.length, ne, 10.0 * boundary_layer_length(beam))
+
+
+def graded_nodes(L: float, n_uniform: int, first: float) -> np.ndarray:
+    """Nodes on [0, L]: elements of about ``L / n_uniform``, each end graded
+    geometrically (ratio 2) from an element of length ``first``; uniform where
+    ``first`` is at least half the uniform element.
+
+    Examples
+    --------
+    >>> graded_nodes(1.0, 4, 0.05).round(3).tolist()
+    [0.0, 0.05, 0.15, 0.383, 0.617, 0.85, 0.95, 1.0]
+    """
+    h = L / n_uniform
+    pieces = []
+    size = first
+    while size < 0.5 * h:
+        pieces.append(size)
+        size *= 2.0
+    if not pieces:
+        return np.linspace(0.0, L, n_uniform + 1)
+    left = np.concatenate([[0.0], np.cumsum(pieces)])
+    n_mid = max(1, math.ceil((L - 2.0 * left[-1]) / h - 1e-9))
+    middle = np.linspace(left[-1], L - left[-1], n_mid + 1)
+    return np.concatenate([left[:-1], middle, (L - left[::-1])[1:]])
+
+
+def boundary_layer_length(beam: Beam) -> float:
+    """The shorter [m] of :func:`foundation_length` (a skin's bending on the
+    core's transverse stiffness) and the core shear stress's own length
+    ``t_c sqrt(G_c / (12 E_c))`` (its mixed functional ``-t_c tau^2 / (2 G_c)
+    - t_c^3 tau'^2 / (24 E_c)``): the lengths over which the end conditions'
+    disturbance decays."""
+    c = beam.core
+    return min(foundation_length(beam),
+               c.thickness * math.sqrt(c.material.G / (12.0 * c.material.E)))
 
 
 def foundation_length(beam: Beam) -> float:
@@ -120,12 +169,12 @@ def foundation_length(beam: Beam) -> float:
     ``(D t_c / E_c)^(1/4)``, ``D = E t^3 / 12`` of the thinner-walled skin (a skin
     on the core's transverse stiffness ``E_c / t_c``, an elastic foundation).
     At a clamped end the core's transverse strain has a boundary layer that
-    short; a degree-16 element resolves about 20 of it. A 1 m beam of 0.55 and
-    0.2 mm aluminium skins on a 31 mm, 5 MPa core, free-clamped (l = 4.1 mm):
-    its lowest modes are 1.4e-5 off on 4 elements, 3.4e-7 on 8, 2.6e-9 on 12,
-    2.6e-11 on 16 (against 48); the rule gives 13. (The nightly Hypothesis
-    profile found it: the first 3 modes of ``--modes 13`` and ``--modes 3``
-    differed by 1.1e-5.)"""
+    short. A 1 m beam of 0.55 and 0.2 mm aluminium skins on a 31 mm, 5 MPa core,
+    free-clamped (l = 4.1 mm): its lowest modes are 1.4e-5 off on 4 uniform
+    elements, 3.4e-7 on 8, 2.6e-9 on 12, 2.6e-11 on 16 (against 48), 1e-14 on
+    the 11 of the graded default mesh. (The nightly Hypothesis profile found
+    it: the first 3 modes of ``--modes 13`` and ``--modes 3`` differed by
+    1.1e-5.)"""
     c = beam.core
     return min((l.material.E * l.thickness ** 3 / 12.0 * c.thickness / c.material.E) ** 0.25
                for l in (beam.top, beam.bottom))
@@ -169,7 +218,8 @@ def shear_lag_length(beam: Beam) -> float:
 
 
 def solve(beam: Beam, edges: tuple[str, str] = ("free", "free"), n_modes: int = 10, *,
-          elements: int | None = None, degree: int | None = None) -> HsaptSolution:
+          elements: int | None = None, degree: int | None = None,
+          nodes: np.ndarray | None = None) -> HsaptSolution:
     """The lowest ``n_modes`` elastic modes (and every rigid-body mode) of a beam.
 
     Parameters
@@ -181,7 +231,10 @@ def solve(beam: Beam, edges: tuple[str, str] = ("free", "free"), n_modes: int = 
         Number of elastic modes.
     elements, degree : int, optional
         Number of (equal) elements and the degree p >= 3 of the deflections
-        (u and tau_c get p - 1); defaults from :func:`default_mesh`.
+        (u and tau_c get p - 1); defaults: :func:`default_nodes` (graded at
+        the ends) and degree 16.
+    nodes : ndarray, optional
+        The mesh's node coordinates from 0 to L instead of ``elements``.
 
     Returns
     -------
@@ -203,11 +256,16 @@ def solve(beam: Beam, edges: tuple[str, str] = ("free", "free"), n_modes: int = 
             raise ValueError(f"unknown edge condition {e!r}")
     if n_modes < 1:
         raise ValueError("n_modes must be at least 1")
-    ne_default, p_default = default_mesh(n_modes, beam)
-    ne = elements or ne_default
-    p = degree or p_default
+    p = degree or 16
     section = Section.of(beam)
-    mesh = Mesh.uniform(beam.length, ne, p, p - 1)
+    if nodes is None:
+        nodes = (default_nodes(n_modes, beam) if elements is None
+                 else np.linspace(0.0, beam.length, elements + 1))
+    nodes = np.asarray(nodes, dtype=float)
+    if nodes[0] != 0.0 or not math.isclose(nodes[-1], beam.length, rel_tol=1e-12):
+        raise ValueError(f"the mesh's nodes must run from 0 to the length {beam.length} m")
+    mesh = Mesh(nodes, p, p - 1)
+    ne = mesh.n_elements
     K, M = mesh.assemble(section)
 
     fixed = mesh.fixed_dofs(*edges)
@@ -238,7 +296,9 @@ def solve(beam: Beam, edges: tuple[str, str] = ("free", "free"), n_modes: int = 
     sol = HsaptSolution(
         beam=beam, edges=tuple(edges), eigenvalues=eigenvalues, labels=[],
         discretization={"method": "hierarchical p-elements", "elements": ne,
-                        "degree_w": p, "degree_u_tau": p - 1, "dofs": int(free.size)},
+                        "degree_w": p, "degree_u_tau": p - 1, "dofs": int(free.size),
+                        "smallest_element_m": float(mesh.lengths.min()),
+                        "largest_element_m": float(mesh.lengths.max())},
         mesh=mesh, section=section, vectors=vectors)
     return finish(sol, rigid_labels, completeness)
 
