@@ -197,12 +197,14 @@ CACHE = SolveCache()
 
 
 def hsapt_solve(beam, edges, n_modes: int, *, elements: int | None = None,
-                degree: int | None = None):
+                degree: int | None = None, nodes=None):
     """:func:`hsapt.solve`, memoised (every option always in the key, defaults too)."""
     import hsapt
 
+    if nodes is not None:
+        nodes = np.asarray(nodes, dtype=float)
     return CACHE.get("hsapt.solve", hsapt.solve, beam, tuple(edges), int(n_modes),
-                     elements=elements, degree=degree)
+                     elements=elements, degree=degree, nodes=nodes)
 
 
 def fem_solve(beam, edges, n_modes: int, **options):

@@ -162,14 +162,25 @@ def test_the_sturm_count_is_the_number_of_eigenvalues_below_the_cut(beam, edges,
          edges=("free", "clamped"), n=3, more=10)  # nightly: 1.1e-5 between the default meshes
 # of 3 and 13 modes, the clamped end's boundary layer of the 0.2 mm skin on the core
 # (4.1 mm) unresolved (fixed: hsapt.foundation_length in the default mesh)
+@example(beam=Beam("generated", 1.0, 0.0625,
+                   Layer(Material("aluminium", 70e9, 0.33, 2700.0, G=26315789473.684208), 0.00390625),
+                   Layer(Material("core", 49255852.0, 0.0078125, 30.0, G=24437011.84496124), 0.003),
+                   Layer(Material("glass_epoxy", 25e9, 0.28, 1900.0, G=9765625000.0), 0.00390625)),
+         edges=("free", "free"), n=26, more=3)  # nightly: 1.03e-9 on one mesh, the eigenvalues
+# taken from theta = 1/(lambda - sigma) (fixed: Rayleigh-Ritz with the pencil on every path)
+@example(beam=Beam("generated", 2.0, 0.0625,
+                   Layer(Material("aluminium", 70e9, 0.33, 2700.0, G=26315789473.684208), 0.00390625),
+                   Layer(Material("core", 5e6, 0.0, 30.0, G=2.5e6), 0.03125),
+                   Layer(Material("aluminium", 70e9, 0.33, 2700.0, G=26315789473.684208), 0.00390625)),
+         edges=("free", "free"), n=4, more=9)  # nightly: 1.0e-5 between the default meshes of
+# 4 and 13 modes, the free ends' boundary layers on uniform elements (fixed: graded ends)
 def test_prefix_stability(beam, edges, n, more):
     """The first N modes of ``--modes N+k`` are those of ``--modes N``: on the
     same mesh to 1e-9 (a skipped or duplicated mode would shift every later one
     by a whole spacing); on the default meshes of each (which differ) within
     the meshes' accuracy, 1e-5."""
     big = hsapt.solve(beam, edges, n + more)
-    ne, p = big.discretization["elements"], big.discretization["degree_w"]
-    same = hsapt.solve(beam, edges, n, elements=ne, degree=p)
+    same = hsapt.solve(beam, edges, n, nodes=big.mesh.nodes, degree=big.discretization["degree_w"])
     r = rigid_count(edges)
     a, b = same.eigenvalues[r:], big.eigenvalues[r:r + n]
     assert np.max(np.abs(a - b) / np.abs(b)) < 1e-9, describe(beam)
@@ -268,8 +279,10 @@ def test_rigid_mode_count_of_every_edge_pair():
 
 # ------------------------------------------------ HSAPT against the plane FE model
 def cross_model_bound(beam: Beam, k: float, omega: float) -> float:
-    """The relative frequency difference allowed between HSAPT and the plane
-    FE model with HSAPT's (antiplane) core, plane stress, q9, at wavenumber k.
+    """The relative frequency difference allowed between HSAPT and the exact
+    solution of the plane model with HSAPT's (antiplane) core, plane stress,
+    at wavenumber k (the FE mesh's own error is estimated separately, see
+    :func:`test_hsapt_against_the_plane_model_with_the_antiplane_core`).
 
     Derivation (written before any comparison was run). With the antiplane
     core (sigma_xx = 0, sigma_yy = E_c eps_yy, tau = G_c gamma in the core)
@@ -296,14 +309,11 @@ def cross_model_bound(beam: Beam, k: float, omega: float) -> float:
        E_c)`` for the vertical, weighted by the core's share of the mass
        ``m_c / m`` (<= 1): in frequency half of ``(omega^2 rho_c c^2 / 10)
        (1 / G_c + 1 / E_c) m_c / m``.
-    3. the FE mesh: the default q9 mesh of :mod:`fem.meshrule` is calibrated
-       to 1e-3 in frequency (``TARGET``) against exact plane elasticity; the
-       antiplane core, not elliptic, is not covered by that study: allow
-       twice, 2e-3.
 
-    The bound is the sum of the three, with the frequency omega of the mode.
-    It is meaningful only where the sum is small (a thin-skinned, long-wave
-    mode); the property compares the modes where it is below 3 %.
+    The bound is the sum of the two, with the frequency omega of the mode, and
+    1e-6 for the HSAPT mesh's own error. It is meaningful only where the sum is
+    small (a thin-skinned, long-wave mode); the property compares the modes
+    where it is below 3 %.
     """
     d = max(beam.top.thickness, beam.bottom.thickness)
     skins = 0.2 * (k * d) ** 2
@@ -312,44 +322,68 @@ def cross_model_bound(beam: Beam, k: float, omega: float) -> float:
     m = sum(l.material.rho * l.thickness for l in beam.layers)
     core = 0.5 * (omega ** 2 * c.material.rho * c.thickness ** 2 / 10.0) * (
         1.0 / c.material.G + 1.0 / c.material.E) * mc / m
-    return 2e-3 + skins + core
+    return 1e-6 + skins + core
 
 
 @settings(deadline=None, max_examples=budget(2))
 @given(beam=beams(L_min=0.3, L_max=1.0, skin_t_max=2e-3, core_t_max=30e-3, core_eta_max=0.3),
        edges=edge_pairs(), n=st.integers(1, 6))
+@example(beam=Beam("generated", 1.0, 0.0625,
+                   Layer(Material("aluminium", 70e9, 0.33, 2700.0, G=26315789473.684208),
+                         0.0010199146109392155),
+                   Layer(Material("core", 5e6, 0.0, 30.0, G=2.5e6), 0.015625),
+                   Layer(Material("aluminium", 70e9, 0.33, 2700.0, G=26315789473.684208), 0.0002)),
+         edges=("clamped-skins", "clamped"), n=1)  # nightly: 0.29 % against a bound of 0.20 %
+# that took the default q9 mesh's error as 2e-3; with the antiplane core that mesh converges
+# slowly at a clamped-skins end (48.165, 48.072, 48.041 Hz on 50, 100, 200 columns, against
+# HSAPT's 48.027): the mesh's error is now estimated from a span refinement
 def test_hsapt_against_the_plane_model_with_the_antiplane_core(beam, edges, n):
     """The flexural modes that pair by MAC (>= 0.99 on the deflections) agree
-    in frequency within :func:`cross_model_bound`. Affordable: lengths 0.3-1 m,
-    skins up to 2 mm, cores up to 30 mm, at most 6 modes (the q9 mesh of the
-    default rule grows with the wavenumbers asked and the slenderness; this
-    keeps it to a few thousand unknowns and a few seconds a beam)."""
+    in frequency within :func:`cross_model_bound` plus the FE mesh's error.
+
+    The FE model is conforming, so its frequencies are upper bounds of the
+    exact plane model's, falling with refinement. With the default q9 mesh
+    (nx columns) and nx doubled, f_1 >= f_2 >= f_exact; if the error falls
+    at least like h^r with r >= 0.58, ``f_2 - f_exact <= (f_1 - f_2) / (2^r - 1)
+    <= 2 (f_1 - f_2)``. So, with B the bound, ``f_2 >= f_H (1 - B)`` (no
+    allowance: FE above exact above HSAPT's lower bound) and ``f_2 <= f_H (1 +
+    B) + 2 (f_1 - f_2)``. Affordable: lengths 0.3-1 m, skins up to 2 mm, cores
+    up to 30 mm, at most 6 modes (the q9 mesh of the default rule grows with
+    the wavenumbers asked and the slenderness; this keeps it to a few thousand
+    unknowns and a few seconds a beam)."""
     h = hsapt.solve(beam, edges, n + 4)
     nx, ns, nc = fem.solver.default_mesh("q9", n, beam, edges, "stress")
     assume(fem.meshrule.dofs("q9", nx, ns, nc) < 12000)
-    f = fem.solve(beam, edges, n + 4, plane="stress", core="antiplane", nx=nx, ny_skin=ns,
-                  ny_core=nc)
+    f1, f2 = (fem.solve(beam, edges, n + 4, plane="stress", core="antiplane", nx=m * nx,
+                        ny_skin=ns, ny_core=nc) for m in (1, 2))
     x = h.sample_points()
     wh = h.skin_shapes(x).stacked(("w_t", "w_b"))
-    wf = f.skin_shapes(x).stacked(("w_t", "w_b"))
+    w1 = f1.skin_shapes(x).stacked(("w_t", "w_b"))
+    w2 = f2.skin_shapes(x).stacked(("w_t", "w_b"))
+    coarse = {p.i: p.j for p in pair_modes(h, f1)}
     compared = 0
     flex = 0
-    for p in pair_modes(h, f):
+    for p in pair_modes(h, f2):
         if h.kinds[p.i] != "flexural":
             continue
         flex += 1
-        if p.i - rigid_count(edges) >= n:
+        if p.i - rigid_count(edges) >= n or p.i not in coarse:
             continue
-        if float(mac_matrix(wh[p.i], wf[p.j])[0, 0]) < 0.99:
+        j1 = coarse[p.i]
+        if min(float(mac_matrix(wh[p.i], w2[p.j])[0, 0]),
+               float(mac_matrix(wh[p.i], w1[j1])[0, 0])) < 0.99:
             continue
-        fh, ff = h.frequency_hz[p.i], f.frequency_hz[p.j]
+        fh, fa, fb = h.frequency_hz[p.i], f1.frequency_hz[j1], f2.frequency_hz[p.j]
         omega = 2 * math.pi * fh
         k = (flex + 1) * math.pi / beam.length      # at most (j + 1) half waves
         bound = cross_model_bound(beam, k, omega)
         if bound > 0.03:
             continue
         compared += 1
-        assert abs(ff / fh - 1) < bound, (describe(beam), edges, p, fh, ff, bound)
-        event(f"worst share of the bound used: {abs(ff / fh - 1) / bound:.1f}")
+        where = (describe(beam), edges, p, fh, fa, fb, bound)
+        assert fb <= fa * (1 + 1e-9), where          # refinement lowers a conforming model
+        assert fb / fh - 1 > -bound, where
+        assert fb / fh - 1 < bound + 2 * (fa - fb) / fh, where
+        event(f"worst share of the bound used: {abs(fb / fh - 1) / (bound + 2 * (fa - fb) / fh):.1f}")
     event(f"flexural modes compared: {compared}")
     assert compared >= 1 or flex == 0, (describe(beam), edges)

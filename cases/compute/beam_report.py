@@ -20,6 +20,11 @@ from .figspec import FigureSpec, draw, shape_panel
 from .notes import convergence_solutions, with_completeness
 from .pairing import paired_rows
 
+
+def halved(nodes: np.ndarray) -> np.ndarray:
+    """The mesh with every element split in two (the HSAPT refinement check)."""
+    return np.sort(np.concatenate([nodes, 0.5 * (nodes[1:] + nodes[:-1])]))
+
 __all__ = ["BeamReport", "ReportParams", "ANTIPLANE_MIN_MAC"]
 
 #: The antiplane-core diagnostic compares only modes that pair at least this well.
@@ -115,7 +120,9 @@ class BeamReport(StudyType):
             bc = edges_text(edges)
             hs = cached.hsapt_solve(beam, edges, p.modes)
             ne, deg = hs.discretization["elements"], hs.discretization["degree_w"]
-            fine_hs = cached.hsapt_solve(beam, edges, p.modes, elements=2 * ne, degree=deg + 2)
+            small = hs.discretization["smallest_element_m"]
+            fine_hs = cached.hsapt_solve(beam, edges, p.modes, nodes=halved(hs.mesh.nodes),
+                                         degree=deg + 2)
             put("hsapt_refinement", float(np.max(np.abs(hs.eigenvalues[hs.elastic] /
                                                         fine_hs.eigenvalues[fine_hs.elastic] - 1))), bc)
             cs = cached.convergence_study(beam, edges, p.modes + 2, p.element,
@@ -165,7 +172,8 @@ class BeamReport(StudyType):
                 pd.DataFrame(table), f"{spec.name}_{bc.replace(',', '_')}",
                 note=with_completeness(
                     f"FE: Richardson extrapolation over {mesh_text}, with its grid convergence "
-                    f"index. HSAPT: {ne} elements of degree {deg}; refined to {2 * ne} of degree "
+                    f"index. HSAPT: {ne} elements of degree {deg} (the smallest {small * 1e3:.3g} mm, "
+                    f"at the ends); every element halved and of degree "
                     f"{deg + 2}, its eigenvalues change by at most "
                     f"{acc['hsapt_refinement'][0][-1]:.1e}."
                     + (f" FE antiplane core: the finest mesh with HSAPT's core idealisation "
