@@ -48,3 +48,44 @@ def test_default_mesh_accuracy(request, beam_name, edges):
     sol = solve(beam, edges, 20)
     rel = np.abs(sol.eigenvalues - ref.eigenvalues) / np.maximum(np.abs(ref.eigenvalues), 1.0)
     assert rel.max() < 1e-6, f"{edges}: default mesh max relative error {rel.max():.1e}"
+
+
+# ------------------------------------------------ the graded default mesh
+def test_graded_nodes_grade_from_the_first_element():
+    from hsapt.solver import graded_nodes
+
+    x = graded_nodes(2.0, 5, 0.01)
+    h = np.diff(x)
+    assert x[0] == 0.0 and x[-1] == pytest.approx(2.0, rel=1e-15) and np.all(h > 0)
+    assert h[0] == pytest.approx(0.01) and h[-1] == pytest.approx(0.01)
+    np.testing.assert_allclose(h, h[::-1], rtol=1e-12)          # both ends alike
+    ratio = np.maximum(h[1:] / h[:-1], h[:-1] / h[1:])
+    assert np.all(ratio[:3] == pytest.approx(2.0)) and ratio.max() <= 4.0   # 2 in the grading
+    assert h.max() <= 2.0 / 5 + 1e-12
+    # an element no shorter than half the uniform one: no grading at all
+    np.testing.assert_allclose(graded_nodes(2.0, 5, 0.3), np.linspace(0.0, 2.0, 6))
+
+
+def test_the_default_mesh_resolves_the_free_ends_boundary_layers():
+    """The nightly Hypothesis profile's free-free 2 m aluminium beam on a 31 mm,
+    5 MPa core: 6.7e-7 off on the 5 uniform elements of the rule before the
+    grading; the graded default mesh within 1e-10 of 60 uniform elements of
+    degree 18 (3e-12 measured)."""
+    from sandwich.model import Beam, Layer, Material
+
+    al = Material("aluminium", 70e9, 0.33, 2700.0, G=26315789473.684208)
+    b = Beam("b", 2.0, 0.0625, Layer(al, 0.00390625),
+             Layer(Material("core", 5e6, 0.0, 30.0, G=2.5e6), 0.03125), Layer(al, 0.00390625))
+    edges = ("free", "free")
+    ref = solve(b, edges, 13, elements=60, degree=18).eigenvalues[3:].real
+    graded = solve(b, edges, 13)
+    assert graded.discretization["smallest_element_m"] < 0.25 * graded.discretization[
+        "largest_element_m"]
+    assert np.max(np.abs(graded.eigenvalues[3:].real / ref - 1)) < 1e-10
+    uniform = solve(b, edges, 13, elements=5).eigenvalues[3:].real
+    assert np.max(np.abs(uniform / ref - 1)) > 1e-7        # what the grading fixed
+
+
+def test_nodes_must_span_the_beam(beam_b):
+    with pytest.raises(ValueError, match="from 0 to the length"):
+        solve(beam_b, ("free", "free"), 2, nodes=np.linspace(0.0, 0.5 * beam_b.length, 5))

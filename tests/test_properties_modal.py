@@ -189,6 +189,21 @@ def test_prefix_stability(beam, edges, n, more):
     assert np.max(np.abs(a - b) / np.abs(b)) < 1e-5, describe(beam)
 
 
+@settings(deadline=None, max_examples=budget(2))
+@given(beam=beams(core_eta_max=0.0), edges=edge_pairs(), n=st.integers(1, 40))
+def test_the_default_mesh_is_within_1e_6_of_its_refinement(beam, edges, n):
+    """The HSAPT default mesh (graded ends) against itself with every element
+    halved and the degree raised to 18: every eigenvalue asked within 1e-6
+    (over 100 random beams, ``benchmarks/hsapt_mesh_sweep.py``, the worst was
+    8.1e-8; the uniform rule before the grading reached 5.3e-5)."""
+    a = hsapt.solve(beam, edges, n)
+    x = a.mesh.nodes
+    b = hsapt.solve(beam, edges, n, nodes=np.sort(np.concatenate([x, 0.5 * (x[1:] + x[:-1])])),
+                    degree=18)
+    rel = np.abs(a.eigenvalues[a.elastic].real / b.eigenvalues[b.elastic].real - 1)
+    assert rel.max() < 1e-6, (describe(beam), edges, n, rel.max())
+
+
 @settings(deadline=None, max_examples=budget(4))
 @given(beam=beams(), n=st.integers(1, 40))
 @example(beam=Beam("generated", 2.0, 0.0625,
