@@ -174,19 +174,43 @@ def test_the_sturm_count_is_the_number_of_eigenvalues_below_the_cut(beam, edges,
                    Layer(Material("aluminium", 70e9, 0.33, 2700.0, G=26315789473.684208), 0.00390625)),
          edges=("free", "free"), n=4, more=9)  # nightly: 1.0e-5 between the default meshes of
 # 4 and 13 modes, the free ends' boundary layers on uniform elements (fixed: graded ends)
+@example(beam=Beam("generated", 1.0, 0.0625,
+                   Layer(Material("aluminium", 70e9, 0.33, 2700.0, G=26315789473.684208), 0.00390625),
+                   Layer(Material("core", 5e6, 0.0, 30.0, G=781250.0), 0.003),
+                   Layer(Material("aluminium", 70e9, 0.33, 2700.0, G=26315789473.684208), 0.00390625)),
+         edges=("free", "free"), n=1, more=1)  # nightly: 1.0e-9 on one mesh against the 1e-9
+# asked, within the first mode's rounding floor of 1.8e-9 (the tolerance is now that floor's)
 def test_prefix_stability(beam, edges, n, more):
     """The first N modes of ``--modes N+k`` are those of ``--modes N``: on the
-    same mesh to 1e-9 (a skipped or duplicated mode would shift every later one
-    by a whole spacing); on the default meshes of each (which differ) within
-    the meshes' accuracy, 1e-5."""
+    same mesh to 1e-12 plus ten times each eigenvalue's rounding floor (a
+    skipped or duplicated mode would shift every later one by a whole
+    spacing); on the default meshes of each (which differ) within the meshes'
+    accuracy, 1e-6 (:func:`test_the_default_mesh_is_within_1e_6_of_its_refinement`)."""
     big = hsapt.solve(beam, edges, n + more)
     same = hsapt.solve(beam, edges, n, nodes=big.mesh.nodes, degree=big.discretization["degree_w"])
     r = rigid_count(edges)
     a, b = same.eigenvalues[r:], big.eigenvalues[r:r + n]
-    assert np.max(np.abs(a - b) / np.abs(b)) < 1e-9, describe(beam)
+    floor = rounding_floor(big)[:n]
+    rel = np.abs(a - b) / np.abs(b)
+    assert np.all(rel < 1e-12 + 10 * floor), (describe(beam), rel.max(), floor.max())
     small = hsapt.solve(beam, edges, n)
     a = small.eigenvalues[r:]
-    assert np.max(np.abs(a - b) / np.abs(b)) < 1e-5, describe(beam)
+    assert np.max(np.abs(a - b) / np.abs(b)) < 1e-6, describe(beam)
+
+
+def rounding_floor(sol) -> np.ndarray:
+    """Each elastic eigenvalue's relative rounding floor in double precision,
+    ``eps |x|^T |K| |x| / |x^T K x|``: the forward error bound of the quadratic
+    form ``x^T K x`` of its eigenvector, below which no algorithm working on the
+    assembled K can fix the Rayleigh quotient. About 3e-14 on the Appendix B
+    beam; 1.8e-9 for the first mode of a free-free 1 m beam of 3.91 mm skins on
+    a 3 mm, 5 MPa core, whose --modes 1 and --modes 2 differed by 1.0e-9 on
+    one mesh (the nightly Hypothesis profile found it; an inverse-iteration
+    step scattered the value by as much)."""
+    K, _ = sol.mesh.assemble(sol.section)
+    X = sol.vectors[:, sol.elastic]
+    cancel = np.einsum("ij,ij->j", np.abs(X), abs(K) @ np.abs(X))
+    return np.finfo(float).eps * cancel / np.abs(np.einsum("ij,ij->j", X, K @ X))
 
 
 @settings(deadline=None, max_examples=budget(2))
