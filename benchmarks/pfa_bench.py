@@ -28,7 +28,7 @@ from _timing import best_of, emit
 
 from cases.loader import CASES_DIR, load_case
 from pfa import power_flow
-from pfa.beams import beam_modes
+from pfa.beams import _beam_modes
 
 
 def main():
@@ -37,7 +37,7 @@ def main():
     f5000 = np.geomspace(1.0, 1000.0, 5000)
     f400 = np.geomspace(1.0, 1000.0, 400)
 
-    beam_modes.cache_clear()
+    _beam_modes.cache_clear()
     t0 = time.perf_counter()
     power_flow(system, f5000[:2], n_modes=60)
     results["modes_two_beams_60"] = time.perf_counter() - t0

@@ -58,7 +58,8 @@ DENSE_LIMIT = (2000, 300)
 def lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int, massless: np.ndarray, *,
                  sigma: float, n_zero: int = 0, deflate: np.ndarray | None = None,
                  K_elastic: sp.spmatrix | None = None, eta_max: float = 0.0,
-                 prove: bool = True) -> tuple[np.ndarray, np.ndarray, Completeness]:
+                 prove: bool = True, cut_hint: float | None = None
+                 ) -> tuple[np.ndarray, np.ndarray, Completeness]:
     """The ``k`` lowest eigenpairs above the ``n_zero`` rigid-body modes, shown complete.
 
     "Lowest" is by ``Re lambda`` (frequency): the k elastic modes of smallest
@@ -91,6 +92,12 @@ def lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int, massless: np.ndarray, *
     eta_max : float
         The largest loss factor of a layer (``Im K <= eta_max Re K`` in the
         sense of :mod:`sandwich.spectrum`).
+    cut_hint : float, optional
+        An eigenvalue above the k-th elastic one (an estimate; wrong only costs
+        time). With it, a real pencil on the dense path is solved for every
+        eigenvalue below it, the count coming from the solve itself
+        (:func:`_below_by_value`); without it, or when that fails, by index with
+        a separate Sturm count.
     prove : bool
         False only to measure what the proof costs (``benchmarks/completeness_bench.py``):
         the k candidates nearest the shift, no count, completeness ``none``
@@ -119,7 +126,8 @@ def lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int, massless: np.ndarray, *
     k = min(k, available)
     limit = DENSE_LIMIT[1] if is_complex else DENSE_LIMIT[0]
     if dd.size <= limit:
-        lam, X, cert = _dense_condensed(Ks, Ms, Ke, dd, t, k, n_zero, sigma, eta_max, prove)
+        lam, X, cert = _dense_condensed(Ks, Ms, Ke, dd, t, k, n_zero, sigma, eta_max, prove,
+                                        cut_hint)
     elif not prove:
         R = None if deflate is None or deflate.shape[1] == 0 else deflate / d[:, None]
         lam, X = _Sparse(Ks, Ms, sigma, R)(k)
@@ -247,11 +255,50 @@ def _condense(K, M, dd, t):
     return 0.5 * (Kc + Kc.T), Mdd, S  # symmetric to round-off
 
 
-def _dense_condensed(K, M, Ke, dd, t, k, n_zero, sigma, eta_max, prove=True):
+def _below_by_value(Mdd, Ksh, sigma, mu, wanted, tries=3):
+    """Every eigenpair of the condensed elastic pencil with ``lambda < mu``, with its
+    own proof: ``(lam, Y, Completeness)``, or None when ``mu`` (raised four-fold
+    ``tries`` times) holds fewer than ``wanted`` or LAPACK fails.
+
+    ``eigh(M, K - sigma M, subset_by_value=(1 / (mu - sigma), inf))`` (LAPACK
+    ``sygvx``) reduces the pencil to ``C = L^-1 M L^-T`` (``K - sigma M = L L^T``)
+    and C to a tridiagonal T, and finds the eigenvalues of T in the interval by
+    bisection on the Sturm sequence of T: the number it returns is the Sturm
+    count of T at ``1 / (mu - sigma)``. Since ``M - t (K - sigma M) = -t (K - mu M)``
+    for ``t = 1 / (mu - sigma)`` and T is congruent to C (orthogonally) and C to
+    that pencil (through L), the count is the inertia of ``K - mu M``: the
+    number of eigenvalues below mu (Sylvester), with no factorization of its
+    own (the LDL^T count cost 9-16 % of a dense HSAPT solve,
+    ``benchmarks/completeness_bench.py``)."""
+    for _ in range(tries + 1):
+        try:
+            theta, Y = sla.eigh(Mdd, Ksh, subset_by_value=(1.0 / (mu - sigma), np.inf),
+                                driver="gvx", check_finite=False)
+        except (np.linalg.LinAlgError, ValueError):
+            return None
+        if theta.size >= wanted:
+            lam = (sigma + 1.0 / theta).astype(complex)
+            order = np.argsort(lam.real)
+            return lam[order], Y[:, order], Completeness(
+                "sturm", float(mu), int(theta.size), int(theta.size), wanted, 1,
+                {"count": "Sturm sequence of the reduced tridiagonal (the solve's own bisection)"})
+        mu = sigma + 4.0 * (mu - sigma)
+    return None
+
+
+def _dense_condensed(K, M, Ke, dd, t, k, n_zero, sigma, eta_max, prove=True, cut_hint=None):
     Kc, Mdd, S = _condense(K, M, dd, t)
     n = dd.size
     Ksh = Kc - sigma * Mdd
-    if not np.iscomplexobj(Kc):
+    found = None
+    if (not np.iscomplexobj(Kc) and prove and cut_hint is not None
+            and k + n_zero + 10 < n // 2):
+        found = _below_by_value(Mdd, Ksh, sigma, cut_hint, k + n_zero)
+    if found is not None:
+        lam, Y, cert = found
+        lam, Y = lam[n_zero:n_zero + k], Y[:, n_zero:n_zero + k]
+        lam, Y = _ritz(Kc, Mdd, lam, Y)
+    elif not np.iscomplexobj(Kc):
         # the wanted: the largest theta = 1/(lambda - sigma) after the n_zero rigid
         # ones (theta = -1/sigma, by far the largest); theta decreases with lambda
         def solve(m):

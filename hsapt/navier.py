@@ -22,7 +22,7 @@ from sandwich.model import Beam
 
 from .section import Section
 
-__all__ = ["navier_matrices", "navier_modes"]
+__all__ = ["navier_matrices", "navier_modes", "navier_lowest"]
 
 
 def navier_matrices(s: Section, n: int) -> tuple[np.ndarray, np.ndarray]:
@@ -108,3 +108,18 @@ def navier_modes(beam: Beam, n_max: int) -> list[tuple[float, complex, int]]:
             out.append((float(v.real), complex(v), n))
     out.sort(key=lambda t: t[0])
     return out
+
+
+def navier_lowest(s: Section, count: int) -> list[tuple[float, int]]:
+    """The ``count`` smallest ``Re lambda`` of the elastic Navier modes (the rigid
+    axial motion left out), ascending, each with its half-wave number."""
+    uniform = navier_family(s, 0)  # the rigid axial motion (0 to round-off) left out
+    found: list[tuple[float, int]] = [(v, 0) for v in uniform if v > 1e-9 * max(uniform)]
+    m = 0
+    while True:
+        m += 1
+        values = navier_family(s, m)
+        found.sort()
+        if len(found) >= count and min(values) > found[count - 1][0]:
+            return found[:count]
+        found.extend((v, m) for v in values)

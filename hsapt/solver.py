@@ -192,19 +192,9 @@ def half_waves(beam: Beam, n_modes: int) -> int:
     >>> half_waves(Beam("b", 0.3, 0.02, Layer(gc, 5e-4), Layer(pvc, 0.01905), Layer(gc, 5e-4)), 10)
     10
     """
-    from .navier import navier_family
+    from .navier import navier_lowest
 
-    s = Section.of(beam)
-    uniform = navier_family(s, 0)  # the rigid axial motion (0 to round-off) left out
-    found: list[tuple[float, int]] = [(v, 0) for v in uniform if v > 1e-9 * max(uniform)]
-    m = 0
-    while True:
-        m += 1
-        values = navier_family(s, m)
-        found.sort()
-        if len(found) >= n_modes and min(values) > found[n_modes - 1][0]:
-            return max(w for _, w in found[:n_modes])
-        found.extend((v, m) for v in values)
+    return max(w for _, w in navier_lowest(Section.of(beam), n_modes))
 
 
 def shear_lag_length(beam: Beam) -> float:
@@ -284,7 +274,7 @@ def solve(beam: Beam, edges: tuple[str, str] = ("free", "free"), n_modes: int = 
     massless = np.flatnonzero(np.isin(free, mesh.field_dofs("tau")))
     lam, vec, completeness = lowest_modes(Kf, Mf, n_modes, massless, sigma=sigma, n_zero=n_rigid,
                                           deflate=rigid_vectors[free], K_elastic=Kf_elastic,
-                                          eta_max=eta_max)
+                                          eta_max=eta_max, cut_hint=_cut_hint(section, n_modes))
     if lam.size < n_modes:
         raise ValueError(f"the mesh ({ne} elements of degree {p}) has only {lam.size} "
                          f"elastic modes; ask for fewer or refine it")
@@ -310,6 +300,23 @@ def _elastic_twin(beam: Beam) -> Beam:
         layer = getattr(beam, which)
         beam = beam.with_layer(which, material=dataclasses.replace(layer.material, eta=0.0))
     return beam
+
+
+def _cut_hint(s: Section, n_modes: int) -> float | None:
+    """An estimate of an eigenvalue above the ``n_modes``-th elastic one, for any
+    edges: 1 % above the simply supported beam's (Navier, closed form)
+    ``(n_modes + 10)``-th. A clamped end adds four constraints to a simply
+    supported one (both skins' slope and axial displacement), so by the
+    interlacing of constrained spectra the continuum's n-th eigenvalue of any
+    edge pair is at most the simply supported one's ``(n + 8)``-th (free ends
+    only lower it); a discretization raises it a little. An estimate too low
+    only costs a retry (:func:`hsapt.eigen._below_by_value`). Beyond 500 modes:
+    none."""
+    if n_modes > 500:
+        return None
+    from .navier import navier_lowest
+
+    return 1.01 * navier_lowest(s, n_modes + 10)[-1][0]
 
 
 def _first_bending_estimate(s: Section) -> float:

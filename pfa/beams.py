@@ -40,11 +40,18 @@ from .twoport import TwoPort
 __all__ = ["beam_modes", "PortModes", "port_modes", "modal_mobility", "beam_mobility"]
 
 
-@lru_cache(maxsize=128)
 def beam_modes(beam: Beam, edges: tuple[str, str], n_modes: int,
                elements: int | None = None, degree: int | None = None) -> HsaptSolution:
-    """The HSAPT modes of a beam (cached: beams are immutable)."""
-    return solve(beam, tuple(edges), n_modes, elements=elements, degree=degree)
+    """The HSAPT modes of a beam (cached: beams are immutable). The cache's key is
+    every argument in one form (``beam_modes(b, e, 60)`` and ``beam_modes(b, e, 60,
+    None, None)`` once were two keys, and the Section 4 run solved the raft twice)."""
+    return _beam_modes(beam, tuple(edges), int(n_modes), elements, degree)
+
+
+@lru_cache(maxsize=128)
+def _beam_modes(beam, edges, n_modes, elements, degree):
+    """(``beam_modes``' cache; ``_beam_modes.cache_clear()`` empties it.)"""
+    return solve(beam, edges, n_modes, elements=elements, degree=degree)
 
 
 @dataclass(frozen=True)

@@ -8,15 +8,37 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-__all__ = ["deviation_plot", "shapes_plot", "bars_plot", "spectra_plot"]
+__all__ = ["deviation_plot", "shapes_plot", "bars_plot", "spectra_plot", "save"]
 
 _DPI = 110
 
 
-def _save(fig, path):
+def save(fig, path) -> None:
+    """Lay out, write as PNG and close a figure (:func:`lighten_log_ticks` first)."""
+    lighten_log_ticks(fig)
     fig.tight_layout()
     fig.savefig(path, dpi=_DPI)
     plt.close(fig)
+
+
+def lighten_log_ticks(fig) -> None:
+    """Minor ticks at 2 and 5 times the powers of ten only, on the logarithmic axes
+    that span a decade or more.
+
+    Matplotlib puts minor ticks at 2, 3, ..., 9 times every power of ten, and a
+    tick is a handful of artists, each laid out twice (once by tight_layout): on
+    the report's figures of many log-scale panels that was most of the drawing
+    time (a 15-panel log-log figure of two decades: 1.75 s, 1.0 s with these
+    ticks). An axis of less than a decade keeps matplotlib's own minor ticks:
+    they carry its only labels.
+    """
+    from matplotlib.ticker import LogLocator
+
+    for ax in fig.axes:
+        for axis, lim in ((ax.xaxis, ax.get_xlim()), (ax.yaxis, ax.get_ylim())):
+            lo, hi = sorted(abs(v) for v in lim)
+            if axis.get_scale() == "log" and lo > 0 and hi / lo >= 10.0:
+                axis.set_minor_locator(LogLocator(subs=(2.0, 5.0)))
 
 
 def deviation_plot(path, x, series: dict, *, title: str, xlabel: str, ylabel: str,
@@ -32,7 +54,7 @@ def deviation_plot(path, x, series: dict, *, title: str, xlabel: str, ylabel: st
     ax.set_xticks(x)
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
-    _save(fig, path)
+    save(fig, path)
 
 
 def shapes_plot(path, x_mm, panels: list[dict], *, title: str, ylabel: str, ncols: int = 2):
@@ -55,7 +77,7 @@ def shapes_plot(path, x_mm, panels: list[dict], *, title: str, ylabel: str, ncol
         ax.set_xlabel("x [mm]", fontsize=8)
     fig.suptitle(title, fontsize=10)
     fig.supylabel(ylabel, fontsize=8)
-    _save(fig, path)
+    save(fig, path)
 
 
 def bars_plot(path, x, series: dict, *, title: str, xlabel: str, ylabel: str,
@@ -72,7 +94,7 @@ def bars_plot(path, x, series: dict, *, title: str, xlabel: str, ylabel: str,
         ax.set_xticklabels(xticklabels, fontsize=7, rotation=45, ha="right")
     ax.grid(alpha=0.3, axis="y")
     ax.legend(fontsize=8)
-    _save(fig, path)
+    save(fig, path)
 
 
 def spectra_plot(path, f_hz, series: dict, *, title: str, ylabel: str = "power [dB re 1 W]",
@@ -85,4 +107,4 @@ def spectra_plot(path, f_hz, series: dict, *, title: str, ylabel: str = "power [
     ax.set(title=title, xlabel="frequency [Hz]", ylabel=ylabel)
     ax.grid(alpha=0.3, which="both")
     ax.legend(fontsize=8)
-    _save(fig, path)
+    save(fig, path)

@@ -16,9 +16,10 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from .figures import save  # noqa: E402
+
 __all__ = ["panels_plot", "FIGURE_KINDS"]
 
-_DPI = 110
 FIGURE_KINDS = ("histogram", "convergence", "sensitivity_bars", "sweep_curve")
 
 
@@ -103,6 +104,4 @@ def panels_plot(path, figures: list[dict], *, title: str, ncols: int = 3) -> Non
     if figures[0]["kind"] == "sensitivity_bars":
         axes.flat[0].legend(fontsize=6)
     fig.suptitle(title, fontsize=10)
-    fig.tight_layout()
-    fig.savefig(path, dpi=_DPI)
-    plt.close(fig)
+    save(fig, path)

@@ -86,7 +86,8 @@ __all__ = ["Completeness", "negative_count", "crossing_bound", "certify", "proje
 
 #: How a list of modes can be shown complete.
 METHODS = {
-    "sturm": "Sturm count of the elastic pencil (LDL^T inertia of K - mu M) at the cut",
+    "sturm": "Sturm count of the elastic pencil (LDL^T inertia of K - mu M, or the Sturm "
+             "sequence of the dense solve's reduced tridiagonal, congruent to it) at the cut",
     "continuation": "Sturm counts of the elastic pencil on an interval around the cut, "
                     "carried to the lossy pencil by the crossing bound (sandwich.spectrum)",
     "dense-all": "dense solve of the whole discrete pencil: every eigenvalue computed",

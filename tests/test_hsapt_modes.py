@@ -104,3 +104,30 @@ def test_sparse_eigensolver_path_agrees_with_the_dense_one(name, request, monkey
     x = np.linspace(0, beam.length, 31)
     a, b = dense.skin_shapes(x), sparse.skin_shapes(x)
     assert np.allclose(a.w_t, b.w_t, atol=1e-7 * np.abs(a.w_t).max())
+
+
+def test_the_dense_solve_by_value_counts_by_its_own_sturm_sequence():
+    """hsapt.eigen._below_by_value: every eigenpair below the cut, its count that
+    of the LDL^T inertia of K - mu M; a cut too low is raised until it holds the
+    wanted, and a pencil with too few eigenvalues gives None."""
+    import scipy.linalg as sla
+
+    from hsapt.eigen import _below_by_value
+    from sandwich.inertia import negative_count
+
+    rng = np.random.default_rng(3)
+    A = rng.standard_normal((60, 60))
+    K = A @ A.T + np.diag(np.arange(60.0))          # positive definite, spread spectrum
+    B = rng.standard_normal((60, 60))
+    M = B @ B.T / 60 + np.eye(60)
+    every = sla.eigh(K, M, eigvals_only=True)
+    sigma = -0.01 * every[0]
+    mu = 0.5 * (every[11] + every[12])
+    lam, Y, cert = _below_by_value(M, K - sigma * M, sigma, mu, 5)
+    assert cert.method == "sturm" and cert.count == 12 == negative_count(K - mu * M)
+    np.testing.assert_allclose(lam.real, every[:12], rtol=1e-10)
+    np.testing.assert_allclose(K @ Y, (M @ Y) * lam.real, atol=1e-8 * np.abs(K).max())
+    low = 0.5 * (every[0] + every[1])                 # holds 1; 5 wanted: raised
+    lam, _, cert = _below_by_value(M, K - sigma * M, sigma, low, 5)
+    assert lam.size >= 5 and cert.count == lam.size and cert.cut > low
+    assert _below_by_value(M, K - sigma * M, sigma, low, 61) is None

@@ -88,3 +88,13 @@ def test_free_raft_tends_to_a_rigid_body_at_low_frequency():
     x = np.concatenate([stage.inputs.x, stage.outputs.x]) - L / 2
     rigid = 1 / beam.mass + np.outer(x, x) / J
     assert np.max(np.abs(A - rigid)) < 1e-9 * np.max(np.abs(rigid))
+
+
+def test_beam_modes_is_solved_once_however_it_is_called():
+    from pfa.beams import _beam_modes
+
+    stage = section4().stage("raft")
+    _beam_modes.cache_clear()
+    a = beam_modes(stage.beam, stage.edges, 3)
+    b = beam_modes(stage.beam, list(stage.edges), 3, None, None)
+    assert a is b and _beam_modes.cache_info().misses == 1

@@ -79,8 +79,8 @@ class _Cluster:
                 if p.poll() is None:
                     p.terminate()
             for p in self.procs:
-                try:
-                    p.wait(timeout=10)
+                try:    # a dask worker may take 10 s over a graceful close; nothing to keep
+                    p.wait(timeout=2)
                 except subprocess.TimeoutExpired:
                     p.kill()
                     p.wait(timeout=10)
