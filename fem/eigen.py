@@ -8,11 +8,13 @@ shift-invert with the rigid-body modes deflated
 complex K) finds the eigenvalues nearest the shift, which, since every
 eigenvalue has a non-negative real part, are the lowest ones, whatever its size.
 
-Each eigenvalue is finally taken as the Rayleigh quotient ``x^T K x / x^T M x``
-of its eigenvector, stationary for a symmetric and for a complex symmetric
-pencil alike, so that its error is the square of the eigenvector's: ARPACK's
-``sigma + 1/theta`` carries the error of the solves with ``K - sigma M``,
-whose condition number on fine meshes of thin stiff skins exceeds 1e12.
+Each eigenvalue is finally taken as a Rayleigh quotient (the Rayleigh-Ritz step
+of :mod:`sandwich.ritz` in the span of the vectors found), stationary for a
+symmetric and for a complex symmetric pencil alike, so that its error is the
+square of the eigenvector's: ARPACK's ``sigma + 1/theta`` carries the error of
+the solves with ``K - sigma M``, whose condition number on fine meshes of thin
+stiff skins exceeds 1e12. The same step makes the vectors M-orthonormal
+(unconjugated) to round-off: ARPACK's complex ones were so only to 1e-9.
 
 ``K - sigma M`` is factorized once: with the unknowns ordered along the span
 (for these long thin meshes a band of about two columns of nodes), by a
@@ -30,6 +32,7 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 from sandwich.arpack import ShiftInvert
+from sandwich.ritz import rayleigh_ritz
 from sandwich.spectrum import (Completeness, IncompleteSpectrum, KeptModes, check_eigenpairs,
                                coupling_matrix, lowest_complete, negative_count,
                                projection_count)
@@ -199,7 +202,8 @@ def lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int, *, sigma: float,
     lam : ndarray (k,) complex
         Ascending real part.
     X : ndarray (n, k)
-        Eigenvectors (not normalised), real when K is real.
+        Eigenvectors, M-orthonormal with the unconjugated transpose (Rayleigh-Ritz in
+        their span, :mod:`sandwich.ritz`), real when K is real.
     completeness : sandwich.spectrum.Completeness
 
     Examples
@@ -243,7 +247,7 @@ def lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int, *, sigma: float,
                                                k + n_rigid, 1, detail or {})
 
     if not prove:
-        return unproven()
+        return _refined(K, M, *unproven())
     K_elastic = K.real if is_complex else K
 
     def count_below(mu):
@@ -273,16 +277,25 @@ def lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int, *, sigma: float,
 
     fallback = projection if is_complex else None
     try:
-        return lowest_complete(solve, k, count_below=count_below,
-                               eta_max=eta_max if is_complex else 0.0, n_rigid=n_rigid,
-                               available=n - n_rigid - 2, total=n - n_rigid, fallback=fallback,
-                               computed_coupling=True)
+        found = lowest_complete(solve, k, count_below=count_below,
+                                eta_max=eta_max if is_complex else 0.0, n_rigid=n_rigid,
+                                available=n - n_rigid - 2, total=n - n_rigid, fallback=fallback,
+                                computed_coupling=True)
     except IncompleteSpectrum as exc:
         if n <= DENSE_FALLBACK:
-            return _dense_all(K, M, k, n_rigid)
-        # too large to solve densely in reasonable time: the k lowest found, marked
-        # unproven (completeness 'none', which fem.solve turns into a warning)
-        return unproven({"reason": str(exc)})
+            found = _dense_all(K, M, k, n_rigid)
+        else:
+            # too large to solve densely in reasonable time: the k lowest found, marked
+            # unproven (completeness 'none', which fem.solve turns into a warning)
+            found = unproven({"reason": str(exc)})
+    return _refined(K, M, *found)
+
+
+def _refined(K, M, lam, X, completeness):
+    """The eigenpairs after Rayleigh-Ritz in their span (:mod:`sandwich.ritz`): M-orthonormal
+    (unconjugated) to round-off, the real ones real."""
+    lam, X = rayleigh_ritz(K, M, X)
+    return lam, X.real if not np.iscomplexobj(K.data) else X, completeness
 
 
 def _dense_all(K, M, k, n_rigid):

@@ -42,6 +42,7 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 from sandwich.arpack import ShiftInvert
+from sandwich.ritz import m_orthonormal, rayleigh_ritz, symmetric_part
 from sandwich.spectrum import (Completeness, IncompleteSpectrum, KeptModes, check_eigenpairs,
                                coupling_matrix, lowest_complete, negative_count,
                                projection_count)
@@ -131,7 +132,7 @@ def lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int, massless: np.ndarray, *
     elif not prove:
         R = None if deflate is None or deflate.shape[1] == 0 else deflate / d[:, None]
         lam, X = _Sparse(Ks, Ms, sigma, R)(k)
-        lam, X = _ritz(Ks, Ms, lam[:k], X[:, :k])
+        lam, X = rayleigh_ritz(Ks, Ms, X[:, :k])
         cert = Completeness("none", float(lam.real[-1]), 0, k + n_zero, k + n_zero)
     else:
         R = None if deflate is None or deflate.shape[1] == 0 else deflate / d[:, None]
@@ -187,58 +188,12 @@ def lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int, massless: np.ndarray, *
             lam, X, cert = lowest_complete(solve, k, count_below=count_below, eta_max=eta_max,
                                            n_rigid=n_zero, available=available, fallback=fallback,
                                            computed_coupling=True)
-            lam, X = _ritz(Ks, Ms, lam, X)
+            lam, X = rayleigh_ritz(Ks, Ms, X)
         except IncompleteSpectrum:
             # loss factors too large for any gap of the spectrum (a core with eta = 0.5):
             # the whole condensed pencil, densely, is complete by construction
             lam, X, cert = _dense_condensed(Ks, Ms, Ke, dd, t, k, n_zero, sigma, eta_max)
     return lam, X * d[:, None], cert
-
-
-def _ritz(K, M, lam, X):
-    """Rayleigh-Ritz in span(X) with the pencil itself.
-
-    Complex: ARPACK's eigenvectors of the non-normal shift-inverted operator are
-    M-orthogonal (unconjugated) only to about 1e-10; those of the small complex
-    symmetric pencil, to round-off (as on the dense path). Real and complex: an
-    eigenvalue taken from ``theta = 1 / (lambda - sigma)`` carries the error of
-    theta relative to the largest theta, i.e. ``tol * lambda_j / |sigma|``
-    relative to ``lambda_j``: 2.9e-10 at the 29th mode of a 1 m beam on a
-    49 MPa core (the nightly Hypothesis profile found two meshes' prefixes
-    1.03e-9 apart); the Rayleigh quotient with K itself is exact to the
-    square of the vector's error."""
-    A, B = _sym(X.T @ (K @ X)), _sym(X.T @ (M @ X))
-    if np.iscomplexobj(A):
-        mu, W = sla.eig(A, B, check_finite=False)
-    else:
-        mu, W = sla.eigh(A, B, check_finite=False)
-    order = np.argsort(mu.real)
-    return mu[order].astype(complex), _orthonormal(X @ W[:, order], M)
-
-
-def _orthonormal(Y, M):
-    """Y with ``Y^T M Y = I`` (unconjugated) to second order in its defect.
-
-    Two eigenvalues of a lossy pencil close together (relative gap g) leave
-    their computed vectors M-orthogonal only to about eps / g (2.2e-10 for a
-    free-free beam on a 5 MPa core with eta = 0.5, 12 modes; the nightly
-    Hypothesis profile found it). With ``Y^T M Y = I + E``, ``Y (I - E / 2)``
-    has a defect of order ``E^2``; each vector moves by about ``|E|``, within
-    what those vectors are determined to."""
-    d = np.einsum("ij,ij->j", Y, M @ Y)
-    Y = Y / np.sqrt(d.astype(complex) if np.iscomplexobj(Y) else d)[None, :]
-    E = _sym(Y.T @ (M @ Y)) - np.eye(Y.shape[1])
-    return Y - 0.5 * (Y @ E)
-
-
-def _sym(A):
-    """The symmetric part of a projected matrix ``X^T K X``, symmetric but for the
-    rounding of ``K X``: about 1e-11 of its largest entry on a slender beam, which
-    in the small eigenproblem would leave two modes' vectors M-orthogonal only to
-    about that times the largest eigenvalue over their gap (1.1e-10 for the first
-    two modes of a 2 m beam of 0.3 and 2 mm skins, free-clamped; the nightly
-    Hypothesis profile found it)."""
-    return 0.5 * (A + A.T)
 
 
 def _condense(K, M, dd, t):
@@ -297,7 +252,7 @@ def _dense_condensed(K, M, Ke, dd, t, k, n_zero, sigma, eta_max, prove=True, cut
     if found is not None:
         lam, Y, cert = found
         lam, Y = lam[n_zero:n_zero + k], Y[:, n_zero:n_zero + k]
-        lam, Y = _ritz(Kc, Mdd, lam, Y)
+        lam, Y = rayleigh_ritz(Kc, Mdd, Y)
     elif not np.iscomplexobj(Kc):
         # the wanted: the largest theta = 1/(lambda - sigma) after the n_zero rigid
         # ones (theta = -1/sigma, by far the largest); theta decreases with lambda
@@ -321,7 +276,7 @@ def _dense_condensed(K, M, Ke, dd, t, k, n_zero, sigma, eta_max, prove=True, cut
         else:
             lam, Y = solve(k)
             cert = Completeness("none", float(lam.real[-1]), 0, k + n_zero, k + n_zero)
-        lam, Y = _ritz(Kc, Mdd, lam, Y)
+        lam, Y = rayleigh_ritz(Kc, Mdd, Y)
     else:
         B = sla.solve(Ksh, Mdd, assume_a="sym", check_finite=False)
         theta, Z = sla.eig(B, overwrite_a=True, check_finite=False)
@@ -338,8 +293,9 @@ def _dense_condensed(K, M, Ke, dd, t, k, n_zero, sigma, eta_max, prove=True, cut
         # Rayleigh-Ritz in span(Y) with the pencil itself: the eigenvectors of the
         # non-normal B are M-orthogonal (unconjugated) only to about 1e-10; those of
         # the small complex symmetric pencil are, to round-off
-        mu, W = sla.eig(_sym(Y.T @ Ksh @ Y), _sym(Y.T @ Mdd @ Y), check_finite=False)
-        Y = _orthonormal(Y @ W, Mdd)
+        mu, W = sla.eig(symmetric_part(Y.T @ Ksh @ Y), symmetric_part(Y.T @ Mdd @ Y),
+                        check_finite=False)
+        Y = m_orthonormal(Y @ W, Mdd)
         lam = (sigma + mu).astype(complex)
         order = np.argsort(lam.real)
         lam, Y = lam[order], Y[:, order]

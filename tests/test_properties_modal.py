@@ -133,6 +133,38 @@ def test_every_modal_list_is_ordered_complete_and_orthonormal(beam, edges, n):
         assert np.all(eta[r:] <= eta_max * (1 + 1e-9) + 1e-12), (why, eta)
 
 
+@settings(deadline=None, max_examples=budget(3))
+@given(beam=beams(), edges=edge_pairs(), n=st.integers(1, 20))
+@example(beam=Beam("generated", 1.5, 0.04255776259723131,
+                   Layer(Material("aluminium", 70e9, 0.33, 2700.0, G=26315789473.684208,
+                                  eta=0.002), 0.001),
+                   Layer(Material("core", 115139072.51765974, 0.0002, 185.29789019798844,
+                                  G=41544243.50019023, eta=0.17889623291827064),
+                         0.0333233684394008),
+                   Layer(Material("glass_ceramic", 36e9, 0.3, 4400.0, G=13846153846.153845),
+                         0.0002)),
+         edges=("clamped-skins", "free"), n=13)  # ARPACK's vectors: 4.0e-9
+def test_every_fe_modal_list_is_ordered_complete_and_orthonormal(beam, edges, n):
+    """The plane FE model (q4 on a coarse mesh the test can afford, 60 x (1, 3, 1)):
+    the rigid modes first, then n elastic ones in ascending frequency, shown
+    complete, unconjugated ``X^T M X = I`` to 1e-10 and loss factors in ``[0, max
+    layer eta]``. (A lossy beam's ARPACK vectors were M-orthonormal only to
+    4.0e-9 before the Rayleigh-Ritz step: the example.)"""
+    sol = fem.solve(beam, edges, n, element="q4", nx=60, ny_skin=1, ny_core=3)
+    why = describe(beam) + f" {edges} n={n}"
+    r = rigid_count(edges)
+    assert sol.kinds[:r] == ["rigid"] * r and "rigid" not in sol.kinds[r:], why
+    lam = sol.eigenvalues[r:]
+    assert lam.size == n and np.all(np.diff(lam.real) >= 0) and np.all(lam.real > 0), why
+    c = sol.completeness
+    assert c.complete and c.count == c.found and c.returned == n + r <= c.found, (why, c)
+    X, M = sol.vectors, sol.matrices.mass
+    assert np.max(np.abs(X.T @ (M @ X) - np.eye(sol.n_modes))) < 1e-10, why
+    eta_max = max(l.material.eta for l in beam.layers)
+    assert np.all(sol.loss_factor[r:] >= -1e-12), why
+    assert np.all(sol.loss_factor[r:] <= eta_max * (1 + 1e-9) + 1e-12), why
+
+
 @settings(deadline=None, max_examples=budget(4))
 @given(beam=beams(lossy=False), edges=edge_pairs(), n=st.integers(1, 40))
 def test_the_sturm_count_is_the_number_of_eigenvalues_below_the_cut(beam, edges, n):
