@@ -238,8 +238,14 @@ def rounding_floor(sol) -> np.ndarray:
     beam; 1.8e-9 for the first mode of a free-free 1 m beam of 3.91 mm skins on
     a 3 mm, 5 MPa core, whose --modes 1 and --modes 2 differed by 1.0e-9 on
     one mesh (the nightly Hypothesis profile found it; an inverse-iteration
-    step scattered the value by as much)."""
-    K, _ = sol.mesh.assemble(sol.section)
+    step scattered the value by as much). The plane FE model's, on q9 meshes of
+    0.26 mm skins: 4.8e-5 (the nightly profile found its frequencies scattered by
+    5e-6 over three nested meshes)."""
+    if sol.model == "fem":
+        K = sol.matrices.storage if sol.matrices.loss is None else (
+            sol.matrices.storage + 1j * sol.matrices.loss)
+    else:
+        K, _ = sol.mesh.assemble(sol.section)
     X = sol.vectors[:, sol.elastic]
     cancel = np.einsum("ij,ij->j", np.abs(X), abs(K) @ np.abs(X))
     return np.finfo(float).eps * cancel / np.abs(np.einsum("ij,ij->j", X, K @ X))
@@ -418,10 +424,19 @@ def test_hsapt_against_the_plane_model_with_the_antiplane_core(beam, edges, n):
     at least like h^r with r >= 0.58, ``f_2 - f_exact <= (f_1 - f_2) / (2^r - 1)
     <= 2 (f_1 - f_2)``. So, with B the bound, ``f_2 >= f_H (1 - B)`` (no
     allowance: FE above exact above HSAPT's lower bound) and ``f_2 <= f_H (1 +
-    B) + 2 (f_1 - f_2)``. Affordable: lengths 0.3-1 m, skins up to 2 mm, cores
+    B) + 2 (f_1 - f_2)``, each side widened by ten times the three frequencies'
+    rounding floors (half the eigenvalues' :func:`rounding_floor`: on q9 meshes of
+    0.26 mm skins 2.4e-5, the nightly profile found the frequencies scattered by
+    5e-6 over nested meshes, and one refinement raising a frequency by 1.8e-8).
+    Affordable: lengths 0.3-1 m, skins up to 2 mm, cores
     up to 30 mm, at most 6 modes (the q9 mesh of the default rule grows with
     the wavenumbers asked and the slenderness; this keeps it to a few thousand
     unknowns and a few seconds a beam)."""
+    against_the_antiplane_model(beam, edges, n, record=event)
+
+
+def against_the_antiplane_model(beam, edges, n, record):
+    """The body of the property above (``record``: where its events go)."""
     h = hsapt.solve(beam, edges, n + 4)
     nx, ns, nc = fem.solver.default_mesh("q9", n, beam, edges, "stress")
     assume(fem.meshrule.dofs("q9", nx, ns, nc) < 12000)
@@ -432,6 +447,8 @@ def test_hsapt_against_the_plane_model_with_the_antiplane_core(beam, edges, n):
     w1 = f1.skin_shapes(x).stacked(("w_t", "w_b"))
     w2 = f2.skin_shapes(x).stacked(("w_t", "w_b"))
     coarse = {p.i: p.j for p in pair_modes(h, f1)}
+    floor_h, floor_1, floor_2 = (0.5 * rounding_floor(s) for s in (h, f1, f2))
+    r = rigid_count(edges)
     compared = 0
     flex = 0
     for p in pair_modes(h, f2):
@@ -451,10 +468,25 @@ def test_hsapt_against_the_plane_model_with_the_antiplane_core(beam, edges, n):
         if bound > 0.03:
             continue
         compared += 1
-        where = (describe(beam), edges, p, fh, fa, fb, bound)
-        assert fb <= fa * (1 + 1e-9), where          # refinement lowers a conforming model
-        assert fb / fh - 1 > -bound, where
-        assert fb / fh - 1 < bound + 2 * (fa - fb) / fh, where
-        event(f"worst share of the bound used: {abs(fb / fh - 1) / (bound + 2 * (fa - fb) / fh):.1f}")
-    event(f"flexural modes compared: {compared}")
+        rounding = 10 * (floor_h[p.i - r] + floor_1[j1 - r] + floor_2[p.j - r])
+        where = (describe(beam), edges, p, fh, fa, fb, bound, rounding)
+        assert fb <= fa * (1 + rounding), where      # refinement lowers a conforming model
+        assert fb / fh - 1 > -bound - rounding, where
+        upper = bound + rounding + 2 * (fa - fb) / fh
+        assert fb / fh - 1 < upper, where
+        record(f"worst share of the bound used: {abs(fb / fh - 1) / upper:.1f}")
+    record(f"flexural modes compared: {compared}")
     assert compared >= 1 or flex == 0, (describe(beam), edges)
+
+
+@pytest.mark.xfail(strict=True, reason=(
+    "open: the core-inertia term of cross_model_bound is an order-of-magnitude estimate, not "
+    "a bound; this free-free beam of 0.26 mm skins on a 15.6 mm, 5 MPa core converges to "
+    "3.9e-5 and 1.36e-4 above HSAPT in its first two modes (72 to 288 columns, 1 or 2 skin "
+    "layers), the second against 8.9e-5 allowed (the nightly Hypothesis profile found it)"))
+def test_the_antiplane_bound_on_a_thin_skinned_free_beam():
+    al = Material("aluminium", 70e9, 0.33, 2700.0, G=26315789473.684208)
+    b = Beam("generated", 1.0, 0.0625, Layer(al, 0.000259662660983444),
+             Layer(Material("core", 5e6, 0.0, 30.0, G=2.5e6), 0.015625),
+             Layer(al, 0.000259662660983444))
+    against_the_antiplane_model(b, ("free", "free"), 4, record=lambda text: None)
