@@ -12,8 +12,14 @@ which leaves a pencil (K_c, M_dd) with M_dd positive definite. A few hundred
 unknowns remain for a beam, and dense LAPACK solves that faster than ARPACK's
 reverse-communication loop in Python:
 
-* real K: ``eigh(M_dd, K_c - sigma M_dd)`` for the wanted subset;
+* real K: ``eigh(M_dd, K_c - sigma M_dd)`` for every eigenvalue below a cut
+  estimated from the closed-form simply supported spectrum, the count coming
+  from the solve's own Sturm bisection (:func:`_below_by_value`); else for the
+  wanted subset by index, with a separate ``L D L^T`` count;
 * complex K: ``eig`` of ``(K_c - sigma M_dd)^{-1} M_dd``.
+
+Every path ends with Rayleigh-Ritz on the pencil in the span of the vectors
+found (:mod:`sandwich.ritz`).
 
 Both work with the shift-inverted pencil, whose largest eigenvalues
 ``theta = 1/(lambda - sigma)`` are the wanted ones, so each wanted eigenvalue
