@@ -294,7 +294,7 @@ def lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int, *, sigma: float,
 def _refined(K, M, lam, X, completeness):
     """The eigenpairs after Rayleigh-Ritz in their span (:mod:`sandwich.ritz`): M-orthonormal
     (unconjugated) to round-off, the real ones real."""
-    lam, X = rayleigh_ritz(K, M, X)
+    lam, X = rayleigh_ritz(K, M, X, lam)
     return lam, X.real if not np.iscomplexobj(K.data) else X, completeness
 
 

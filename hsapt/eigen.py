@@ -48,7 +48,7 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 from sandwich.arpack import ShiftInvert
-from sandwich.ritz import m_orthonormal, rayleigh_ritz, symmetric_part
+from sandwich.ritz import rayleigh_ritz
 from sandwich.spectrum import (Completeness, IncompleteSpectrum, KeptModes, check_eigenpairs,
                                coupling_matrix, lowest_complete, negative_count,
                                projection_count)
@@ -138,7 +138,7 @@ def lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int, massless: np.ndarray, *
     elif not prove:
         R = None if deflate is None or deflate.shape[1] == 0 else deflate / d[:, None]
         lam, X = _Sparse(Ks, Ms, sigma, R)(k)
-        lam, X = rayleigh_ritz(Ks, Ms, X[:, :k])
+        lam, X = rayleigh_ritz(Ks, Ms, X[:, :k], lam[:k])
         cert = Completeness("none", float(lam.real[-1]), 0, k + n_zero, k + n_zero)
     else:
         R = None if deflate is None or deflate.shape[1] == 0 else deflate / d[:, None]
@@ -194,7 +194,7 @@ def lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int, massless: np.ndarray, *
             lam, X, cert = lowest_complete(solve, k, count_below=count_below, eta_max=eta_max,
                                            n_rigid=n_zero, available=available, fallback=fallback,
                                            computed_coupling=True)
-            lam, X = rayleigh_ritz(Ks, Ms, X)
+            lam, X = rayleigh_ritz(Ks, Ms, X, lam)
         except IncompleteSpectrum:
             # loss factors too large for any gap of the spectrum (a core with eta = 0.5):
             # the whole condensed pencil, densely, is complete by construction
@@ -258,7 +258,7 @@ def _dense_condensed(K, M, Ke, dd, t, k, n_zero, sigma, eta_max, prove=True, cut
     if found is not None:
         lam, Y, cert = found
         lam, Y = lam[n_zero:n_zero + k], Y[:, n_zero:n_zero + k]
-        lam, Y = rayleigh_ritz(Kc, Mdd, Y)
+        lam, Y = rayleigh_ritz(Kc, Mdd, Y, lam)
     elif not np.iscomplexobj(Kc):
         # the wanted: the largest theta = 1/(lambda - sigma) after the n_zero rigid
         # ones (theta = -1/sigma, by far the largest); theta decreases with lambda
@@ -282,11 +282,16 @@ def _dense_condensed(K, M, Ke, dd, t, k, n_zero, sigma, eta_max, prove=True, cut
         else:
             lam, Y = solve(k)
             cert = Completeness("none", float(lam.real[-1]), 0, k + n_zero, k + n_zero)
-        lam, Y = rayleigh_ritz(Kc, Mdd, Y)
+        lam, Y = rayleigh_ritz(Kc, Mdd, Y, lam)
     else:
         B = sla.solve(Ksh, Mdd, assume_a="sym", check_finite=False)
         theta, Z = sla.eig(B, overwrite_a=True, check_finite=False)
-        lam_all = sigma + 1.0 / theta
+        # Re(lambda - sigma) > 0 for every eigenvalue of the pencil, so Re theta > 0; a
+        # theta with Re theta <= 0 is the round-off of one near zero, an eigenvalue at the
+        # very top of the spectrum (a doubled lossy pencil on a fine mesh had one read as
+        # -1e17 and so listed first): it is put at +inf, above every other
+        top = theta.real <= 0.0
+        lam_all = np.where(top, np.inf, sigma + 1.0 / np.where(top, 1.0, theta))
         # every eigenvalue of the pencil is here: the rigid ones (zero) first,
         # then the k of smallest real part (not of largest theta: with loss,
         # |lambda - sigma| does not order the modes by frequency)
@@ -295,18 +300,12 @@ def _dense_condensed(K, M, Ke, dd, t, k, n_zero, sigma, eta_max, prove=True, cut
         scale = abs(lam_all[wanted[0]]) if wanted.size else 1.0
         if n_zero and np.max(np.abs(lam_all[rigid])) > 1e-6 * scale:
             raise IncompleteSpectrum("the rigid-body modes are not the lowest eigenvalues")
-        Y = Z[:, wanted]
         # Rayleigh-Ritz in span(Y) with the pencil itself: the eigenvectors of the
         # non-normal B are M-orthogonal (unconjugated) only to about 1e-10; those of
         # the small complex symmetric pencil are, to round-off
-        mu, W = sla.eig(symmetric_part(Y.T @ Ksh @ Y), symmetric_part(Y.T @ Mdd @ Y),
-                        check_finite=False)
-        Y = m_orthonormal(Y @ W, Mdd)
-        lam = (sigma + mu).astype(complex)
-        order = np.argsort(lam.real)
-        lam, Y = lam[order], Y[:, order]
-        cert = Completeness("dense-all", float(np.max(lam_all.real)), n, n, k + n_zero, 1,
-                            {"eigenvalues_computed": n})
+        lam, Y = rayleigh_ritz(Kc, Mdd, Z[:, wanted], lam_all[wanted])
+        cert = Completeness("dense-all", float(np.max(lam_all.real[~top])), n, n, k + n_zero,
+                            1, {"eigenvalues_computed": n})
     X = np.zeros((n + t.size, Y.shape[1]), dtype=Y.dtype)
     X[dd] = Y
     if t.size:

@@ -23,12 +23,26 @@ from __future__ import annotations
 import numpy as np
 import scipy.linalg as sla
 
-__all__ = ["rayleigh_ritz", "m_orthonormal", "symmetric_part"]
+__all__ = ["rayleigh_ritz", "m_orthonormal", "symmetric_part", "MAX_CONDITION"]
 
 
-def rayleigh_ritz(K, M, X: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+#: Largest condition number of the column-normalised ``X^T M X`` for which the
+#: Rayleigh-Ritz step is taken (past it, X's columns are nearly dependent).
+MAX_CONDITION = 1e4
+
+
+def rayleigh_ritz(K, M, X: np.ndarray, lam: np.ndarray | None = None
+                  ) -> tuple[np.ndarray, np.ndarray]:
     """Ritz values (complex, ascending real part) and M-orthonormal Ritz vectors of
     ``(K, M)`` in span(X).
+
+    When X's columns are nearly dependent (a non-normal solver's two vectors of one
+    multiple eigenvalue nearly parallel: the column-normalised ``X^T M X`` has a
+    condition number above :data:`MAX_CONDITION`), the small pencil is nearly
+    singular and could give a spurious eigenvalue; then ``lam``, the solver's own
+    eigenvalues, come back with X M-normalised column by column (without ``lam``:
+    ValueError). Computed eigenvectors of distinct or of semi-simple multiple
+    eigenvalues give a condition number near 1.
 
     Examples
     --------
@@ -37,6 +51,13 @@ def rayleigh_ritz(K, M, X: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     >>> np.round(lam.real, 12).tolist(), np.allclose(Y.T @ M @ Y, np.eye(2))
     ([1.0, 4.0], True)
     """
+    d = np.einsum("ij,ij->j", X, M @ X)
+    Xn = X / np.sqrt(d.astype(complex) if np.iscomplexobj(X) else d)[None, :]
+    if X.shape[1] and np.linalg.cond(Xn.T @ (M @ Xn)) > MAX_CONDITION:
+        if lam is None:
+            raise ValueError("the vectors are nearly dependent: no Rayleigh-Ritz step")
+        order = np.argsort(np.asarray(lam).real)
+        return np.asarray(lam)[order].astype(complex), Xn[:, order]
     A, B = symmetric_part(X.T @ (K @ X)), symmetric_part(X.T @ (M @ X))
     if np.iscomplexobj(A):
         mu, W = sla.eig(A, B, check_finite=False)

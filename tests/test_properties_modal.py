@@ -328,7 +328,10 @@ def test_double_eigenvalues_where_arpack_found_no_shift():
     """The nightly profile's counterexample, in the slow tier (a minute and a half: the
     doubled lossy pencil ends in a dense solve): ARPACK error 3 (no shift applicable
     in a cycle) in the projection's elastic solve escaped as a crash; it is an
-    IncompleteSpectrum now, and the count closes otherwise."""
+    IncompleteSpectrum now, and the count closes otherwise. On the graded default
+    mesh (21 elements) the dense solve then read the round-off of a theta near zero
+    as an eigenvalue of -1e17, listed it among the lowest and returned a mode at
+    3.8e17 rad^2/s^2 (fixed: such a theta is an eigenvalue at the top)."""
     gc = Material("glass_ceramic", 36e9, 0.3, 4400.0, G=13846153846.153845)
     beam = Beam("generated", 1.4090913354321366, 0.01, Layer(gc, 0.0038985762062067075),
                 Layer(Material("core", 125e6, 0.0, 30.0, G=23096780.49754762,

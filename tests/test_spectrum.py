@@ -448,3 +448,24 @@ def test_kept_modes_solve_only_for_a_higher_cut():
     assert Phi.shape == (10, 4) and calls == [50.0]
     lam, _ = kept.below(70.0)
     assert lam.size == 8 and calls == [50.0, 70.0]
+
+
+def test_rayleigh_ritz_refines_and_refuses_a_nearly_dependent_basis():
+    """sandwich.ritz.rayleigh_ritz: exact eigenpairs and M-orthonormal vectors from a
+    basis of the invariant subspace; two nearly parallel vectors (a non-normal dense
+    solver's pair for a double eigenvalue) give back the solver's eigenvalues, not the
+    small singular pencil's spurious one."""
+    from sandwich.ritz import rayleigh_ritz
+
+    K = np.diag([1.0, 4.0, 4.0, 9.0]) * (1 + 0.1j)
+    M = np.eye(4)
+    lam, Y = rayleigh_ritz(K, M, np.array([[1, 1], [1, -1], [0, 0], [0, 0.0]]))
+    np.testing.assert_allclose(lam, [1 + 0.1j, 4 + 0.4j], rtol=1e-14)
+    np.testing.assert_allclose(Y.T @ M @ Y, np.eye(2), atol=1e-14)
+    X = np.array([[0, 0], [1, 1], [0, 1e-12], [0, 0.0]])   # one eigenspace, nearly once
+    given = np.array([4 + 0.4j, 4 + 0.4j])
+    lam, Y = rayleigh_ritz(K, M, X, given)
+    np.testing.assert_array_equal(lam, given)
+    np.testing.assert_allclose(np.einsum("ij,ij->j", Y, M @ Y), 1.0)
+    with pytest.raises(ValueError, match="nearly dependent"):
+        rayleigh_ritz(K, M, X)
