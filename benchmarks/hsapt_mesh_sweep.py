@@ -17,7 +17,6 @@ the element counts and the time per solve, and the worst beams.
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import pathlib
 import sys
 import time
@@ -28,7 +27,8 @@ import numpy as np
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1] / "tests"))
 
 import hsapt  # noqa: E402
-from hsapt.solver import default_nodes, foundation_length, half_waves, shear_lag_length  # noqa: E402,E501
+from hsapt.solver import (_elastic_twin, default_nodes, foundation_length,  # noqa: E402
+                          half_waves, halved_nodes, shear_lag_length)
 
 
 def _uniform_rule(n, beam):
@@ -57,13 +57,6 @@ def _draw(seed: int, count: int):
     return drawn, describe
 
 
-def _elastic(beam):
-    for which in ("top", "core", "bottom"):
-        layer = getattr(beam, which)
-        beam = beam.with_layer(which, material=dataclasses.replace(layer.material, eta=0.0))
-    return beam
-
-
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--beams", type=int, default=200)
@@ -74,10 +67,8 @@ def main(argv=None) -> int:
     rules = {"graded (default)": default_nodes, "uniform (before)": _uniform_rule}
     rows = {k: [] for k in rules}
     for beam, edges, n in drawn:
-        beam = _elastic(beam)
-        nodes = default_nodes(n, beam)
-        fine = np.sort(np.concatenate([nodes, 0.5 * (nodes[1:] + nodes[:-1])]))
-        b = hsapt.solve(beam, edges, n, nodes=fine, degree=18)
+        beam = _elastic_twin(beam)
+        b = hsapt.solve(beam, edges, n, nodes=halved_nodes(default_nodes(n, beam)), degree=18)
         lb = b.eigenvalues[b.elastic].real
         for name, rule in rules.items():
             nodes = rule(n, beam)

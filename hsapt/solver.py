@@ -36,7 +36,7 @@ from .assembly import Mesh
 from .eigen import lowest_modes
 from .section import Section
 
-__all__ = ["HsaptSolution", "solve", "default_mesh", "default_nodes", "graded_nodes",
+__all__ = ["HsaptSolution", "solve", "default_mesh", "default_nodes", "graded_nodes", "halved_nodes",
            "half_waves", "shear_lag_length", "foundation_length", "boundary_layer_length",
            "RIGID_ORDER"]
 
@@ -151,6 +151,19 @@ def graded_nodes(L: float, n_uniform: int, first: float) -> np.ndarray:
     n_mid = max(1, math.ceil((L - 2.0 * left[-1]) / h - 1e-9))
     middle = np.linspace(left[-1], L - left[-1], n_mid + 1)
     return np.concatenate([left[:-1], middle, (L - left[::-1])[1:]])
+
+
+def halved_nodes(nodes: np.ndarray) -> np.ndarray:
+    """The mesh with every element split in two (a refinement check of any mesh,
+    the graded default one included).
+
+    Examples
+    --------
+    >>> halved_nodes(np.array([0.0, 0.1, 1.0])).tolist()
+    [0.0, 0.05, 0.1, 0.55, 1.0]
+    """
+    nodes = np.asarray(nodes, dtype=float)
+    return np.sort(np.concatenate([nodes, 0.5 * (nodes[1:] + nodes[:-1])]))
 
 
 def boundary_layer_length(beam: Beam) -> float:
@@ -274,7 +287,8 @@ def solve(beam: Beam, edges: tuple[str, str] = ("free", "free"), n_modes: int = 
     massless = np.flatnonzero(np.isin(free, mesh.field_dofs("tau")))
     lam, vec, completeness = lowest_modes(Kf, Mf, n_modes, massless, sigma=sigma, n_zero=n_rigid,
                                           deflate=rigid_vectors[free], K_elastic=Kf_elastic,
-                                          eta_max=eta_max, cut_hint=_cut_hint(section, n_modes))
+                                          eta_max=eta_max,
+                                          cut_hint=None if beam.is_lossy else _cut_hint(section, n_modes))
     if lam.size < n_modes:
         raise ValueError(f"the mesh ({ne} elements of degree {p}) has only {lam.size} "
                          f"elastic modes; ask for fewer or refine it")

@@ -259,9 +259,7 @@ def test_the_default_mesh_is_within_1e_6_of_its_refinement(beam, edges, n):
     (over 100 random beams, ``benchmarks/hsapt_mesh_sweep.py``, the worst was
     8.1e-8; the uniform rule before the grading reached 5.3e-5)."""
     a = hsapt.solve(beam, edges, n)
-    x = a.mesh.nodes
-    b = hsapt.solve(beam, edges, n, nodes=np.sort(np.concatenate([x, 0.5 * (x[1:] + x[:-1])])),
-                    degree=18)
+    b = hsapt.solve(beam, edges, n, nodes=hsapt.solver.halved_nodes(a.mesh.nodes), degree=18)
     rel = np.abs(a.eigenvalues[a.elastic].real / b.eigenvalues[b.elastic].real - 1)
     assert rel.max() < 1e-6, (describe(beam), edges, n, rel.max())
 

@@ -20,11 +20,6 @@ from .figspec import FigureSpec, draw, shape_panel
 from .notes import convergence_solutions, with_completeness
 from .pairing import paired_rows
 
-
-def halved(nodes: np.ndarray) -> np.ndarray:
-    """The mesh with every element split in two (the HSAPT refinement check)."""
-    return np.sort(np.concatenate([nodes, 0.5 * (nodes[1:] + nodes[:-1])]))
-
 __all__ = ["BeamReport", "ReportParams", "ANTIPLANE_MIN_MAC"]
 
 #: The antiplane-core diagnostic compares only modes that pair at least this well.
@@ -118,10 +113,12 @@ class BeamReport(StudyType):
         shapes_done = False
         for edges in p.bcs:
             bc = edges_text(edges)
+            from hsapt.solver import halved_nodes
+
             hs = cached.hsapt_solve(beam, edges, p.modes)
             ne, deg = hs.discretization["elements"], hs.discretization["degree_w"]
             small = hs.discretization["smallest_element_m"]
-            fine_hs = cached.hsapt_solve(beam, edges, p.modes, nodes=halved(hs.mesh.nodes),
+            fine_hs = cached.hsapt_solve(beam, edges, p.modes, nodes=halved_nodes(hs.mesh.nodes),
                                          degree=deg + 2)
             put("hsapt_refinement", float(np.max(np.abs(hs.eigenvalues[hs.elastic] /
                                                         fine_hs.eigenvalues[fine_hs.elastic] - 1))), bc)
