@@ -36,9 +36,9 @@ from .assembly import Mesh
 from .eigen import lowest_modes
 from .section import Section
 
-__all__ = ["HsaptSolution", "solve", "default_mesh", "default_nodes", "graded_nodes", "halved_nodes",
-           "half_waves", "shear_lag_length", "foundation_length", "boundary_layer_length",
-           "RIGID_ORDER"]
+__all__ = ["HsaptSolution", "solve", "default_mesh", "default_nodes", "graded_nodes",
+           "halved_nodes", "half_waves", "shear_lag_length", "foundation_length",
+           "boundary_layer_length", "RIGID_ORDER"]
 
 @dataclass
 class HsaptSolution(ModalSolution):
@@ -285,10 +285,10 @@ def solve(beam: Beam, edges: tuple[str, str] = ("free", "free"), n_modes: int = 
         Kf_elastic = K_el[free][:, free].tocsc()
     sigma = -0.01 * _first_bending_estimate(section)
     massless = np.flatnonzero(np.isin(free, mesh.field_dofs("tau")))
+    hint = None if beam.is_lossy else _cut_hint(section, n_modes)   # (the dense real path's)
     lam, vec, completeness = lowest_modes(Kf, Mf, n_modes, massless, sigma=sigma, n_zero=n_rigid,
                                           deflate=rigid_vectors[free], K_elastic=Kf_elastic,
-                                          eta_max=eta_max,
-                                          cut_hint=None if beam.is_lossy else _cut_hint(section, n_modes))
+                                          eta_max=eta_max, cut_hint=hint)
     if lam.size < n_modes:
         raise ValueError(f"the mesh ({ne} elements of degree {p}) has only {lam.size} "
                          f"elastic modes; ask for fewer or refine it")
