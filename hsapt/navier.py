@@ -15,6 +15,8 @@ they also check the discretized solver's assembly.
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 import scipy.linalg as sla
 
@@ -110,9 +112,12 @@ def navier_modes(beam: Beam, n_max: int) -> list[tuple[float, complex, int]]:
     return out
 
 
-def navier_lowest(s: Section, count: int) -> list[tuple[float, int]]:
+@functools.lru_cache(maxsize=64)
+def navier_lowest(s: Section, count: int) -> tuple[tuple[float, int], ...]:
     """The ``count`` smallest ``Re lambda`` of the elastic Navier modes (the rigid
-    axial motion left out), ascending, each with its half-wave number."""
+    axial motion left out), ascending, each with its half-wave number. Cached: a
+    solve asks for it twice (the default mesh's half-waves, the dense solve's cut
+    hint), 3-5 ms each."""
     uniform = navier_family(s, 0)  # the rigid axial motion (0 to round-off) left out
     found: list[tuple[float, int]] = [(v, 0) for v in uniform if v > 1e-9 * max(uniform)]
     m = 0
@@ -121,5 +126,5 @@ def navier_lowest(s: Section, count: int) -> list[tuple[float, int]]:
         values = navier_family(s, m)
         found.sort()
         if len(found) >= count and min(values) > found[count - 1][0]:
-            return found[:count]
+            return tuple(found[:count])
         found.extend((v, m) for v in values)

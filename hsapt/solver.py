@@ -207,7 +207,8 @@ def half_waves(beam: Beam, n_modes: int) -> int:
     """
     from .navier import navier_lowest
 
-    return max(w for _, w in navier_lowest(Section.of(beam), n_modes))
+    # (the n + 10 lowest, as the solve's cut hint asks: one cached computation for both)
+    return max(w for _, w in navier_lowest(Section.of(beam), n_modes + 10)[:n_modes])
 
 
 def shear_lag_length(beam: Beam) -> float:
