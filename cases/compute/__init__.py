@@ -6,22 +6,6 @@ Each type reads and validates its parameters from the case file
 when a case file names the type (:data:`STUDY_TYPES` is a lazy mapping), so
 that reading a case file stays cheap: ``modes`` on the Appendix B case no
 longer imports the power-flow and uncertainty study types.
-
-One concept a module, each study computing data and figure specs and never
-drawing (the renderers are in :mod:`reports`):
-
-* :mod:`cases.compute.table2`: Table 2 (:class:`Table2`);
-* :mod:`cases.compute.pairs`: mode shapes (Figs 11-12, :class:`ModeShapes`) and
-  loss factors (Fig 13, :class:`LossFactors`);
-* :mod:`cases.compute.beam_report`: the generic report of a new material case
-  (:class:`BeamReport`);
-* :mod:`cases.compute.power`: the power-flow spectra, the paper's claims and the
-  full-system FE comparison;
-* :mod:`cases.compute.uq`: sweeps and Monte Carlo studies;
-* :mod:`cases.compute.pairing`: pairing HSAPT's modes with FE's (by kind, by MAC);
-* :mod:`cases.compute.figspec`: figure specs and the shape panels;
-* :mod:`cases.compute.notes`: the completeness sentences of the tables' notes;
-* :mod:`cases.compute.peer`: the third-party frequencies of Table 2.
 """
 
 from __future__ import annotations
