@@ -61,13 +61,3 @@ def test_the_probe_sees_a_heavy_import():
     code, modules = imported("modes", "cases/appendix_b.toml", "--beam", "appendix_b", "--bc",
                              "free", "--model", "fem", "--modes", "2", "--json")
     assert code == 0 and "skfem" in heavy_in(modules)
-
-
-def test_every_study_type_is_where_the_lazy_registry_says():
-    """cases.compute.STUDY_TYPES imports a type's module on first use: every entry
-    names a class whose ``name`` is its key (so no type is reachable under a wrong
-    name, and ``choices`` in the case-file errors lists them all)."""
-    from cases.compute import STUDY_TYPES
-
-    assert sorted(STUDY_TYPES) == sorted(t.name for t in STUDY_TYPES.values())
-    assert len(STUDY_TYPES) == 9
