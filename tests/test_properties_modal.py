@@ -433,6 +433,8 @@ def test_hsapt_against_the_plane_model_with_the_antiplane_core(beam, edges, n):
     up to 30 mm, at most 6 modes (the q9 mesh of the default rule grows with
     the wavenumbers asked and the slenderness; this keeps it to a few thousand
     unknowns and a few seconds a beam)."""
+    assume(fem.meshrule.dofs("q9", *fem.solver.default_mesh("q9", n, beam, edges, "stress"))
+           < 12000)
     against_the_antiplane_model(beam, edges, n, record=event)
 
 
@@ -440,7 +442,6 @@ def against_the_antiplane_model(beam, edges, n, record):
     """The body of the property above (``record``: where its events go)."""
     h = hsapt.solve(beam, edges, n + 4)
     nx, ns, nc = fem.solver.default_mesh("q9", n, beam, edges, "stress")
-    assume(fem.meshrule.dofs("q9", nx, ns, nc) < 12000)
     f1, f2 = (fem.solve(beam, edges, n + 4, plane="stress", core="antiplane", nx=m * nx,
                         ny_skin=ns, ny_core=nc) for m in (1, 2))
     x = h.sample_points()
