@@ -21,6 +21,7 @@ import fem.meshrule
 import fem.solver
 import hsapt
 import hsapt.eigen
+import hsapt.fields
 from hsapt.navier import navier_modes
 from hsapt.section import Section
 from hsapt.solver import _elastic_twin, _first_bending_estimate, _rigid_modes
@@ -356,17 +357,19 @@ def test_rigid_mode_count_of_every_edge_pair():
 
 
 # ------------------------------------------------ HSAPT against the plane FE model
-def cross_model_bound(beam: Beam, k: float, omega: float) -> float:
-    """The relative frequency difference allowed between HSAPT and the exact
-    solution of the plane model with HSAPT's (antiplane) core, plane stress,
-    at wavenumber k (the FE mesh's own error is estimated separately, see
+def cross_model_bound(beam: Beam, k: float, omega: float) -> tuple[float, float]:
+    """``(skins, core)``: what may separate, in relative frequency, the exact
+    solution of the plane model with HSAPT's (antiplane) core, plane stress, at
+    wavenumber k, from HSAPT's mode *once the first-order effect of the core's
+    field is taken out* (:func:`field_inertia_shift`; the FE mesh's own error is
+    estimated separately, see
     :func:`test_hsapt_against_the_plane_model_with_the_antiplane_core`).
 
-    Derivation (written before any comparison was run). With the antiplane
-    core (sigma_xx = 0, sigma_yy = E_c eps_yy, tau = G_c gamma in the core)
-    and plane stress (a skin's axial modulus is E, as in a beam), the two
-    models share the core's constitutive law and the skins' axial stiffness;
-    they differ by
+    Derivation (the skins' term written before any comparison was run). With
+    the antiplane core (sigma_xx = 0, sigma_yy = E_c eps_yy, tau = G_c gamma in
+    the core) and plane stress (a skin's axial modulus is E, as in a beam), the
+    two models share the core's constitutive law and the skins' axial
+    stiffness; they differ by
 
     1. the skins' own bending: Euler-Bernoulli in HSAPT, a plane body in the
        FE model, so the FE skin adds its transverse shear flexibility and its
@@ -375,23 +378,27 @@ def cross_model_bound(beam: Beam, k: float, omega: float) -> float:
        G))`` with kappa = 5/6, at most ``(k d)^2 (1 + 2.4 (1 + nu)) / 12``,
        i.e. below ``0.35 (k d)^2`` for nu <= 0.33; weighted by the skin's share
        of the flexural stiffness (<= 1): half of it in frequency. Bound:
-       ``0.2 (k d_max)^2``.
-    2. the core's kinematics: HSAPT takes the core's vertical displacement
-       quadratic and its axial displacement cubic through the depth (from a
-       uniform shear stress), and its *inertia* with linear-through-depth
-       displacements; the 2D core has neither restriction. The difference is
-       the core's inertia against its transverse stiffness: the relative
-       error of a linear interpolant's kinetic energy of a field varying over
-       the depth like the quasi-static one, of order ``omega^2 rho_c c^2 /
-       (10 G_c)`` for the axial (shear) motion and ``omega^2 rho_c c^2 / (10
-       E_c)`` for the vertical, weighted by the core's share of the mass
-       ``m_c / m`` (<= 1): in frequency half of ``(omega^2 rho_c c^2 / 10)
-       (1 / G_c + 1 / E_c) m_c / m``.
+       ``skins = 0.2 (k d_max)^2``.
+    2. the core's kinematics. HSAPT's stiffness is that of the core's field
+       its stresses produce (quadratic w_c, cubic u_c: :mod:`hsapt.fields`),
+       but its *inertia* that of displacements linear between the faces. The
+       Rayleigh quotient of the plane model at the mode's own field corrects
+       that to first order (:func:`field_inertia_shift`, computed per mode:
+       1.5e-4 in the second mode of the thin-skinned free beam that the
+       estimate below, taken for the whole effect, had missed). What remains is
+       the field's relaxation under the core's own inertia: the core's inertia
+       against its transverse stiffness, of order ``omega^2 rho_c c^2 / (10
+       G_c)`` for the axial (shear) motion and ``omega^2 rho_c c^2 / (10 E_c)``
+       for the vertical, weighted by the core's share of the mass ``m_c / m``
+       (<= 1): in frequency ``core = (omega^2 rho_c c^2 / 20) (1 / G_c + 1 /
+       E_c) m_c / m``. An estimate, not a bound: against the exact solution
+       (``tests/test_hsapt_fields.py``) the remainder is 14 % of the first-order
+       term on the thin-skinned beam and 37 % on a 50 mm, 300 kg/m^3 core,
+       where ``core`` is about twice that remainder.
 
-    The bound is the sum of the two, with the frequency omega of the mode, and
-    1e-6 for the HSAPT mesh's own error. It is meaningful only where the sum is
-    small (a thin-skinned, long-wave mode); the property compares the modes
-    where it is below 3 %.
+    Each side also allows 1e-6 for the HSAPT mesh's own error. The bound is
+    meaningful only where ``skins + core`` is small (a thin-skinned, long-wave
+    mode); the property compares the modes where it is below 3 %.
     """
     d = max(beam.top.thickness, beam.bottom.thickness)
     skins = 0.2 * (k * d) ** 2
@@ -400,7 +407,21 @@ def cross_model_bound(beam: Beam, k: float, omega: float) -> float:
     m = sum(l.material.rho * l.thickness for l in beam.layers)
     core = 0.5 * (omega ** 2 * c.material.rho * c.thickness ** 2 / 10.0) * (
         1.0 / c.material.G + 1.0 / c.material.E) * mc / m
-    return 1e-6 + skins + core
+    return skins, core
+
+
+def field_inertia_shift(h) -> np.ndarray:
+    """Per mode, ``f / f_H - 1`` with f the frequency of the plane model's
+    Rayleigh quotient at the HSAPT mode's own plane field (:mod:`hsapt.fields`):
+    ``lambda_n / T_nn``, T the field's mass (unconjugated, the modes normalised to
+    HSAPT's mass), ``f = sqrt(Re(lambda_n / T_nn)) / (2 pi)``. Zero for the rigid
+    modes."""
+    T = np.diag(hsapt.fields.plane_mass(h))
+    lam = h.eigenvalues
+    out = np.zeros(lam.size)
+    elastic = np.abs(lam.real) > 0
+    out[elastic] = np.sqrt((lam[elastic] / T[elastic]).real / lam[elastic].real) - 1.0
+    return out
 
 
 @settings(deadline=None, max_examples=budget(2))
@@ -417,15 +438,17 @@ def cross_model_bound(beam: Beam, k: float, omega: float) -> float:
 # HSAPT's 48.027): the mesh's error is now estimated from a span refinement
 def test_hsapt_against_the_plane_model_with_the_antiplane_core(beam, edges, n):
     """The flexural modes that pair by MAC (>= 0.99 on the deflections) agree
-    in frequency within :func:`cross_model_bound` plus the FE mesh's error.
+    in frequency, once the first-order effect of the core field's inertia is
+    taken out (f_H (1 + s), s from :func:`field_inertia_shift`), within
+    :func:`cross_model_bound` plus the FE mesh's error.
 
     The FE model is conforming, so its frequencies are upper bounds of the
     exact plane model's, falling with refinement. With the default q9 mesh
     (nx columns) and nx doubled, f_1 >= f_2 >= f_exact; if the error falls
     at least like h^r with r >= 0.58, ``f_2 - f_exact <= (f_1 - f_2) / (2^r - 1)
-    <= 2 (f_1 - f_2)``. So, with B the bound, ``f_2 >= f_H (1 - B)`` (no
-    allowance: FE above exact above HSAPT's lower bound) and ``f_2 <= f_H (1 +
-    B) + 2 (f_1 - f_2)``, each side widened by ten times the three frequencies'
+    <= 2 (f_1 - f_2)``. So, with B = 1e-6 + skins + core the bound, ``f_2 / f_H
+    - 1 - s >= -B`` (no allowance: FE above exact) and ``f_2 / f_H - 1 - s <= B + 2
+    (f_1 - f_2) / f_H``, each side widened by ten times the three frequencies'
     rounding floors (half the eigenvalues' :func:`rounding_floor`: on q9 meshes of
     0.26 mm skins 2.4e-5, the nightly profile found the frequencies scattered by
     5e-6 over nested meshes, and one refinement raising a frequency by 1.8e-8).
@@ -449,6 +472,7 @@ def against_the_antiplane_model(beam, edges, n, record):
     w1 = f1.skin_shapes(x).stacked(("w_t", "w_b"))
     w2 = f2.skin_shapes(x).stacked(("w_t", "w_b"))
     coarse = {p.i: p.j for p in pair_modes(h, f1)}
+    shift = field_inertia_shift(h)
     floor_h, floor_1, floor_2 = (0.5 * rounding_floor(s) for s in (h, f1, f2))
     r = rigid_count(edges)
     compared = 0
@@ -466,29 +490,35 @@ def against_the_antiplane_model(beam, edges, n, record):
         fh, fa, fb = h.frequency_hz[p.i], f1.frequency_hz[j1], f2.frequency_hz[p.j]
         omega = 2 * math.pi * fh
         k = (flex + 1) * math.pi / beam.length      # at most (j + 1) half waves
-        bound = cross_model_bound(beam, k, omega)
+        skins, core = cross_model_bound(beam, k, omega)
+        bound = 1e-6 + skins + core
         if bound > 0.03:
             continue
         compared += 1
         rounding = 10 * (floor_h[p.i - r] + floor_1[j1 - r] + floor_2[p.j - r])
-        where = (describe(beam), edges, p, fh, fa, fb, bound, rounding)
+        dev = fb / fh - 1 - shift[p.i]
+        where = (describe(beam), edges, p, fh, fa, fb, shift[p.i], bound, rounding)
         assert fb <= fa * (1 + rounding), where      # refinement lowers a conforming model
-        assert fb / fh - 1 > -bound - rounding, where
+        assert dev > -bound - rounding, where
         upper = bound + rounding + 2 * (fa - fb) / fh
-        assert fb / fh - 1 < upper, where
-        record(f"worst share of the bound used: {abs(fb / fh - 1) / upper:.1f}")
+        assert dev < upper, where
+        record(f"worst share of the bound used: {abs(dev) / upper:.1f}")
     record(f"flexural modes compared: {compared}")
     assert compared >= 1 or flex == 0, (describe(beam), edges)
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "open: the core-inertia term of cross_model_bound is an order-of-magnitude estimate, not "
-    "a bound; this free-free beam of 0.26 mm skins on a 15.6 mm, 5 MPa core converges to "
-    "3.9e-5 and 1.36e-4 above HSAPT in its first two modes (72 to 288 columns, 1 or 2 skin "
-    "layers), the second against 8.9e-5 allowed (the nightly Hypothesis profile found it)"))
 def test_the_antiplane_bound_on_a_thin_skinned_free_beam():
+    """The nightly profile's counterexample (a strict xfail until the field's inertia
+    was computed): this free-free beam of 0.26 mm skins on a 15.6 mm, 5 MPa core
+    converges to 3.9e-5 and 1.36e-4 above HSAPT in its first two modes (72 to 288
+    columns, 1 or 2 skin layers, ends graded to 0.3 mm), where the estimate of the
+    core's inertia allowed 2.1e-5 and 8.9e-5. The Rayleigh quotient at the modes'
+    own fields puts the plane model 4.3e-5 and 1.53e-4 above: the remainders,
+    -4e-6 and -1.7e-5, are the field's relaxation."""
     al = Material("aluminium", 70e9, 0.33, 2700.0, G=26315789473.684208)
     b = Beam("generated", 1.0, 0.0625, Layer(al, 0.000259662660983444),
              Layer(Material("core", 5e6, 0.0, 30.0, G=2.5e6), 0.015625),
              Layer(al, 0.000259662660983444))
-    against_the_antiplane_model(b, ("free", "free"), 4, record=lambda text: None)
+    events = []
+    against_the_antiplane_model(b, ("free", "free"), 4, record=events.append)
+    assert "flexural modes compared: 4" in events

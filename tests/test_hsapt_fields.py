@@ -1,0 +1,113 @@
+"""The through-depth core field of an HSAPT mode and the mass of the modes' own
+fields (hsapt.fields): kinematics exact to round-off, the discrete shear
+compatibility, and, against the exact plane-elasticity solution with HSAPT's
+core, the share of HSAPT's frequency gap that the field's kinetic energy
+explains."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import hsapt
+from fem.exact import simply_supported_modes
+from hsapt.fields import core_displacements, plane_mass
+from sandwich.model import Beam, Layer, Material
+
+SS = ("simply-supported", "simply-supported")
+AL = Material("aluminium", 70e9, 0.33, 2700.0, G=26315789473.684208)
+
+
+def thin_skinned(eta=0.0):
+    """0.26 mm skins on a 15.6 mm, 5 MPa core: the nightly profile's beam."""
+    return Beam("thin", 1.0, 0.0625, Layer(AL, 2.6e-4),
+                Layer(Material("core", 5e6, 0.0, 30.0, G=2.5e6, eta=eta), 0.015625),
+                Layer(AL, 2.6e-4))
+
+
+def asymmetric_heavy_core():
+    gc = Material("gc", 36e9, 0.3, 4400.0)
+    return Beam("heavy", 0.4, 0.02, Layer(gc, 1e-3),
+                Layer(Material("foam", 8e6, 0.3, 300.0, eta=0.2), 0.05), Layer(AL, 5e-4))
+
+
+@pytest.mark.parametrize("beam", [thin_skinned(), asymmetric_heavy_core()], ids=["thin", "heavy"])
+def test_the_core_field_meets_the_skins_and_shears_uniformly(beam):
+    """w_c equals the skins' deflections on the core's faces and u_c the bottom
+    face of the top skin exactly; u_c meets the top face of the bottom skin as
+    closely as the discrete modes meet HSAPT's tau equation, which the Galerkin
+    solution holds weakly (pointwise, 6.4e-5 of the faces' displacement in the
+    heavy core's fourth mode, 1.2e-6 on the thin-skinned beam); and the shear strain du_c/dz + dw_c/dx is tau / G at every depth
+    (central differences, to their truncation error)."""
+    h = hsapt.solve(beam, ("free", "clamped"), 4)
+    s = h.section
+    x = np.linspace(0.013, beam.length - 0.017, 23)
+    z = np.array([0.0, 0.3, 0.55, 1.0]) * s.c
+    u, w = core_displacements(h, x, z)
+    wt, wb = h.field("wt", x), h.field("wb", x)
+    utf = h.field("ut", x) - 0.5 * s.d_t * h.field("wt", x, 1)
+    ubf = h.field("ub", x) + 0.5 * s.d_b * h.field("wb", x, 1)
+    scale = np.abs(utf).max() + np.abs(ubf).max()
+    np.testing.assert_allclose(w[:, :, 0], wt, rtol=0, atol=1e-14 * np.abs(wt).max())
+    np.testing.assert_allclose(w[:, :, -1], wb, rtol=0, atol=1e-14 * np.abs(wb).max())
+    np.testing.assert_allclose(u[:, :, 0], utf, rtol=0, atol=1e-14 * scale)
+    assert np.abs(u[:, :, -1] - ubf).max() < 1e-4 * scale
+    dz, dx = 1e-6 * s.c, 1e-6 * beam.length
+    up, _ = core_displacements(h, x, z[1:3] + dz)
+    um, _ = core_displacements(h, x, z[1:3] - dz)
+    _, wp = core_displacements(h, x + dx, z[1:3])
+    _, wm = core_displacements(h, x - dx, z[1:3])
+    gamma = (up - um) / (2 * dz) + (wp - wm) / (2 * dx)
+    tau = h.field("tau", x)[:, :, None] / s.Gc
+    assert np.abs(gamma - tau).max() < 1e-6 * np.abs(tau).max()
+
+
+def test_the_mass_of_rigid_motions_and_of_the_linear_field():
+    """A free-free beam's rigid translation carries no shear: its field's mass is
+    HSAPT's, 1 to round-off; the rotation adds exactly the skins' rotary inertia
+    (the core's field of a rigid rotation is linear, as HSAPT's)."""
+    beam = thin_skinned()
+    h = hsapt.solve(beam, ("free", "free"), 3)
+    T = plane_mass(h)
+    i = h.labels.index("rigid-translation")
+    assert abs(T[i, i] - 1.0) < 1e-13
+    j = h.labels.index("rigid-rotation")
+    x = np.linspace(0, beam.length, 4001)
+    rotary = sum(l.material.rho * l.thickness ** 3 / 12 for l in (beam.top, beam.bottom))
+    slope2 = beam.width * rotary * np.trapezoid(h.field("wt", x, 1)[j] ** 2, x)
+    assert abs(T[j, j] - 1.0 - slope2) < 1e-14 and slope2 > 1e-8
+    np.testing.assert_allclose(T, T.T, rtol=0, atol=1e-14)
+
+
+@pytest.mark.parametrize("beam", [thin_skinned(), asymmetric_heavy_core()], ids=["thin", "heavy"])
+def test_the_field_inertia_explains_hsapts_gap_to_the_exact_plane_model(beam):
+    """Cross-model, closed form: simply supported, plane stress, the exact plane
+    elasticity with HSAPT's own (antiplane) core (fem.exact). HSAPT's kinetic
+    energy is that of a core moving linearly between its faces; its modes' own
+    fields (quadratic w_c, cubic u_c) carry less. The Rayleigh quotient at those
+    fields, ``f_H / sqrt(T_nn)``, is the plane model's frequency to first order.
+    It has the sign of the gap between HSAPT and the exact solution; the rest is
+    mostly the core field's own relaxation under its inertia, which lowers the
+    frequency (the first mode of the thin-skinned beam lies 2.2e-7 above, a
+    skins' Poisson effect of this non-elliptic core model: none with nu = 0). On
+    the thin-skinned beam the first-order term is within 14 % of the gap in each
+    of the first four modes; on the 50 mm, 300 kg/m^3 core (gaps
+    0.2 to 3.5 %) it overshoots by 58 % of the gap, as the relaxation's own
+    order, ``(omega^2 rho_c c^2 / 10) (1 / G_c + 1 / E_c)`` times the core's mass
+    share, is then nearly the first-order term's (the property of
+    test_properties_modal allows that much)."""
+    h = hsapt.solve(beam, SS, 6)
+    T = np.diag(plane_mass(h))
+    exact = [m for m in simply_supported_modes(beam, 1.5 * h.frequency_hz[-1], plane="stress",
+                                               core="antiplane", n_max=4)
+             if m.branch == 0 and m.n > 0]
+    flex = [i for i in h.elastic if h.kinds[i] == "flexural"][:4]
+    assert len(exact) == len(flex) == 4
+    left = []
+    for m, i in zip(exact, flex):
+        lam = h.eigenvalues[i]
+        first_order = np.sqrt((lam / T[i]).real / lam.real) - 1
+        gap = m.frequency_hz / h.frequency_hz[i] - 1
+        assert gap > 0 and first_order > 0, (m.n, gap, first_order)
+        left.append(abs(first_order - gap) / gap)
+    assert max(left) < (0.14 if beam.name == "thin" else 0.6), left
