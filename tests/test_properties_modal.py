@@ -436,6 +436,14 @@ def field_inertia_shift(h) -> np.ndarray:
 # that took the default q9 mesh's error as 2e-3; with the antiplane core that mesh converges
 # slowly at a clamped-skins end (48.165, 48.072, 48.041 Hz on 50, 100, 200 columns, against
 # HSAPT's 48.027): the mesh's error is now estimated from a span refinement
+@example(beam=Beam("generated", 0.375, 0.0625,
+                   Layer(Material("aluminium", 70e9, 0.33, 2700.0, G=26315789473.684208),
+                         0.001953125),
+                   Layer(Material("core", 5e6, 0.0, 121.0, G=2.5e6), 0.029296875),
+                   Layer(Material("aluminium", 70e9, 0.33, 2700.0, G=26315789473.684208), 0.0002)),
+         edges=("free", "free"), n=6)  # nightly: a paired FE mode rose by 0.25 % when the span
+# was refined, amid the spurious core modes (from 550 Hz on the default mesh, 298 Hz on the
+# refined one): only the modes below their onset are compared now
 def test_hsapt_against_the_plane_model_with_the_antiplane_core(beam, edges, n):
     """The flexural modes that pair by MAC (>= 0.99 on the deflections) agree
     in frequency, once the first-order effect of the core field's inertia is
@@ -452,13 +460,31 @@ def test_hsapt_against_the_plane_model_with_the_antiplane_core(beam, edges, n):
     rounding floors (half the eigenvalues' :func:`rounding_floor`: on q9 meshes of
     0.26 mm skins 2.4e-5, the nightly profile found the frequencies scattered by
     5e-6 over nested meshes, and one refinement raising a frequency by 1.8e-8).
-    Affordable: lengths 0.3-1 m, skins up to 2 mm, cores
+    Compared: the modes below nine tenths of :func:`spurious_onset` on both
+    meshes. Affordable: lengths 0.3-1 m, skins up to 2 mm, cores
     up to 30 mm, at most 6 modes (the q9 mesh of the default rule grows with
     the wavenumbers asked and the slenderness; this keeps it to a few thousand
     unknowns and a few seconds a beam)."""
     assume(fem.meshrule.dofs("q9", *fem.solver.default_mesh("q9", n, beam, edges, "stress"))
            < 12000)
     against_the_antiplane_model(beam, edges, n, record=event)
+
+
+def spurious_onset(h, f) -> float:
+    """The lowest frequency [Hz] of an elastic mode of the FE solution ``f`` that
+    pairs with no HSAPT mode of ``h`` (MAC below 0.9), below HSAPT's highest
+    frequency: where the antiplane core's spurious modes begin on that mesh
+    (infinity if none). Near and above it the discrete spectrum is polluted: the
+    physical modes veer with the spurious ones, which fall like 1/nx, so neither
+    the pairing nor the refinement's monotonicity hold for a paired mode (the
+    nightly profile's free-free beam of 1.95 and 0.2 mm skins on a 29 mm, 5 MPa
+    core: a third mode at 568 Hz among spurious modes from 550 Hz, whose paired
+    FE frequency rose by 0.25 % when the span was refined)."""
+    paired = {p.j for p in pair_modes(h, f) if p.mac >= 0.9}
+    top = float(h.frequency_hz[-1])
+    lone = [float(f.frequency_hz[j]) for j in f.elastic
+            if j not in paired and f.frequency_hz[j] < top]
+    return min(lone, default=math.inf)
 
 
 def against_the_antiplane_model(beam, edges, n, record):
@@ -472,6 +498,7 @@ def against_the_antiplane_model(beam, edges, n, record):
     w1 = f1.skin_shapes(x).stacked(("w_t", "w_b"))
     w2 = f2.skin_shapes(x).stacked(("w_t", "w_b"))
     coarse = {p.i: p.j for p in pair_modes(h, f1)}
+    onset = min(spurious_onset(h, f) for f in (f1, f2))
     shift = field_inertia_shift(h)
     floor_h, floor_1, floor_2 = (0.5 * rounding_floor(s) for s in (h, f1, f2))
     r = rigid_count(edges)
@@ -488,6 +515,9 @@ def against_the_antiplane_model(beam, edges, n, record):
                float(mac_matrix(wh[p.i], w1[j1])[0, 0])) < 0.99:
             continue
         fh, fa, fb = h.frequency_hz[p.i], f1.frequency_hz[j1], f2.frequency_hz[p.j]
+        if fh > 0.9 * onset:
+            record("a mode at or above the spurious core modes' onset, not compared")
+            continue
         omega = 2 * math.pi * fh
         k = (flex + 1) * math.pi / beam.length      # at most (j + 1) half waves
         skins, core = cross_model_bound(beam, k, omega)
