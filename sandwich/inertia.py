@@ -27,7 +27,7 @@ import numpy as np
 import scipy.linalg as sla
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
-from scipy.linalg import lapack
+from scipy.linalg import blas, lapack
 
 __all__ = ["negative_count", "block_negative_count", "band_blocks", "IncompleteSpectrum"]
 
@@ -47,8 +47,10 @@ def band_blocks(A, order: np.ndarray | None = None, b: int | None = None):
     the last block is padded with an identity (positive pivots, which change
     no count and no solve).
     """
+    canonical = getattr(A, "format", None) == "csr" and A.has_canonical_format  # none to sum
     A = sp.coo_matrix(A)
-    A.sum_duplicates()
+    if not canonical:
+        A.sum_duplicates()
     n = A.shape[0]
     if order is None:
         r, c = A.row, A.col
@@ -102,14 +104,25 @@ def block_negative_count(A, order: np.ndarray | None = None) -> int:
     D, U, b = band_blocks(A, order)
     lwork = int(lapack.dsytrf_lwork(b)[0])
     count, S = 0, D[0]
+    last = D.shape[0] - 1
     for i in range(D.shape[0]):
         if not np.all(np.isfinite(S)):
             raise IncompleteSpectrum("a non-finite Schur complement")
+        # Most Schur complements are positive definite (a cut among the lowest modes
+        # leaves only that many negative eigenvalues in the whole matrix): a Cholesky
+        # factor that succeeds proves it, and then S_(i+1) = A_(i+1,i+1) - W^T W with
+        # W = L^-1 A_(i,i+1), half the work of the symmetric-indefinite step below
+        L, info = lapack.dpotrf(S, lower=1, clean=0)
+        if info == 0:
+            if i < last:
+                W, info = lapack.dtrtrs(L, U[i], lower=1)
+                S = blas.dsyrk(-1.0, W, beta=1.0, c=D[i + 1], trans=1, lower=1)
+            continue
         ldu, ipiv, info = lapack.dsytrf(S, lower=1, lwork=lwork)
         if info > 0:
             raise IncompleteSpectrum("an exactly singular pivot block")
         count += _negatives_of_sytrf(ldu, ipiv)
-        if i + 1 < D.shape[0]:
+        if i < last:
             X, info = lapack.dsytrs(ldu, ipiv, U[i], lower=1)
             S = D[i + 1] - U[i].T @ X
     return count

@@ -47,6 +47,22 @@ def test_block_count_is_the_inertia(n, kd, seed):
     assert negative_count(B, perm) == exact
 
 
+@pytest.mark.parametrize("nx, ny, below", [(40, 5, 1), (60, 8, 7), (30, 6, 40), (25, 4, 99)])
+def test_a_cut_among_the_lowest_eigenvalues(nx, ny, below):
+    """The pencils the proofs count: a grid Laplacian (half bandwidth ny, as an
+    FE mesh numbered along its span) shifted between its eigenvalues ``below``
+    and ``below + 1``. Most Schur complements are then positive definite and take
+    the Cholesky step, a few the Bunch-Kaufman one; the count is exact."""
+    T = lambda m: sp.diags([-1.0, 2.0, -1.0], [-1, 0, 1], shape=(m, m))
+    A = (sp.kron(T(nx), sp.eye(ny)) + sp.kron(sp.eye(nx), T(ny))).toarray()
+    lam = np.linalg.eigvalsh(A)
+    mu = 0.5 * (lam[below - 1] + lam[below])
+    assert lam[below] - lam[below - 1] > 1e-9
+    B = sp.csr_matrix(A - mu * np.eye(A.shape[0]))
+    assert block_negative_count(B) == below
+    assert block_negative_count(sp.csr_matrix(A + np.eye(A.shape[0]))) == 0
+
+
 @pytest.mark.parametrize("seed", range(4))
 def test_two_by_two_pivots(seed):
     """A zero diagonal forces Bunch-Kaufman's 2 x 2 pivots inside the blocks."""
