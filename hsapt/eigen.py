@@ -47,7 +47,7 @@ import scipy.linalg as sla
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-from sandwich.arpack import ShiftInvert
+from sandwich.arpack import ShiftInvert, arpack_ncv
 from sandwich.ritz import rayleigh_ritz
 from sandwich.spectrum import (Completeness, IncompleteSpectrum, KeptModes, check_eigenpairs,
                                coupling_matrix, lowest_complete, negative_count,
@@ -328,6 +328,6 @@ class _Sparse(ShiftInvert):
         n = self.K.shape[0]
         kk = min(m + 2, n - 2)
         try:
-            return super().__call__(kk, ncv=min(n - 1, 2 * kk + 20), tol=1e-13)
+            return super().__call__(kk, ncv=min(n - 1, arpack_ncv(kk)), tol=1e-13)
         except spla.ArpackError as exc:
             raise IncompleteSpectrum(f"ARPACK failed: {exc}") from exc

@@ -51,32 +51,39 @@ def rayleigh_ritz(K, M, X: np.ndarray, lam: np.ndarray | None = None
     >>> np.round(lam.real, 12).tolist(), np.allclose(Y.T @ M @ Y, np.eye(2))
     ([1.0, 4.0], True)
     """
-    d = np.einsum("ij,ij->j", X, M @ X)
-    Xn = X / np.sqrt(d.astype(complex) if np.iscomplexobj(X) else d)[None, :]
-    if X.shape[1] and np.linalg.cond(Xn.T @ (M @ Xn)) > MAX_CONDITION:
+    MX = M @ X  # the two sparse products of the step, each formed once
+    G = X.T @ MX
+    d = np.diagonal(G).copy()
+    s = np.sqrt(d.astype(complex) if np.iscomplexobj(X) else d)
+    if X.shape[1] and np.linalg.cond(G / np.outer(s, s)) > MAX_CONDITION:
         if lam is None:
             raise ValueError("the vectors are nearly dependent: no Rayleigh-Ritz step")
         order = np.argsort(np.asarray(lam).real)
-        return np.asarray(lam)[order].astype(complex), Xn[:, order]
-    A, B = symmetric_part(X.T @ (K @ X)), symmetric_part(X.T @ (M @ X))
+        return np.asarray(lam)[order].astype(complex), (X / s[None, :])[:, order]
+    A, B = symmetric_part(X.T @ (K @ X)), symmetric_part(G)
     if np.iscomplexobj(A):
         mu, W = sla.eig(A, B, check_finite=False)
     else:
         mu, W = sla.eigh(A, B, check_finite=False)
     order = np.argsort(mu.real)
-    return mu[order].astype(complex), m_orthonormal(X @ W[:, order], M)
+    W = W[:, order]
+    return mu[order].astype(complex), m_orthonormal(X @ W, M, MX @ W)
 
 
-def m_orthonormal(Y: np.ndarray, M) -> np.ndarray:
-    """Y with ``Y^T M Y = I`` (unconjugated) to second order in its defect.
+def m_orthonormal(Y: np.ndarray, M, MY: np.ndarray | None = None) -> np.ndarray:
+    """Y with ``Y^T M Y = I`` (unconjugated) to second order in its defect
+    (``MY``: ``M @ Y`` if already formed).
 
     Two eigenvalues of a lossy pencil close together (relative gap g) leave
     their computed vectors M-orthogonal only to about eps / g. With ``Y^T M Y =
     I + E``, ``Y (I - E / 2)`` has a defect of order ``E^2``; each vector moves by
     about ``|E|``, within what those vectors are determined to."""
-    d = np.einsum("ij,ij->j", Y, M @ Y)
-    Y = Y / np.sqrt(d.astype(complex) if np.iscomplexobj(Y) else d)[None, :]
-    E = symmetric_part(Y.T @ (M @ Y)) - np.eye(Y.shape[1])
+    if MY is None:
+        MY = M @ Y
+    d = np.einsum("ij,ij->j", Y, MY)
+    s = np.sqrt(d.astype(complex) if np.iscomplexobj(Y) else d)[None, :]
+    Y, MY = Y / s, MY / s
+    E = symmetric_part(Y.T @ MY) - np.eye(Y.shape[1])
     return Y - 0.5 * (Y @ E)
 
 
