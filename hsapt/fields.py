@@ -18,6 +18,14 @@ HSAPT's (antiplane) core has the strain energy HSAPT has at these fields
 stresses produce), so ``lambda_n / T_nn`` (T from :func:`plane_mass`, modes
 normalised to HSAPT's own mass) is the Rayleigh quotient of the plane model at
 HSAPT's mode: to first order, the frequency the plane model gives that mode.
+
+The skins are shear-rigid in HSAPT; a plane skin is not. Their shear stresses,
+from each skin's equilibrium with its Euler-Bernoulli axial stress (zero on the
+outer face, the core's shear stress on the bonded one), carry the complementary
+energy of :func:`skin_shear_compliance`; the compliance it adds lowers a mode's
+``omega^2`` by about that energy over the mode's strain energy (Timoshenko's
+correction, for the section's shear carried through the skins and for each
+skin's own bending alike).
 """
 
 from __future__ import annotations
@@ -26,7 +34,7 @@ import numpy as np
 
 from .basis import gauss
 
-__all__ = ["core_displacements", "plane_mass"]
+__all__ = ["core_displacements", "plane_mass", "skin_shear_compliance"]
 
 
 def _faces(sol, x: np.ndarray) -> dict:
@@ -64,10 +72,8 @@ def plane_mass(sol) -> np.ndarray:
     the width) of the modes' plane fields: each skin ``u - z w'``, ``w``; the core
     as :func:`core_displacements`. Exact quadrature in depth; along the span, per
     element, exact for the products of the fields' polynomials."""
-    mesh, s, beam = sol.mesh, sol.section, sol.beam
-    xi, wi = gauss(mesh.p + 4)
-    x = (mesh.nodes[:-1, None] + 0.5 * (1 + xi[None, :]) * mesh.lengths[:, None]).ravel()
-    wx = (0.5 * wi[None, :] * mesh.lengths[:, None]).ravel()
+    s, beam = sol.section, sol.beam
+    x, wx = _span_quadrature(sol.mesh)
     f = _faces(sol, x)
     # the core field is a polynomial of degree 3 in depth: 4 points integrate its squares
     zg, zw = gauss(4)
@@ -89,3 +95,39 @@ def plane_mass(sol) -> np.ndarray:
     n = u.shape[0]
     T = T + rho_c * (gram(u.reshape(n, -1), wxz) + gram(w.reshape(n, -1), wxz))
     return beam.width * T
+
+
+def _span_quadrature(mesh, extra: int = 4):
+    """Gauss points and weights along the span, ``p + extra`` per element."""
+    xi, wi = gauss(mesh.p + extra)
+    x = (mesh.nodes[:-1, None] + 0.5 * (1 + xi[None, :]) * mesh.lengths[:, None]).ravel()
+    wx = (0.5 * wi[None, :] * mesh.lengths[:, None]).ravel()
+    return x, wx
+
+
+def skin_shear_compliance(sol) -> np.ndarray:
+    """Per mode, ``int tau_s^2 / G_s dA`` over both skins (times the width: twice
+    the complementary energy), tau_s the skins' shear stress in equilibrium with
+    their axial stress ``E (u - z w'')``, z from each skin's mid-line (downwards):
+
+    * top skin (outer face at z = -d/2):
+      ``tau_s = -E [u_t'' (z + d/2) - w_t''' (z^2 - d^2/4) / 2]``;
+    * bottom skin (outer face at z = +d/2):
+      ``tau_s = -E [u_b'' (z - d/2) - w_b''' (z^2 - d^2/4) / 2]``,
+
+    zero on each outer face and, by the skin's axial equilibrium, the core's
+    shear stress on the bonded one (statically: the skin's axial inertia is left
+    out). ``-Re(compliance) / (2 Re lambda)`` is the relative frequency
+    correction it makes to first order. With the real moduli (the skins' loss
+    factors are left out of this estimate)."""
+    beam = sol.beam
+    x, wx = _span_quadrature(sol.mesh)
+    zg, zw = gauss(3)  # tau_s^2 is of degree 4 through the skin
+    out = 0.0
+    for layer, u, w, outer in ((beam.top, "ut", "wt", -1.0), (beam.bottom, "ub", "wb", 1.0)):
+        d, E, G = layer.thickness, layer.material.E, layer.material.G
+        u2, w3 = sol.field(u, x, 2), sol.field(w, x, 3)
+        for z, wz in zip(0.5 * d * zg, 0.5 * d * zw):
+            tau = -E * (u2 * (z - outer * d / 2) - w3 * (z * z - d * d / 4) / 2)
+            out = out + (tau * tau * (wz / G)) @ wx
+    return beam.width * out

@@ -79,25 +79,38 @@ def test_the_mass_of_rigid_motions_and_of_the_linear_field():
     np.testing.assert_allclose(T, T.T, rtol=0, atol=1e-14)
 
 
-@pytest.mark.parametrize("beam", [thin_skinned(), asymmetric_heavy_core()], ids=["thin", "heavy"])
-def test_the_field_inertia_explains_hsapts_gap_to_the_exact_plane_model(beam):
+def stiff_thin_core():
+    """1.95 mm skins on a 3 mm, 360 MPa core: the skins carry much of the shear."""
+    return Beam("stiff", 1.0, 0.0625, Layer(AL, 1.953125e-3),
+                Layer(Material("core", 359816298.0, 0.0, 34.0, G=179908149.0), 3e-3),
+                Layer(AL, 1.953125e-3))
+
+
+@pytest.mark.parametrize("beam, left_max", [(thin_skinned(), 0.14), (asymmetric_heavy_core(), 0.6),
+                                            (stiff_thin_core(), 0.31)],
+                         ids=["thin", "heavy", "stiff"])
+def test_the_first_order_terms_explain_hsapts_gap_to_the_exact_plane_model(beam, left_max):
     """Cross-model, closed form: simply supported, plane stress, the exact plane
-    elasticity with HSAPT's own (antiplane) core (fem.exact). HSAPT's kinetic
-    energy is that of a core moving linearly between its faces; its modes' own
-    fields (quadratic w_c, cubic u_c) carry less. The Rayleigh quotient at those
-    fields, ``f_H / sqrt(T_nn)``, is the plane model's frequency to first order.
-    It has the sign of the gap between HSAPT and the exact solution; the rest is
-    mostly the core field's own relaxation under its inertia, which lowers the
-    frequency (the first mode of the thin-skinned beam lies 2.2e-7 above, a
-    skins' Poisson effect of this non-elliptic core model: none with nu = 0). On
-    the thin-skinned beam the first-order term is within 14 % of the gap in each
-    of the first four modes; on the 50 mm, 300 kg/m^3 core (gaps
-    0.2 to 3.5 %) it overshoots by 58 % of the gap, as the relaxation's own
-    order, ``(omega^2 rho_c c^2 / 10) (1 / G_c + 1 / E_c)`` times the core's mass
-    share, is then nearly the first-order term's (the property of
-    test_properties_modal allows that much)."""
+    elasticity with HSAPT's own (antiplane) core (fem.exact) against HSAPT, mode
+    by mode, and the two first-order terms computed from HSAPT's mode
+    (test_properties_modal.first_order_shift): the core field's inertia (HSAPT's
+    kinetic energy is that of a core moving linearly between its faces; the
+    mode's own field, quadratic w_c and cubic u_c, carries less) and the skins'
+    shear compliance (shear-rigid in HSAPT).
+
+    * On the thin-skinned soft core the inertia term is the gap (9e-6 to 3e-4),
+      to 4-13 % of it;
+    * on the 50 mm, 300 kg/m^3 core (gaps 0.2 to 3.5 %) it overshoots by up to
+      58 %: the core's field relaxes under its own inertia nearly as much;
+    * on the thin stiff core HSAPT lies above the plane model (gaps -1.6e-5 to
+      -2.3e-4), which the skins' shear explains to 28-30 %.
+
+    In every mode the sign is right and the remainder lies within the
+    allowance the property gives it (cross_model_bound)."""
+    from test_properties_modal import cross_model_bound, first_order_shift
+
     h = hsapt.solve(beam, SS, 6)
-    T = np.diag(plane_mass(h))
+    shift = first_order_shift(h)
     exact = [m for m in simply_supported_modes(beam, 1.5 * h.frequency_hz[-1], plane="stress",
                                                core="antiplane", n_max=4)
              if m.branch == 0 and m.n > 0]
@@ -105,9 +118,10 @@ def test_the_field_inertia_explains_hsapts_gap_to_the_exact_plane_model(beam):
     assert len(exact) == len(flex) == 4
     left = []
     for m, i in zip(exact, flex):
-        lam = h.eigenvalues[i]
-        first_order = np.sqrt((lam / T[i]).real / lam.real) - 1
         gap = m.frequency_hz / h.frequency_hz[i] - 1
-        assert gap > 0 and first_order > 0, (m.n, gap, first_order)
-        left.append(abs(first_order - gap) / gap)
-    assert max(left) < (0.14 if beam.name == "thin" else 0.6), left
+        assert gap * shift[i] > 0, (m.n, gap, shift[i])
+        left.append(abs(gap - shift[i]) / abs(gap))
+        skins, core = cross_model_bound(beam, m.n * np.pi / beam.length,
+                                        2 * np.pi * h.frequency_hz[i])
+        assert abs(gap - shift[i]) < skins + core, (m.n, gap, shift[i], skins, core)
+    assert max(left) < left_max, left

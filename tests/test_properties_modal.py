@@ -360,45 +360,48 @@ def test_rigid_mode_count_of_every_edge_pair():
 def cross_model_bound(beam: Beam, k: float, omega: float) -> tuple[float, float]:
     """``(skins, core)``: what may separate, in relative frequency, the exact
     solution of the plane model with HSAPT's (antiplane) core, plane stress, at
-    wavenumber k, from HSAPT's mode *once the first-order effect of the core's
-    field is taken out* (:func:`field_inertia_shift`; the FE mesh's own error is
-    estimated separately, see
-    :func:`test_hsapt_against_the_plane_model_with_the_antiplane_core`).
+    wavenumber k, from HSAPT's mode once the first-order effects below are taken
+    out (:func:`first_order_shift`; the FE mesh's own error is estimated
+    separately, see :func:`test_hsapt_against_the_plane_model_with_the_antiplane_core`).
 
-    Derivation (the skins' term written before any comparison was run). With
-    the antiplane core (sigma_xx = 0, sigma_yy = E_c eps_yy, tau = G_c gamma in
-    the core) and plane stress (a skin's axial modulus is E, as in a beam), the
-    two models share the core's constitutive law and the skins' axial
+    With the antiplane core (sigma_xx = 0, sigma_yy = E_c eps_yy, tau = G_c gamma
+    in the core) and plane stress (a skin's axial modulus is E, as in a beam),
+    the two models share the core's constitutive law and the skins' axial
     stiffness; they differ by
 
-    1. the skins' own bending: Euler-Bernoulli in HSAPT, a plane body in the
-       FE model, so the FE skin adds its transverse shear flexibility and its
-       rotary inertia. For a skin of thickness d bending at wavenumber k,
-       Timoshenko's correction of omega^2 is ``(k d)^2 / 12 (1 + E / (kappa
-       G))`` with kappa = 5/6, at most ``(k d)^2 (1 + 2.4 (1 + nu)) / 12``,
-       i.e. below ``0.35 (k d)^2`` for nu <= 0.33; weighted by the skin's share
-       of the flexural stiffness (<= 1): half of it in frequency. Bound:
-       ``skins = 0.2 (k d_max)^2``.
+    1. the skins: Euler-Bernoulli in HSAPT, plane bodies in the FE model, which
+       add their shear compliance and their rotary inertia. Both are computed
+       from the mode to first order: the skins' shear stresses in equilibrium
+       with their axial stresses (:func:`hsapt.fields.skin_shear_compliance`;
+       through them passes the part of the section's shear force the skins
+       carry, which on a thin stiff core is the larger part: 1.6e-4 of the
+       third mode of 1.95 mm skins on a 3 mm, 360 MPa core, where the estimate
+       below, written before any comparison for each skin's own bending, had
+       allowed 1.2e-4) and their rotary inertia (in the field's mass, item 2).
+       What remains is the skins' relaxation, of the order of each skin's own
+       Timoshenko correction, ``(k d)^2 / 12 (1 + E / (kappa G))`` in omega^2
+       with kappa = 5/6, below ``0.35 (k d)^2`` for nu <= 0.33: half of it in
+       frequency, ``skins = 0.2 (k d_max)^2``.
     2. the core's kinematics. HSAPT's stiffness is that of the core's field
        its stresses produce (quadratic w_c, cubic u_c: :mod:`hsapt.fields`),
        but its *inertia* that of displacements linear between the faces. The
        Rayleigh quotient of the plane model at the mode's own field corrects
-       that to first order (:func:`field_inertia_shift`, computed per mode:
-       1.5e-4 in the second mode of the thin-skinned free beam that the
-       estimate below, taken for the whole effect, had missed). What remains is
-       the field's relaxation under the core's own inertia: the core's inertia
-       against its transverse stiffness, of order ``omega^2 rho_c c^2 / (10
-       G_c)`` for the axial (shear) motion and ``omega^2 rho_c c^2 / (10 E_c)``
-       for the vertical, weighted by the core's share of the mass ``m_c / m``
-       (<= 1): in frequency ``core = (omega^2 rho_c c^2 / 20) (1 / G_c + 1 /
-       E_c) m_c / m``. An estimate, not a bound: against the exact solution
-       (``tests/test_hsapt_fields.py``) the remainder is 14 % of the first-order
-       term on the thin-skinned beam and 37 % on a 50 mm, 300 kg/m^3 core,
-       where ``core`` is about twice that remainder.
+       that to first order (1.5e-4 in the second mode of the thin-skinned free
+       beam that the estimate below, taken for the whole effect, had missed).
+       What remains is the field's relaxation under the core's own inertia:
+       the core's inertia against its transverse stiffness, of order
+       ``omega^2 rho_c c^2 / (10 G_c)`` for the axial (shear) motion and
+       ``omega^2 rho_c c^2 / (10 E_c)`` for the vertical, weighted by the
+       core's share of the mass ``m_c / m`` (<= 1): in frequency ``core =
+       (omega^2 rho_c c^2 / 20) (1 / G_c + 1 / E_c) m_c / m``.
 
-    Each side also allows 1e-6 for the HSAPT mesh's own error. The bound is
-    meaningful only where ``skins + core`` is small (a thin-skinned, long-wave
-    mode); the property compares the modes where it is below 3 %.
+    Estimates, not bounds: against the exact solution, simply supported
+    (``tests/test_hsapt_fields.py``), the remainders are 4-13 % of HSAPT's gap on
+    the thin-skinned beam, 28-30 % on the stiff core, up to 58 % on a 50 mm,
+    300 kg/m^3 core, and within ``skins + core`` on each. Each side also allows
+    1e-6 for the HSAPT mesh's own error. The bound is meaningful only where
+    ``skins + core`` is small (a thin-skinned, long-wave mode); the property
+    compares the modes where it is below 3 %.
     """
     d = max(beam.top.thickness, beam.bottom.thickness)
     skins = 0.2 * (k * d) ** 2
@@ -410,17 +413,22 @@ def cross_model_bound(beam: Beam, k: float, omega: float) -> tuple[float, float]
     return skins, core
 
 
-def field_inertia_shift(h) -> np.ndarray:
-    """Per mode, ``f / f_H - 1`` with f the frequency of the plane model's
-    Rayleigh quotient at the HSAPT mode's own plane field (:mod:`hsapt.fields`):
-    ``lambda_n / T_nn``, T the field's mass (unconjugated, the modes normalised to
-    HSAPT's mass), ``f = sqrt(Re(lambda_n / T_nn)) / (2 pi)``. Zero for the rigid
+def first_order_shift(h) -> np.ndarray:
+    """Per mode, the relative frequency difference of the plane model with HSAPT's
+    core from HSAPT's mode, to first order, computed from the mode itself
+    (:mod:`hsapt.fields`): the Rayleigh quotient at the mode's own plane field,
+    ``lambda_n / T_nn`` (T the field's mass, unconjugated, the modes normalised to
+    HSAPT's mass: ``sqrt(Re(lambda_n / T_nn) / Re lambda_n) - 1``), plus the skins'
+    shear compliance, ``-C_n / (2 lambda_n)`` (``C`` from
+    :func:`hsapt.fields.skin_shear_compliance`, real parts). Zero for the rigid
     modes."""
     T = np.diag(hsapt.fields.plane_mass(h))
+    C = hsapt.fields.skin_shear_compliance(h)
     lam = h.eigenvalues
     out = np.zeros(lam.size)
-    elastic = np.abs(lam.real) > 0
-    out[elastic] = np.sqrt((lam[elastic] / T[elastic]).real / lam[elastic].real) - 1.0
+    e = np.abs(lam.real) > 0
+    out[e] = (np.sqrt((lam[e] / T[e]).real / lam[e].real) - 1.0
+              - 0.5 * C[e].real / lam[e].real)
     return out
 
 
@@ -444,10 +452,19 @@ def field_inertia_shift(h) -> np.ndarray:
          edges=("free", "free"), n=6)  # nightly: a paired FE mode rose by 0.25 % when the span
 # was refined, amid the spurious core modes (from 550 Hz on the default mesh, 298 Hz on the
 # refined one): only the modes below their onset are compared now
+@example(beam=Beam("generated", 1.0, 0.0625,
+                   Layer(Material("aluminium", 70e9, 0.33, 2700.0, G=26315789473.684208),
+                         0.001953125),
+                   Layer(Material("core", 359816298.0, 0.0, 34.0, G=179908149.0), 0.003),
+                   Layer(Material("aluminium", 70e9, 0.33, 2700.0, G=26315789473.684208),
+                         0.001953125)),
+         edges=("free", "free"), n=3)  # nightly: 1.2e-4 below HSAPT in the third mode, at the
+# skins' estimate; the skins' shear compliance, now computed (1.6e-4), explains it
 def test_hsapt_against_the_plane_model_with_the_antiplane_core(beam, edges, n):
     """The flexural modes that pair by MAC (>= 0.99 on the deflections) agree
-    in frequency, once the first-order effect of the core field's inertia is
-    taken out (f_H (1 + s), s from :func:`field_inertia_shift`), within
+    in frequency, once the first-order effects of the core field's inertia and
+    of the skins' shear compliance are taken out (f_H (1 + s), s from
+    :func:`first_order_shift`), within
     :func:`cross_model_bound` plus the FE mesh's error.
 
     The FE model is conforming, so its frequencies are upper bounds of the
@@ -499,7 +516,7 @@ def against_the_antiplane_model(beam, edges, n, record):
     w2 = f2.skin_shapes(x).stacked(("w_t", "w_b"))
     coarse = {p.i: p.j for p in pair_modes(h, f1)}
     onset = min(spurious_onset(h, f) for f in (f1, f2))
-    shift = field_inertia_shift(h)
+    shift = first_order_shift(h)
     floor_h, floor_1, floor_2 = (0.5 * rounding_floor(s) for s in (h, f1, f2))
     r = rigid_count(edges)
     compared = 0
