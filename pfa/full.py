@@ -41,8 +41,8 @@ from dataclasses import dataclass
 
 import numpy as np
 import scipy.sparse as sp
-import scipy.sparse.linalg as spla
 
+from sandwich.linsolve import symmetric_solve
 from sandwich.systems import BeamStage, IsolatorSet, MachineSet, System
 from hsapt import Mesh, Section
 
@@ -108,7 +108,7 @@ class FullModel:
         D = sp.diags(d)
         As = (D @ A @ D).tocsc()
         rhs = np.concatenate([self.f_ext, np.zeros(self.n_constraints)]) * d
-        return d * spla.splu(As).solve(rhs)
+        return d * symmetric_solve(As, rhs)
 
 
 def beam_mesh(stage: BeamStage, elements: int = DEFAULT_ELEMENTS,

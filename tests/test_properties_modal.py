@@ -569,3 +569,19 @@ def test_the_antiplane_bound_on_a_thin_skinned_free_beam():
     events = []
     against_the_antiplane_model(b, ("free", "free"), 4, record=events.append)
     assert "flexural modes compared: 4" in events
+
+
+@pytest.mark.xfail(strict=True, reason=(
+    "open: a remainder the first-order terms leave, 1.77e-5 on this free-free beam (1.08 mm "
+    "skins, 23.4 mm core of 100 MPa) where cross_model_bound allows 1.48e-5; with the skins' "
+    "nu = 0 it is -9e-7. A skins' Poisson effect: on simply supported beams against the exact "
+    "plane solution it is first order in k d, proportional to the skins' share of the mass, "
+    "independent of E_c, growing with G_c / E_s and the core's depth, about 0.004-0.008 k d "
+    "times that share for nu = 0.3. Not yet derived, so not allowed for (found by the nightly "
+    "Hypothesis profile)"))
+def test_the_antiplane_bound_on_a_poisson_remainder():
+    al = Material("aluminium", 70e9, 0.33, 2700.0, G=26315789473.684208)
+    b = Beam("generated", 1.0, 0.0625, Layer(al, 0.00107740179064118),
+             Layer(Material("core", 100181347.0, 0.0, 30.0, G=50090673.5), 0.0234375),
+             Layer(al, 0.00107740179064118))
+    against_the_antiplane_model(b, ("free", "free"), 1, record=lambda text: None)

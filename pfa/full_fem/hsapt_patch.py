@@ -11,6 +11,7 @@ import math
 import numpy as np
 import scipy.sparse as sp
 
+from sandwich.linsolve import equilibrate, symmetric_solve
 from sandwich.systems import BeamStage, System
 
 from ..power import PowerResult
@@ -31,8 +32,6 @@ def hsapt_port_receptance(stage: BeamStage, frequency_hz, *, patch: float | None
     other differences. The mesh is :func:`pfa.full.beam_mesh`'s rule with the
     patch edges as extra cuts.
     """
-    import scipy.sparse.linalg as spla
-
     from hsapt import Mesh, Section
 
     from fem.ports import patch_extent
@@ -77,7 +76,10 @@ def hsapt_port_receptance(stage: BeamStage, frequency_hz, *, patch: float | None
     f = np.atleast_1d(np.asarray(frequency_hz, float))
     out = np.empty((f.size, R.shape[0], R.shape[0]), complex)
     for k, w in enumerate(2 * np.pi * f):
-        out[k] = R @ spla.splu((K - w ** 2 * M).tocsc()).solve(B)
+        A = (K - w ** 2 * M).tocsc()
+        d = equilibrate(A)  # unscaled, A's condition number is about 1e22 (Pa against m)
+        D = sp.diags(d)
+        out[k] = R @ (d[:, None] * symmetric_solve((D @ A @ D).tocsc(), d[:, None] * B))
     return out
 
 
