@@ -19,7 +19,7 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-__all__ = ["equilibrate", "symmetric_solve", "BACKWARD_ERROR"]
+__all__ = ["equilibrate", "symmetric_solve", "DynamicStiffness", "BACKWARD_ERROR"]
 
 #: Largest normwise backward error ``|A x - b| / (|A| |x| + |b|)`` (infinity
 #: norms, per column) accepted from the diagonal-pivot factorization.
@@ -33,6 +33,39 @@ def equilibrate(A: sp.spmatrix) -> np.ndarray:
     return 1.0 / np.sqrt(np.where(diag > 0, diag, 1.0))
 
 
+class DynamicStiffness:
+    """``K - omega^2 M`` of a sweep, equilibrated, on one sparsity pattern.
+
+    ``equilibrated(omega)`` gives ``(D A D, d)`` (CSC; :func:`equilibrate`), formed
+    on the pattern of ``K + M`` by scaling its entries: no sparse products or
+    conversions per frequency.
+    """
+
+    def __init__(self, K: sp.spmatrix, M: sp.spmatrix):
+        Kc, Mc = sp.coo_matrix(K), sp.coo_matrix(M)
+        n = Kc.shape[0]
+        # the union of the two patterns, column-major (CSC order)
+        keys = np.concatenate([Kc.col.astype(np.int64) * n + Kc.row,
+                               Mc.col.astype(np.int64) * n + Mc.row])
+        pattern, where = np.unique(keys, return_inverse=True)
+        self.K = np.zeros(pattern.size, dtype=np.result_type(Kc.dtype, float))
+        self.M = np.zeros(pattern.size, dtype=np.result_type(Mc.dtype, float))
+        np.add.at(self.K, where[:Kc.nnz], Kc.data)
+        np.add.at(self.M, where[Kc.nnz:], Mc.data)
+        self.shape = Kc.shape
+        self.cols, self.indices = np.divmod(pattern, n)
+        self.indptr = np.concatenate([[0], np.cumsum(np.bincount(self.cols, minlength=n))])
+        self.diag = np.flatnonzero(self.indices == self.cols)
+
+    def equilibrated(self, omega: float) -> tuple[sp.csc_matrix, np.ndarray]:
+        data = self.K - omega ** 2 * self.M
+        a = np.zeros(self.shape[0])
+        a[self.indices[self.diag]] = np.abs(data[self.diag])
+        d = 1.0 / np.sqrt(np.where(a > 0, a, 1.0))
+        scaled = data * d[self.indices] * d[self.cols]
+        return sp.csc_matrix((scaled, self.indices, self.indptr), shape=self.shape), d
+
+
 def symmetric_solve(A: sp.spmatrix, B: np.ndarray) -> np.ndarray:
     """``A^-1 B`` for a sparse symmetric A (complex symmetric allowed), best
     equilibrated (:func:`equilibrate`).
@@ -44,7 +77,7 @@ def symmetric_solve(A: sp.spmatrix, B: np.ndarray) -> np.ndarray:
     >>> bool(np.allclose(A @ x, [1.0, 2.0, 3.0]))
     True
     """
-    A = sp.csc_matrix(A)
+    A = A if sp.isspmatrix_csc(A) else sp.csc_matrix(A)
     B = np.asarray(B)
     dtype = np.result_type(A.dtype, B.dtype)
     try:
@@ -62,7 +95,7 @@ def _backward_error(A, X, B) -> float:
     X2 = X.reshape(X.shape[0], -1)
     B2 = B.reshape(B.shape[0], -1)
     R = A @ X2 - B2
-    norm_A = float(abs(A).sum(axis=1).max())
+    norm_A = float(np.bincount(A.indices, np.abs(A.data), minlength=A.shape[0]).max())
     num = np.abs(R).max(axis=0)
     den = norm_A * np.abs(X2).max(axis=0) + np.abs(B2).max(axis=0)
     if not np.all(np.isfinite(num)):

@@ -11,7 +11,7 @@ import math
 import numpy as np
 import scipy.sparse as sp
 
-from sandwich.linsolve import equilibrate, symmetric_solve
+from sandwich.linsolve import DynamicStiffness, symmetric_solve
 from sandwich.systems import BeamStage, System
 
 from ..power import PowerResult
@@ -75,11 +75,10 @@ def hsapt_port_receptance(stage: BeamStage, frequency_hz, *, patch: float | None
     B = R.T.toarray().astype(complex)
     f = np.atleast_1d(np.asarray(frequency_hz, float))
     out = np.empty((f.size, R.shape[0], R.shape[0]), complex)
+    Z = DynamicStiffness(K, M)
     for k, w in enumerate(2 * np.pi * f):
-        A = (K - w ** 2 * M).tocsc()
-        d = equilibrate(A)  # unscaled, A's condition number is about 1e22 (Pa against m)
-        D = sp.diags(d)
-        out[k] = R @ (d[:, None] * symmetric_solve((D @ A @ D).tocsc(), d[:, None] * B))
+        As, d = Z.equilibrated(w)  # unscaled, the condition number is about 1e22 (Pa against m)
+        out[k] = R @ (d[:, None] * symmetric_solve(As, d[:, None] * B))
     return out
 
 
