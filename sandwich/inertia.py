@@ -11,10 +11,12 @@ By Sylvester's law of inertia the number of eigenvalues of a pencil
   (:func:`block_negative_count`) has the Schur complements
   ``S_1 = A_11``, ``S_(i+1) = A_(i+1,i+1) - A_(i,i+1)^T S_i^-1 A_(i,i+1)``
   as its diagonal blocks, so that (Haynsworth's inertia additivity)
-  ``inertia(A) = sum_i inertia(S_i)``; each ``S_i`` is counted by a dense
-  Bunch-Kaufman factorization, pivoting within the block. Dense level-3
-  BLAS on blocks of about a hundred: on the 600 x 48 q4 mesh (58,898
-  unknowns, kd = 101) about half the time of SuperLU on the same band.
+  ``inertia(A) = sum_i inertia(S_i)``; each ``S_i`` is counted by a Cholesky
+  factorization where it is positive definite (its success proves it; at a
+  cut among the lowest modes nearly every block is), else by a dense
+  Bunch-Kaufman one, pivoting within the block. Dense level-3 BLAS on blocks
+  of about a hundred: on the 600 x 48 q4 mesh (58,898 unknowns, kd = 101)
+  0.21 s, about the shift-invert's banded Cholesky (0.14-0.22 s).
 * Sparse without an order: SuperLU in its symmetric mode with diagonal
   pivots (``A = P^T L D L^T P``, ``U = D L^T``), counting the negative
   diagonal entries of U; a factorization that pivoted off the diagonal is
