@@ -235,13 +235,18 @@ def reduce_beam(fb: FeBeam, fmin: float, fmax: float, *, tol: float = 1e-12,
         T = np.linalg.qr(np.hstack([B, KV, MV]), mode="r").astype(complex)
         Tv = np.linalg.qr(V, mode="r").astype(complex)
         P = B.shape[1]
-        rr = 1.0 / (lam[None, :] - w2[:, None])
-        Y = np.einsum("kn,fn,pn->fkp", X, rr, phi.T)
-        C = np.concatenate([np.broadcast_to(np.eye(P), (cand.size, P, P)), -Y,
-                            w2[:, None, None] * Y], axis=1)
-        rho = np.linalg.norm(T @ C, axis=(1, 2))
-        x = np.linalg.norm(Tv @ Y, axis=(1, 2))
-        return cand, rho / ((normK + w2 * normM) * x + Bn)
+        # an elastic reduced model's own natural frequencies are candidates: there its
+        # response is infinite (1 / 0), a residual of inf, so that the next expansion
+        # point goes there (numpy's nan from inf / inf would be read as no residual)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            rr = 1.0 / (lam[None, :] - w2[:, None])
+            Y = np.einsum("kn,fn,pn->fkp", X, rr, phi.T)
+            C = np.concatenate([np.broadcast_to(np.eye(P), (cand.size, P, P)), -Y,
+                                w2[:, None, None] * Y], axis=1)
+            rho = np.linalg.norm(T @ C, axis=(1, 2))
+            x = np.linalg.norm(Tv @ Y, axis=(1, 2))
+            res = rho / ((normK + w2 * normM) * x + Bn)
+        return cand, np.where(np.isfinite(res), res, np.inf)
 
     for f0 in (fmin, math.sqrt(fmin * fmax), fmax):
         add(f0)
