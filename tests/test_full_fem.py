@@ -230,6 +230,7 @@ def test_default_mesh_rule(system):
     assert full_fem.default_mesh(raft, 100.0, patch=0.002) == (300, 1, 4)
 
 
+@pytest.mark.slow  # the whole Fig. 5 FE comparison, 11 s: the slow tier
 def test_fig5_study_quantifies_the_differences(system):
     # The comparison the report's Fig. 5 study reads, on the shipped grid's
     # range with 200 points. What is asserted are identities and the

@@ -3,6 +3,8 @@
 import json
 import shutil
 
+import pytest
+
 from cases.loader import CASES_DIR
 
 
@@ -15,6 +17,7 @@ def by_check(summary):
     return out
 
 
+@pytest.mark.slow  # a whole case file run from the CLI (10-17 s): the slow tier
 def test_material_template_gives_a_report_without_code(tmp_path, cli):
     case = tmp_path / "my_case.toml"
     shutil.copy(CASES_DIR / "templates" / "sandwich_beam.toml", case)
@@ -50,6 +53,7 @@ def test_material_template_with_an_elastic_beam(tmp_path, cli):
     assert "loss_factors" not in checks and len(checks["frequencies"]) >= 8
 
 
+@pytest.mark.slow  # a whole case file run from the CLI (10-17 s): the slow tier
 def test_section4_method_checks_pass_and_claims_are_reported(tmp_path, cli):
     out = tmp_path / "report"
     code, stdout, _ = cli("run", CASES_DIR / "section4_raft.toml", "--out", out, "--quick",
@@ -73,6 +77,7 @@ def test_section4_method_checks_pass_and_claims_are_reported(tmp_path, cli):
     assert (out / "figures" / "fig5.png").exists()
 
 
+@pytest.mark.slow  # a whole case file run from the CLI (10-17 s): the slow tier
 def test_appendix_b_quick_run(tmp_path, cli):
     out = tmp_path / "report"
     code, stdout, _ = cli("run", CASES_DIR / "appendix_b.toml", "--out", out, "--quick",
