@@ -160,7 +160,8 @@ def lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int, massless: np.ndarray, *
         def elastic_below(cut):
             lam_e, Phi, _ = lowest_complete(elastic_solver(), count_below(cut) - n_zero,
                                             count_below=count_below, eta_max=0.0,
-                                            n_rigid=n_zero, available=available)
+                                            n_rigid=n_zero, available=available,
+                                            first_extra=0)
             Phi = Phi.real
             return lam_e.real, Phi / np.sqrt(np.einsum("ij,ij->j", Phi, Ms @ Phi))
 
@@ -191,9 +192,13 @@ def lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int, massless: np.ndarray, *
 
         fallback = projection if is_complex else None
         try:
+            # _Sparse gives two pairs past the m asked for, which place the first cut:
+            # no extra candidates besides them for an elastic pencil, and two fewer than
+            # lowest_complete's default for a lossy one
             lam, X, cert = lowest_complete(solve, k, count_below=count_below, eta_max=eta_max,
                                            n_rigid=n_zero, available=available, fallback=fallback,
-                                           computed_coupling=True)
+                                           computed_coupling=True,
+                                           first_extra=1 + k // 10 if is_complex else 0)
             lam, X = rayleigh_ritz(Ks, Ms, X, lam)
         except IncompleteSpectrum:
             # loss factors too large for any gap of the spectrum (a core with eta = 0.5):
