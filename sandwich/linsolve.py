@@ -5,7 +5,7 @@ frequency: SuperLU in its symmetric mode (minimum degree on ``A + A^T``,
 diagonal pivots) has the fill of a symmetric factorization, a third to a half
 of what SuperLU's default (COLAMD, partial pivoting) leaves on these matrices,
 and factorises 1.5-3 times faster. Diagonal pivots need an equilibrated matrix
-(:func:`equilibrate`: HSAPT's unknowns, displacements and a core shear stress
+(``D A D`` of unit diagonal, :class:`DynamicStiffness`: HSAPT's unknowns, displacements and a core shear stress
 in Pa, differ by many orders of magnitude; unscaled its ``K - omega^2 M`` has a
 condition number of 1e22, equilibrated of about 3e4), and a small pivot, near
 a resonance of an indefinite matrix, could still lose accuracy: each solve's
@@ -19,25 +19,19 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-__all__ = ["equilibrate", "symmetric_solve", "DynamicStiffness", "BACKWARD_ERROR"]
+__all__ = ["symmetric_solve", "DynamicStiffness", "BACKWARD_ERROR"]
 
 #: Largest normwise backward error ``|A x - b| / (|A| |x| + |b|)`` (infinity
 #: norms, per column) accepted from the diagonal-pivot factorization.
 BACKWARD_ERROR = 1e-12
 
 
-def equilibrate(A: sp.spmatrix) -> np.ndarray:
-    """``d`` with ``D A D`` (``D = diag(d)``) of unit diagonal where A's is nonzero:
-    ``d_i = |A_ii|^(-1/2)``, 1 on a zero diagonal entry."""
-    diag = np.abs(A.diagonal())
-    return 1.0 / np.sqrt(np.where(diag > 0, diag, 1.0))
-
-
 class DynamicStiffness:
     """``K - omega^2 M`` of a sweep, equilibrated, on one sparsity pattern.
 
-    ``equilibrated(omega)`` gives ``(D A D, d)`` (CSC; :func:`equilibrate`), formed
-    on the pattern of ``K + M`` by scaling its entries: no sparse products or
+    ``equilibrated(omega)`` gives ``(D A D, d)`` (CSC), ``D = diag(d)``,
+    ``d_i = |A_ii|^(-1/2)`` (1 where ``A_ii = 0``): a unit diagonal. Formed on the
+    pattern of ``K + M`` by scaling its entries: no sparse products or
     conversions per frequency.
     """
 
@@ -68,7 +62,7 @@ class DynamicStiffness:
 
 def symmetric_solve(A: sp.spmatrix, B: np.ndarray) -> np.ndarray:
     """``A^-1 B`` for a sparse symmetric A (complex symmetric allowed), best
-    equilibrated (:func:`equilibrate`).
+    equilibrated (:class:`DynamicStiffness`).
 
     Examples
     --------
@@ -77,7 +71,7 @@ def symmetric_solve(A: sp.spmatrix, B: np.ndarray) -> np.ndarray:
     >>> bool(np.allclose(A @ x, [1.0, 2.0, 3.0]))
     True
     """
-    A = A if sp.isspmatrix_csc(A) else sp.csc_matrix(A)
+    A = A if getattr(A, "format", None) == "csc" else sp.csc_matrix(A)
     B = np.asarray(B)
     dtype = np.result_type(A.dtype, B.dtype)
     try:
