@@ -15,7 +15,8 @@ mass Gram matrix of the modes' own fields instead: Euler-Bernoulli skins with
 their rotary inertia, and the core's field above. The plane model with
 HSAPT's (antiplane) core has the strain energy HSAPT has at these fields
 (the core's mixed functional equals the core's strain energy at the field its
-stresses produce), so ``lambda_n / T_nn`` (T from :func:`plane_mass`, modes
+stresses produce; exactly for the continuous solution, to the mesh's error for
+the discrete one, whose tau_c' jumps at the nodes), so ``lambda_n / T_nn`` (T from :func:`plane_mass`, modes
 normalised to HSAPT's own mass) is the Rayleigh quotient of the plane model at
 HSAPT's mode: to first order, the frequency the plane model gives that mode.
 
