@@ -61,20 +61,17 @@ def test_a_zero_pivot_falls_back_to_partial_pivoting():
 
 def test_hsapt_port_receptance_against_a_dense_solve(monkeypatch):
     """The untruncated HSAPT port receptance (point ports and 10 mm patches) of the
-    Section 4 base at three frequencies, one near a resonance, against a dense
-    solve of the same equilibrated system: to 1e-10 of its largest entry (the
-    system unscaled has a condition number of about 1e22)."""
+    Section 4 base at three frequencies against a dense solve of the same
+    equilibrated system: to 1e-10 of its largest entry (the system unscaled has a
+    condition number of about 1e22)."""
     import cases.systems  # noqa: F401  (registers the case's systems section)
+    import pfa.full_fem.hsapt_patch as hp
     from cases.loader import CASES_DIR, load_case
-
-    from pfa.full_fem.hsapt_patch import hsapt_port_receptance
 
     system = list(load_case(CASES_DIR / "section4_raft.toml").sections["systems"].values())[0]
     base = [s for s in system.stages if hasattr(s, "beam")][-1]
     f = np.array([7.0, 212.0, 640.0])
-    import pfa.full_fem.hsapt_patch as hp
-
-    H = {patch: hsapt_port_receptance(base, f, patch=patch) for patch in (None, 0.010)}
+    H = {patch: hp.hsapt_port_receptance(base, f, patch=patch) for patch in (None, 0.010)}
     monkeypatch.setattr(hp, "symmetric_solve", lambda A, B: np.linalg.solve(A.toarray(), B))
     for patch, h in H.items():
         ref = hp.hsapt_port_receptance(base, f, patch=patch)
