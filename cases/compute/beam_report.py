@@ -94,6 +94,8 @@ class BeamReport(StudyType):
     def compute(self, case: Case, spec, ctx: RunContext) -> tuple[StudyResult, list[FigureSpec]]:
         """The quantities and one table per edge condition, and the figure specs."""
         import pandas as pd  # (loaded when a study runs, not when a case is read)
+        from hsapt.solver import halved_nodes
+
         from .. import cache as cached
         from .femcfg import fem_solve
 
@@ -113,8 +115,6 @@ class BeamReport(StudyType):
         shapes_done = False
         for edges in p.bcs:
             bc = edges_text(edges)
-            from hsapt.solver import halved_nodes
-
             hs = cached.hsapt_solve(beam, edges, p.modes)
             ne, deg = hs.discretization["elements"], hs.discretization["degree_w"]
             small = hs.discretization["smallest_element_m"]
