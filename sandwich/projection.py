@@ -35,7 +35,8 @@ import scipy.linalg as sla
 
 from .inertia import IncompleteSpectrum
 
-__all__ = ["PROJECTION_LIMIT", "projection_count", "projection_cuts", "coupling_matrix", "KeptModes"]
+__all__ = ["PROJECTION_LIMIT", "projection_count", "projection_cuts", "coupling_matrix", "KeptModes",
+           "frobenius_norms"]
 
 #: The sampled projection bound must stay below this (:func:`projection_count`).
 PROJECTION_LIMIT = 0.8
@@ -141,8 +142,9 @@ def projection_count(P11: np.ndarray, lam_elastic: np.ndarray, mu: float, eta_ma
     cut needs a relative clearance of about ``eta_max^2 / 4`` from the
     spectrum, where the plain continuation (:func:`crossing_bound`) needs
     ``eta_max / 2``; with ``Gamma`` computed (:func:`coupling_matrix`) the
-    smaller of the two bounds is taken. The norm (its 2-norm, or where that
-    suffices the bound ``sqrt(||G||_1 ||G||_inf)``) is sampled at the imaginary
+    smaller of the two bounds is taken. The norm (an upper bound of it: the
+    Frobenius norm, at every point at once, :func:`frobenius_norms`; where that
+    is not below the limit, ``sqrt(||G||_1 ||G||_inf)``, then the 2-norm) is sampled at the imaginary
     parts of the spectrum of ``P11`` (where it peaks) and at points each a fifth
     of its distance to that spectrum past the one before; between two such points
     the resolvent of a normal ``P11`` grows by at most ``1 / (1 - 1/5) = 1.25``,
@@ -184,29 +186,34 @@ def projection_count(P11: np.ndarray, lam_elastic: np.ndarray, mu: float, eta_ma
                                          "projection count")
             s_grid.append(min(top, s_grid[-1] + step))
         s_grid = np.unique(np.concatenate([s_grid, np.clip(d.imag, 0.0, top)]))
-    # the peaks first (the imaginary parts of the eigenvalues nearest the cut), so that a
-    # cut that fails fails at once
-    if d.size:
-        peaks = np.clip(d.imag[np.argsort(np.abs(d.real - mu))], 0.0, top)
-        s_grid = np.concatenate([peaks[:4], np.setdiff1d(s_grid, peaks[:4])])
     ratio = lam_next / (lam_next - mu)
-    bound = 0.0
-    for s in s_grid:
-        inv = 1.0 / (d - (mu + 1j * s))
-        here = math.inf
-        for lf, rt, c in sides:
-            A = (lf * inv[None, :]) @ rt
+    s_grid = np.asarray(s_grid, dtype=float)
+    inv_all = 1.0 / (d[None, :] - (mu + 1j * s_grid[:, None]))
+    # first, at every point at once, each side's Frobenius bound (:func:`frobenius_norms`); only
+    # a point where that is not below the limit forms A (the 1-inf bound, then the 2-norm)
+    fro = [frobenius_norms(lf, rt, inv_all) * c * ratio for lf, rt, c in sides]
+    # the point's bound is the least of its sides' (any side's bound below the limit closes
+    # it): only where every side's Frobenius bound fails are the sides refined, in the order
+    # of those bounds, until one is below the limit
+    here = np.min(np.stack(fro), axis=0)
+    for p in np.flatnonzero(here >= PROJECTION_LIMIT):
+        for side in np.argsort([f[p] for f in fro], kind="stable"):
+            lf, rt, c = sides[side]
+            A = (lf * inv_all[p][None, :]) @ rt
             G = np.abs(A)
             # the 1-inf bound of the 2-norm where it suffices, the 2-norm itself where not
-            here = min(here, math.sqrt(float(G.sum(axis=0).max() * G.sum(axis=1).max())) * c * ratio)
-            if here >= PROJECTION_LIMIT:
+            value = math.sqrt(float(G.sum(axis=0).max() * G.sum(axis=1).max())) * c * ratio
+            if value >= PROJECTION_LIMIT:
                 top_sv = sla.eigh(A.conj().T @ A, eigvals_only=True, subset_by_index=[
                     A.shape[0] - 1, A.shape[0] - 1], check_finite=False)[0]
-                here = min(here, math.sqrt(max(float(top_sv), 0.0)) * c * ratio)
-        bound = max(bound, here)
-        if not bound < PROJECTION_LIMIT:
-            raise IncompleteSpectrum(f"the projection bound is {bound:.3g} "
+                value = min(value, math.sqrt(max(float(top_sv), 0.0)) * c * ratio)
+            here[p] = min(here[p], value)
+            if here[p] < PROJECTION_LIMIT:
+                break
+        else:
+            raise IncompleteSpectrum(f"the projection bound is {here[p]:.3g} "
                                      f"(>= {PROJECTION_LIMIT}) at the cut")
+    bound = float(np.max(here)) if here.size else 0.0
     detail = {"projected_modes": int(lam1.size),
               "projection_hz": math.sqrt(lam_next) / (2 * math.pi),
               "projection_bound": float(bound), "eta_max": eta_max}
@@ -215,27 +222,62 @@ def projection_count(P11: np.ndarray, lam_elastic: np.ndarray, mu: float, eta_ma
     return count, detail
 
 
-def projection_cuts(r: np.ndarray, mu: float, eta_max: float) -> list[float]:
+def frobenius_norms(left: np.ndarray, right: np.ndarray, inv: np.ndarray) -> np.ndarray:
+    """An upper bound of ``||left diag(inv[p]) right||_F`` for every row ``p`` of ``inv``.
+
+    ``||A||_F^2 = inv^H H inv`` with ``H = (left^H left) o conj(right right^H)``, the
+    Hadamard product of two Gram matrices (positive semi-definite, by Schur's product
+    theorem): ``O(n^2)`` a row, where forming ``A`` is ``O(n^3)``. The quadratic form's
+    rounding, at most a few ``n eps |inv|^T |H| |inv|``, is added, so that cancellation
+    cannot take the result below the norm.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> rng = np.random.default_rng(1)
+    >>> L, R = rng.normal(size=(2, 4, 3)) + 1j * rng.normal(size=(2, 4, 3))
+    >>> R = R.T
+    >>> inv = rng.normal(size=(2, 3)) + 0j
+    >>> direct = [np.linalg.norm((L * row[None, :]) @ R) for row in inv]
+    >>> bool(np.allclose(frobenius_norms(L, R, inv), direct, rtol=1e-12))
+    True
+    """
+    H = (left.conj().T @ left) * (right @ right.conj().T).conj()
+    quad = np.einsum("pj,pj->p", inv.conj(), inv @ H.T).real
+    mag = np.abs(inv)
+    slack = 8 * H.shape[0] * np.finfo(float).eps * np.einsum("pj,pj->p", mag, mag @ np.abs(H).T)
+    return np.sqrt(np.clip(quad, 0.0, None) + slack)
+
+
+def projection_cuts(r: np.ndarray, mu: float, eta_max: float, computed: bool = False) -> list[float]:
     """The ``lam_next`` to try for the projection count at ``mu``, fewest modes first.
 
     Every elastic mode below ``lam_next`` is solved for and projected on, and
     the bound of :func:`projection_count` grows as ``lam_next / (lam_next - mu)``
     times ``g``, about ``max lam / |lam - mu|`` over the candidates ``r`` (real
-    parts). The lower of ``1.25 mu``, ``1.5 mu`` whose predicted bound is below
+    parts), times the coupling. With its worst case ``(eta_max / 2)^2`` the
+    lowest of ``1.1 mu``, ``1.25 mu``, ``1.5 mu`` whose predicted bound is below
     half of :data:`PROJECTION_LIMIT` comes first; ``2 mu`` is the fall-back.
+    With the coupling computed (``computed``; :func:`coupling_matrix`), which
+    cannot be predicted before the modes are solved for and is mostly far below
+    its worst case, ``1.1 mu``, ``1.5 mu``, ``2 mu``: the elastic solve of a
+    projection covers a tenth more of the spectrum than the cut, not twice it.
 
     Examples
     --------
-    >>> projection_cuts(np.array([1.0, 1.2, 2.0]), 1.5, 0.05)  # far from the cut
-    [1.875, 3.0]
-    >>> projection_cuts(np.array([1.0, 1.499, 2.0]), 1.5, 0.05)  # near it
+    >>> def cuts(*a): return [round(c, 9) for c in projection_cuts(*a)]
+    >>> cuts(np.array([1.0, 1.2, 2.0]), 1.5, 0.05)  # far from the cut
+    [1.65, 3.0]
+    >>> cuts(np.array([1.0, 1.499, 2.0]), 1.5, 0.05)  # near it
     [3.0]
+    >>> cuts(np.array([1.0, 1.499, 2.0]), 1.5, 0.05, True)  # the coupling computed
+    [1.65, 2.25, 3.0]
     """
+    if computed:
+        return [1.1 * mu, 1.5 * mu, 2.0 * mu]
     r = np.asarray(r, dtype=float)
     g = float(np.max(r / np.abs(r - mu))) if r.size else 1.0
-    for c in (1.25, 1.5):
+    for c in (1.1, 1.25, 1.5):
         if g * (0.5 * eta_max) ** 2 * c / (c - 1.0) < 0.5 * PROJECTION_LIMIT:
             return [c * mu, 2.0 * mu]
     return [2.0 * mu]
-
-

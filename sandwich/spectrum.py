@@ -402,7 +402,8 @@ def _projection(r: np.ndarray, k: int, n_rigid: int, eta_max: float, fallback, c
             missed = IncompleteSpectrum("the loss factors are too large for the gaps of the "
                                         "spectrum, even for the projection count")
             continue
-        cuts = projection_cuts(r, mu, eta_max) + ([3.0 * mu, 5.0 * mu] if computed_coupling else [])
+        cuts = projection_cuts(r, mu, eta_max, computed_coupling) + (
+            [3.0 * mu, 5.0 * mu] if computed_coupling else [])
         for lam_next in cuts:
             try:
                 count, detail = fallback(mu, lam_next)

@@ -6,7 +6,8 @@ import importlib
 import pytest
 
 MODULES = ["fem", "fem.mesh", "fem.constitutive", "fem.eigen", "fem.exact", "fem.convergence",
-           "fem.solver", "sandwich.inertia", "sandwich.spectrum", "sandwich.lazy"]
+           "fem.solver", "sandwich.inertia", "sandwich.spectrum", "sandwich.lazy",
+           "sandwich.projection"]
 
 
 @pytest.mark.parametrize("name", MODULES)

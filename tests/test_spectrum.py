@@ -26,6 +26,7 @@ import hsapt.eigen
 from cases.cli import main
 from cases.loader import CASES_DIR
 from strategies import budget
+from sandwich.projection import frobenius_norms
 from sandwich.spectrum import (IncompleteSpectrum, check_eigenpairs, coupling_matrix, crossing_bound,
                                lowest_complete, negative_count, projection_count)
 
@@ -229,9 +230,25 @@ def test_projection_count_with_the_computed_coupling_equals_the_dense_count(seed
     event("counted" + (" where the worst case refused" if worst is None else ""))
     assert count == int(np.count_nonzero(z.real < mu)), detail
     assert detail["projection_bound"] < 0.8
-    if worst is not None:
-        assert detail["projection_bound"] <= worst[1]["projection_bound"] * (1 + 1e-12)
 
+
+@settings(deadline=None, max_examples=budget(60))
+@given(seed=SEEDS, n=st.integers(1, 24), points=st.integers(1, 5), spread=st.floats(0.0, 12.0))
+def test_frobenius_norms_bound_the_sampled_matrices(seed, n, points, spread):
+    """:func:`sandwich.projection.frobenius_norms` is ``||left diag(inv) right||_F`` to
+    1e-10 and never below the 2-norm, however the entries of ``inv`` differ in size (up
+    to ``10^spread``: a point near one eigenvalue, far from the rest)."""
+    rng = np.random.default_rng(seed)
+    L = rng.normal(size=(n, n)) + 1j * rng.normal(size=(n, n))
+    R = np.linalg.inv(L) * rng.uniform(0.5, 2.0, size=n)[None, :]  # as V and V^-1 are
+    inv = (rng.normal(size=(points, n)) + 1j * rng.normal(size=(points, n))) \
+        * 10.0 ** (spread * rng.uniform(-1.0, 0.0, size=(points, n)))
+    got = frobenius_norms(L, R, inv)
+    for p in range(points):
+        A = (L * inv[p][None, :]) @ R
+        fro, two = np.linalg.norm(A), np.linalg.norm(A, 2)
+        assert got[p] >= two * (1 - 1e-12)
+        assert abs(got[p] - fro) <= 1e-10 * fro + 1e-300, (got[p], fro)
 
 # ----------------------------------------------------------------- driver
 def diagonal_solver(values, drop=(), duplicate=None):
