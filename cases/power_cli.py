@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 from pathlib import Path
 
@@ -65,6 +66,9 @@ def add_power_parser(sub) -> argparse.ArgumentParser:
     g.add_argument("--patch", type=float, metavar="M",
                    help="contact footprint of every port [m], overriding the case's "
                         "'patch' keys (default: the key, else 0.010)")
+    p.add_argument("--jobs", type=int, metavar="N",
+                   help="solve the beams' modes (modal methods) in up to N processes side by "
+                        "side (default: one per beam, at most the machine's cores; 1: none)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.add_argument("--csv", type=Path, metavar="FILE", help="write the spectra as CSV")
     p.add_argument("--plot", type=Path, metavar="FILE.png",
@@ -123,6 +127,8 @@ def cmd_power(args) -> int:
         raise option_error("--modes", f"must be at least 1, got {args.modes}")
     if args.elements is not None and args.elements < 1:
         raise option_error("--elements", f"must be at least 1, got {args.elements}")
+    if args.jobs is not None and args.jobs < 1:
+        raise option_error("--jobs", f"must be at least 1, got {args.jobs}")
     if args.degree is not None and args.degree < 3:
         raise option_error("--degree", f"must be at least 3, got {args.degree}")
     if args.method != "full" and (args.elements or args.degree):
@@ -168,6 +174,8 @@ def cmd_power(args) -> int:
 
             result = full_fem.solve(system, f, **fem)
         else:
+            if args.method in ("progressive", "direct"):
+                _solve_beams(system, args.modes, args.jobs)
             result = power_flow(system, f, method=args.method, n_modes=args.modes, **options)
     except ValueError as exc:   # e.g. more modes than a beam's mesh has
         raise option_error("--modes" if args.modes else "--method", str(exc)) from None
@@ -189,6 +197,16 @@ def cmd_power(args) -> int:
     else:
         print(format_power_table(result, case_name=str(args.case)))
     return 0
+
+
+def _solve_beams(system, n_modes: int | None, jobs: int | None) -> None:
+    """The modal methods' beam modes, solved side by side (:func:`pfa.beams.solve_beams`):
+    ``jobs`` processes, by default one per beam up to the machine's cores."""
+    from pfa.beams import solve_beams
+
+    requests = [(s.beam, tuple(s.edges), n_modes or system.beam_modes(s))
+                for s in system.stages if s.kind == "beam"]
+    solve_beams(requests, jobs=jobs if jobs is not None else (os.cpu_count() or 1))
 
 
 def _admit(args, system, n_points: int, fmax: float, fem: dict | None = None) -> None:

@@ -26,6 +26,11 @@ The same sum serves every pair of ports, so ``A12 = A21^T`` and ``A11``,
 
 from __future__ import annotations
 
+import contextlib
+import os
+import pickle
+import signal
+import warnings
 from dataclasses import dataclass
 from functools import lru_cache
 
@@ -37,7 +42,7 @@ from hsapt import HsaptSolution, solve
 
 from .twoport import TwoPort
 
-__all__ = ["beam_modes", "PortModes", "port_modes", "modal_mobility", "beam_mobility"]
+__all__ = ["beam_modes", "solve_beams", "PortModes", "port_modes", "modal_mobility", "beam_mobility"]
 
 
 def beam_modes(beam: Beam, edges: tuple[str, str], n_modes: int,
@@ -51,7 +56,108 @@ def beam_modes(beam: Beam, edges: tuple[str, str], n_modes: int,
 @lru_cache(maxsize=128)
 def _beam_modes(beam, edges, n_modes, elements, degree):
     """(``beam_modes``' cache; ``_beam_modes.cache_clear()`` empties it.)"""
-    return solve(beam, edges, n_modes, elements=elements, degree=degree)
+    key = (beam, edges, n_modes, elements, degree)
+    _SOLVED.add(key)
+    ready = _READY.pop(key, None)
+    return ready if ready is not None else solve(beam, edges, n_modes, elements=elements,
+                                                 degree=degree)
+
+
+#: Keys ``_beam_modes`` has solved (its cache's keys, but for evictions).
+_SOLVED: set = set()
+#: Solutions forked children of :func:`solve_beams` returned, until ``_beam_modes`` takes them.
+_READY: dict = {}
+
+
+def _key(beam, edges, n_modes, elements=None, degree=None) -> tuple:
+    return (beam, tuple(edges), int(n_modes), elements, degree)
+
+
+def solve_beams(requests, jobs: int = 1) -> None:
+    """Solve the modes of several beams side by side, for :func:`beam_modes` to return.
+
+    Parameters
+    ----------
+    requests : iterable of tuples
+        ``(beam, edges, n_modes)`` or ``(beam, edges, n_modes, elements, degree)``,
+        as :func:`beam_modes` takes them.
+    jobs : int
+        Processes, this one included. With ``jobs > 1`` on a system with
+        ``os.fork``, the requests not yet solved are dealt round-robin, the
+        first share solved here and each other one in a forked child (each
+        :func:`hsapt.solve` holds the interpreter's lock: threads would not
+        overlap them). A child ignores SIGINT (the terminal's Ctrl-C reaches the
+        whole process group; this process decides) and dies on SIGTERM, which
+        this process sends it when it is interrupted or fails; a child that
+        fails returns nothing, and :func:`beam_modes` then solves that beam here
+        (raising here what the child met). The warnings a child's solves issue
+        are issued again here. Call it from a single-threaded process (a fork
+        copies only the calling thread).
+
+    The results are the same arrays to the last bit: the same code on the same
+    inputs with the same single-threaded BLAS (forked processes share the
+    parent's library state).
+    """
+    keys = list(dict.fromkeys(_key(*r) for r in requests))
+    keys = [k for k in keys if k not in _SOLVED and k not in _READY]
+    jobs = max(1, min(int(jobs), len(keys)))
+    if jobs == 1 or not hasattr(os, "fork"):
+        for k in keys:
+            _beam_modes(*k)
+        return
+    shares = [keys[i::jobs] for i in range(jobs)]
+    children = []   # (pid, read end)
+    try:
+        for share in shares[1:]:
+            r, w = os.pipe()
+            pid = os.fork()
+            if pid == 0:  # the child: solve its share, send it, leave without cleanup
+                os.close(r)
+                _child(share, w)
+            os.close(w)
+            children.append((pid, r))
+        for k in shares[0]:
+            _beam_modes(*k)
+        for i, (pid, r) in enumerate(children):
+            with os.fdopen(r, "rb") as f:
+                payload = f.read()
+            children[i] = (pid, None)
+            _, status = os.waitpid(pid, 0)
+            if status == 0 and payload:
+                for k, sol, caught in pickle.loads(payload):
+                    for w in caught:
+                        warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
+                    _READY[k] = sol
+    finally:
+        for pid, r in children:
+            if r is not None:   # not reaped: interrupted, or this process failed
+                with contextlib.suppress(OSError):   # (closed already by an interrupted read)
+                    os.close(r)
+                with contextlib.suppress(ProcessLookupError, ChildProcessError):
+                    os.kill(pid, signal.SIGTERM)
+                    os.waitpid(pid, 0)
+
+
+def _child(share, w) -> None:
+    """A forked child of :func:`solve_beams`: never returns."""
+    status = 1
+    try:
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
+        signal.signal(signal.SIGTERM, signal.SIG_DFL)
+        out = []
+        for k in share:
+            with warnings.catch_warnings(record=True) as caught:
+                warnings.simplefilter("always")
+                sol = solve(k[0], k[1], k[2], elements=k[3], degree=k[4])
+            out.append((k, sol, caught))
+        data = pickle.dumps(out, protocol=pickle.HIGHEST_PROTOCOL)
+        with os.fdopen(w, "wb") as f:
+            f.write(data)
+        status = 0
+    except BaseException:  # noqa: BLE001 - the parent solves the share itself
+        pass
+    finally:
+        os._exit(status)
 
 
 @dataclass(frozen=True)

@@ -114,6 +114,25 @@ def test_power_csv_interrupted_leaves_no_file(tmp_path):
     assert list(tmp_path.iterdir()) == []
 
 
+@pytest.mark.parametrize("sig,status", [(signal.SIGTERM, 143), (signal.SIGINT, 130)])
+def test_power_interrupted_while_a_child_solves_a_beam_leaves_no_child(tmp_path, sig, status):
+    """``power --jobs 2`` forks a child for the second beam; interrupted while both
+    solve, the command exits as ever and the child is gone (killed, and reaped)."""
+    csv = tmp_path / "forked.csv"
+    proc = start("power", SECTION4, "--modes", "250", "--points", "20", "--jobs", "2",
+                 "--csv", csv, cwd=tmp_path)
+    t0 = time.monotonic()
+    while len(processes_mentioning(str(csv))) < 2:   # the parent and its child
+        assert proc.poll() is None and time.monotonic() - t0 < TIMEOUT, "no child was forked"
+        time.sleep(0.02)
+    proc.send_signal(sig)
+    proc.wait(timeout=TIMEOUT)   # not communicate(): a live child would hold the pipes open
+    left = processes_mentioning(str(csv))
+    code, err = finish(proc)
+    assert code == status and "Traceback" not in err, err
+    assert left == []
+    assert list(tmp_path.iterdir()) == []
+
 @pytest.mark.parametrize("argv", [
     ["modes", "no_such.toml"],
     ["power", SECTION4, "--points", "100000000"],

@@ -1,4 +1,7 @@
-"""Beam mobilities by modal superposition: reciprocity, completeness, rigid-body limit."""
+"""Beam mobilities by modal superposition: reciprocity, completeness, rigid-body limit;
+beams solved side by side in forked processes."""
+
+import os
 
 import numpy as np
 import pytest
@@ -98,3 +101,61 @@ def test_beam_modes_is_solved_once_however_it_is_called():
     a = beam_modes(stage.beam, stage.edges, 3)
     b = beam_modes(stage.beam, list(stage.edges), 3, None, None)
     assert a is b and _beam_modes.cache_info().misses == 1
+
+
+# ------------------------------------------------------ beams solved side by side
+def test_beams_solved_side_by_side_are_those_solved_one_after_the_other():
+    """``solve_beams(jobs=2)`` (the second beam in a forked child) gives beam_modes the
+    same arrays, bit for bit, as solving both here."""
+    from pfa.beams import _beam_modes, solve_beams
+
+    system = section4()
+    stages = [system.stage("raft"), system.stage("base")]
+    requests = [(s.beam, s.edges, 12) for s in stages]
+    _beam_modes.cache_clear()
+    serial = [beam_modes(*r) for r in requests]
+    _beam_modes.cache_clear()
+    import pfa.beams
+    pfa.beams._SOLVED.clear()
+    solve_beams(requests, jobs=2)
+    assert len(pfa.beams._READY) == 1  # the child's share, waiting for beam_modes
+    forked = [beam_modes(*r) for r in requests]
+    assert not pfa.beams._READY
+    for a, b in zip(serial, forked):
+        assert a is not b
+        assert np.array_equal(a.eigenvalues, b.eigenvalues)
+        assert np.array_equal(a.vectors, b.vectors)
+
+
+def test_a_childs_warnings_come_back_and_its_failure_is_met_here(monkeypatch):
+    """The child's share really is solved in the child (another pid), its warnings are
+    issued again here, and a request the child fails on is solved, and fails, here."""
+    import warnings
+
+    import pfa.beams
+
+    def fake(beam, edges, n, elements=None, degree=None):
+        if beam.startswith("bad"):
+            raise ValueError("no such beam")
+        warnings.warn(f"a warning about {beam}", UserWarning)
+        return (beam, os.getpid())
+
+    monkeypatch.setattr(pfa.beams, "solve", fake)
+    pfa.beams._beam_modes.cache_clear()
+    tag = f"{os.getpid()}-{id(fake)}"
+    here, there, bad = f"here-{tag}", f"there-{tag}", f"bad-{tag}"
+    edges = ("free", "free")
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        pfa.beams.solve_beams([(here, edges, 3), (there, edges, 3)], jobs=2)
+    assert sorted(str(w.message) for w in caught) == [f"a warning about {here}",
+                                                      f"a warning about {there}"]
+    assert pfa.beams.beam_modes(here, edges, 3) == (here, os.getpid())
+    name, pid = pfa.beams.beam_modes(there, edges, 3)
+    assert name == there and pid != os.getpid()
+    with pytest.warns(UserWarning, match="a warning about ok-"):
+        pfa.beams.solve_beams([(f"ok-{tag}", edges, 3), (bad, edges, 3)], jobs=2)
+    assert not pfa.beams._READY   # the child failed: it sent nothing
+    with pytest.raises(ValueError, match="no such beam"):
+        pfa.beams.beam_modes(bad, edges, 3)
+    pfa.beams._beam_modes.cache_clear()

@@ -22,7 +22,8 @@ that are cheap at full size:
   both models, 21 rows);
 * ``asymmetric_beam.report`` (``beam_report``: HSAPT and its refinement,
   three q9 meshes with Richardson extrapolation and GCI, the antiplane core,
-  free and clamped edges, 122 rows).
+  free and clamped edges, 122 rows; 13 s, so in the slow tier, which CI runs
+  too: ``python -m pytest -q -m slow``).
 
 Not covered (minutes at full size): the Table 2 studies (FE meshes up to
 400 x 24 q9) and the Section 4 power-flow studies. ``reports/latest/summary.json``
@@ -77,7 +78,12 @@ def _same(a, b) -> bool:
     return a == b or abs(a - b) <= REL * max(abs(a), abs(b))
 
 
-@pytest.mark.parametrize("case_name,study", SUBSET)
+# the asymmetric beam's study (13 s: eight FE solves, four of them lossy) runs in the slow tier
+PARAMS = [pytest.param(c, s, marks=pytest.mark.slow) if (c, s) == ("asymmetric_beam", "report")
+          else (c, s) for c, s in SUBSET]
+
+
+@pytest.mark.parametrize("case_name,study", PARAMS)
 def test_full_report_values_are_reproduced(committed, tmp_path, case_name, study):
     rows = study_rows(case_name, study, str(tmp_path))
     ref = committed[f"{case_name}.{study}"]
