@@ -192,13 +192,20 @@ def lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int, massless: np.ndarray, *
 
         fallback = projection if is_complex else None
         try:
-            # _Sparse gives two pairs past the m asked for, which place the first cut:
-            # no extra candidates besides them for an elastic pencil, and two fewer than
-            # lowest_complete's default for a lossy one
+            # _Sparse gives two pairs past the m asked for, which place the first cut: no
+            # extra candidates besides them for an elastic pencil; two for a lossy one,
+            # whose continuation needs a gap as wide as the loss factors. Measured against
+            # 1 + k // 10 (the one before) and 0, alternated, medians of 5 rounds: Section 4
+            # raft and base, 60 modes, 0.251 / 0.246 / 0.239 s and 0.169 / 0.165 / 0.160 s
+            # for 1 + k // 10 / 0 / 2; Appendix B lossy free, 60 modes, 0.233 / 0.299 /
+            # 0.217 s (with none, no gap among the candidates carried the continuation
+            # and the projection count, with its elastic solve, closed the list); clamped,
+            # 40 modes, 0.206 / 0.213 / 0.187 s. Over 150 generated beams (the property
+            # tests' ranges, 5-60 modes, the sparse path forced) no list needed a second solve.
             lam, X, cert = lowest_complete(solve, k, count_below=count_below, eta_max=eta_max,
                                            n_rigid=n_zero, available=available, fallback=fallback,
                                            computed_coupling=True,
-                                           first_extra=1 + k // 10 if is_complex else 0)
+                                           first_extra=2 if is_complex else 0)
             lam, X = rayleigh_ritz(Ks, Ms, X, lam)
         except IncompleteSpectrum:
             # loss factors too large for any gap of the spectrum (a core with eta = 0.5):
