@@ -27,6 +27,11 @@ energy of :func:`skin_shear_compliance`; the compliance it adds lowers a mode's
 ``omega^2`` by about that energy over the mode's strain energy (Timoshenko's
 correction, for the section's shear carried through the skins and for each
 skin's own bending alike).
+
+And HSAPT's skins keep their thickness: a plane-stress skin stiff as ``E``
+contracts (``eps_zz = -nu eps_xx``), which moves its bonded face and strains
+the core; :func:`skin_poisson_coupling` is that change of ``lambda``, to first
+order in the skins' nu.
 """
 
 from __future__ import annotations
@@ -35,7 +40,7 @@ import numpy as np
 
 from .basis import gauss
 
-__all__ = ["core_displacements", "plane_mass", "skin_shear_compliance"]
+__all__ = ["core_displacements", "plane_mass", "skin_shear_compliance", "skin_poisson_coupling"]
 
 
 def _faces(sol, x: np.ndarray) -> dict:
@@ -132,3 +137,66 @@ def skin_shear_compliance(sol) -> np.ndarray:
             tau = -E * (u2 * (z - outer * d / 2) - w3 * (z * z - d * d / 4) / 2)
             out = out + (tau * tau * (wz / G)) @ wx
     return beam.width * out
+
+
+def skin_poisson_coupling(sol) -> np.ndarray:
+    """Per mode, the first-order change of ``lambda`` [rad^2/s^2] that the skins'
+    Poisson effect makes in the plane-stress model with HSAPT's core.
+
+    HSAPT's skins keep their deflection through their thickness and are stiff as
+    ``E`` (uniaxial). A plane-stress skin under next to no normal stress of its
+    own is stiff as ``E`` only if it contracts, ``eps_zz = -nu eps_xx``: its
+    bonded face then moves, z from its mid-line (downwards),
+
+    * top skin (bonded face at z = +d/2): ``dw_t = -nu (u_t' d/2 - w_t'' d^2/8)``;
+    * bottom skin (bonded face at z = -d/2): ``dw_b = +nu (u_b' d/2 + w_b'' d^2/8)``,
+
+    and the core between them is strained by it. With ``delta`` that contraction
+    (the core's part linear between the faces), the plane model's Rayleigh
+    quotient at the mode plus ``delta`` is, to first order,
+    ``lambda + 2 [a(phi, delta) - lambda m(phi, delta)]``: the skins' energy is
+    HSAPT's (their normal stress vanishes), and since HSAPT's core stresses are
+    in equilibrium (``d sigma_zz/dz + d tau_c/dx = 0``), the core's share of
+    ``a`` is the work of its face stresses on the faces' motion,
+
+        a = b int (sigma_b dw_b - sigma_t dw_t) dx + b [tau_c c (dw_t + dw_b) / 2]_0^L,
+        sigma_t, sigma_b = E_c (w_b - w_t) / c +- c tau_c' / 2,
+
+    while ``m`` is the kinetic cross term (the skins' ``w`` with their
+    thickness change, the core's field of :func:`core_displacements` with the
+    linear part). First order in the skins' nu; for plane stress only (a
+    plane-strain skin is stiffer as ``E / (1 - nu^2)`` as well). Against the
+    exact plane solution's own nu effect (the same beam with nu = 0 skins,
+    simply supported) it is 84-99 % of that effect where the effect exceeds
+    1e-6 (``tests/test_hsapt_fields.py``). Complex for a lossy core
+    (unconjugated products)."""
+    s, beam = sol.section, sol.beam
+    x, wx = _span_quadrature(sol.mesh)
+    f = _faces(sol, x)
+    c, Ec = s.c, s.Ec
+    nt, nb = beam.top.material.nu, beam.bottom.material.nu
+
+    def contraction(at):
+        """(dw_t, dw_b) at the points ``at``."""
+        ut1, ub1 = sol.field("ut", at, 1), sol.field("ub", at, 1)
+        wt2, wb2 = sol.field("wt", at, 2), sol.field("wb", at, 2)
+        return (-nt * (ut1 * s.d_t / 2 - wt2 * s.d_t ** 2 / 8),
+                nb * (ub1 * s.d_b / 2 + wb2 * s.d_b ** 2 / 8))
+
+    dwt, dwb = contraction(x)
+    normal = Ec * (f["wb"] - f["wt"]) / c
+    a = ((normal - 0.5 * c * f["tau'"]) * dwb - (normal + 0.5 * c * f["tau'"]) * dwt) @ wx
+    ends = np.array([0.0, beam.length])
+    et, eb = contraction(ends)
+    edge = sol.field("tau", ends) * c * (et + eb) / 2
+    a = a + edge[:, 1] - edge[:, 0]
+    top, bottom = beam.top, beam.bottom
+    m = (top.material.rho * top.thickness ** 3 / 24 * nt * f["wt"] * sol.field("wt", x, 2)
+         + bottom.material.rho * bottom.thickness ** 3 / 24 * nb * f["wb"]
+         * sol.field("wb", x, 2)) @ wx
+    zg, zw = gauss(4)
+    z = 0.5 * c * (1 + zg)
+    _, w = core_displacements(sol, x, z, _faces_at=f)
+    dwc = dwt[:, :, None] * (1 - z / c) + dwb[:, :, None] * (z / c)
+    m = m + beam.core.material.rho * np.einsum("nxz,x,z->n", w * dwc, wx, 0.5 * c * zw)
+    return 2.0 * beam.width * (a - sol.eigenvalues * m)

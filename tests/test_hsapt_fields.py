@@ -11,7 +11,7 @@ import pytest
 
 import hsapt
 from fem.exact import simply_supported_modes
-from hsapt.fields import core_displacements, plane_mass
+from hsapt.fields import core_displacements, plane_mass, skin_poisson_coupling
 from sandwich.model import Beam, Layer, Material
 
 SS = ("simply-supported", "simply-supported")
@@ -86,8 +86,8 @@ def stiff_thin_core():
                 Layer(AL, 1.953125e-3))
 
 
-@pytest.mark.parametrize("beam, left_max", [(thin_skinned(), 0.14), (asymmetric_heavy_core(), 0.6),
-                                            (stiff_thin_core(), 0.31)],
+@pytest.mark.parametrize("beam, left_max", [(thin_skinned(), 0.15), (asymmetric_heavy_core(), 0.6),
+                                            (stiff_thin_core(), 0.06)],
                          ids=["thin", "heavy", "stiff"])
 def test_the_first_order_terms_explain_hsapts_gap_to_the_exact_plane_model(beam, left_max):
     """Cross-model, closed form: simply supported, plane stress, the exact plane
@@ -95,15 +95,19 @@ def test_the_first_order_terms_explain_hsapts_gap_to_the_exact_plane_model(beam,
     by mode, and the two first-order terms computed from HSAPT's mode
     (test_properties_modal.first_order_shift): the core field's inertia (HSAPT's
     kinetic energy is that of a core moving linearly between its faces; the
-    mode's own field, quadratic w_c and cubic u_c, carries less) and the skins'
-    shear compliance (shear-rigid in HSAPT).
+    mode's own field, quadratic w_c and cubic u_c, carries less), the skins'
+    shear compliance (shear-rigid in HSAPT) and the skins' Poisson effect (they
+    keep their thickness in HSAPT).
 
     * On the thin-skinned soft core the inertia term is the gap (9e-6 to 3e-4),
-      to 4-13 % of it;
+      to 12-14.4 % of it: what is left is negative in every mode, the field's
+      relaxation (before the Poisson term, +1.6e-6 to +3.7e-6, was computed, it
+      cancelled part of that: 4-13 %);
     * on the 50 mm, 300 kg/m^3 core (gaps 0.2 to 3.5 %) it overshoots by up to
       58 %: the core's field relaxes under its own inertia nearly as much;
     * on the thin stiff core HSAPT lies above the plane model (gaps -1.6e-5 to
-      -2.3e-4), which the skins' shear explains to 28-30 %.
+      -2.3e-4), which the skins' shear and Poisson effect explain to 4.6-4.8 %
+      (the shear alone to 28-30 %).
 
     In every mode the sign is right and the remainder lies within the
     allowance the property gives it (cross_model_bound)."""
@@ -125,3 +129,48 @@ def test_the_first_order_terms_explain_hsapts_gap_to_the_exact_plane_model(beam,
                                         2 * np.pi * h.frequency_hz[i])
         assert abs(gap - shift[i]) < skins + core, (m.n, gap, shift[i], skins, core)
     assert max(left) < left_max, left
+
+
+def xfail_beam():
+    """1.08 mm skins on a 23.4 mm, 100 MPa core: the nightly profile's Poisson beam
+    (test_properties_modal.test_the_antiplane_bound_on_a_poisson_remainder)."""
+    return Beam("poisson", 1.0, 0.0625, Layer(AL, 0.00107740179064118),
+                Layer(Material("core", 100181347.0, 0.0, 30.0, G=50090673.5), 0.0234375),
+                Layer(AL, 0.00107740179064118))
+
+
+def _skins_without_poisson(beam):
+    def layer(l):
+        m = l.material
+        return Layer(Material(m.name, m.E, 0.0, m.rho, G=m.G, eta=m.eta), l.thickness)
+    return Beam(beam.name, beam.length, beam.width, layer(beam.top), beam.core, layer(beam.bottom))
+
+
+@pytest.mark.parametrize("beam", [thin_skinned(), asymmetric_heavy_core(), stiff_thin_core(),
+                                  xfail_beam()], ids=["thin", "heavy", "stiff", "poisson"])
+def test_the_skins_poisson_term_is_the_exact_plane_models_own_nu_effect(beam):
+    """Cross-model, closed form: the exact plane-stress solution with HSAPT's core
+    (simply supported) for the beam as it is and with its skins' nu set to 0 (the
+    same E and G; HSAPT is the same for both) differ by the skins' Poisson effect
+    alone, and :func:`hsapt.fields.skin_poisson_coupling` computes it from HSAPT's
+    mode: 98-99 % of it on the thin-skinned and the Poisson beams, 84-85 % on 1.95 mm
+    skins over a 3 mm core (the thick skins' own normal stress, left out); on the
+    asymmetric heavy core 99 % in modes 1 and 2, 122 % in mode 4 (an effect of
+    -2.5e-6), and 1.3e-7 off in mode 3, where the effect (-1.2e-7) changes sign.
+    Declared: a ratio in [0.8, 1.25] where the effect exceeds 1e-6, else within 2e-7."""
+    h = hsapt.solve(beam, SS, 6)
+    P = skin_poisson_coupling(h)
+    flex = [i for i in h.elastic if h.kinds[i] == "flexural"][:4]
+    top = 1.5 * h.frequency_hz[-1]
+    f = {}
+    for key, b in (("nu", beam), ("zero", _skins_without_poisson(beam))):
+        f[key] = [m.frequency_hz for m in simply_supported_modes(
+            b, top, plane="stress", core="antiplane", n_max=4) if m.branch == 0 and m.n > 0]
+    assert len(flex) == len(f["nu"]) == len(f["zero"]) == 4
+    for j, i in enumerate(flex):
+        effect = f["nu"][j] / f["zero"][j] - 1
+        term = 0.5 * P[i].real / h.eigenvalues[i].real
+        if abs(effect) > 1e-6:
+            assert 0.8 <= term / effect <= 1.25, (j + 1, effect, term)
+        else:
+            assert abs(term - effect) < 2e-7, (j + 1, effect, term)

@@ -420,15 +420,17 @@ def first_order_shift(h) -> np.ndarray:
     ``lambda_n / T_nn`` (T the field's mass, unconjugated, the modes normalised to
     HSAPT's mass: ``sqrt(Re(lambda_n / T_nn) / Re lambda_n) - 1``), plus the skins'
     shear compliance, ``-C_n / (2 lambda_n)`` (``C`` from
-    :func:`hsapt.fields.skin_shear_compliance`, real parts). Zero for the rigid
-    modes."""
+    :func:`hsapt.fields.skin_shear_compliance`), plus the skins' Poisson effect,
+    ``P_n / (2 lambda_n)`` (``P`` from :func:`hsapt.fields.skin_poisson_coupling`);
+    real parts. Zero for the rigid modes."""
     T = np.diag(hsapt.fields.plane_mass(h))
     C = hsapt.fields.skin_shear_compliance(h)
+    P = hsapt.fields.skin_poisson_coupling(h)
     lam = h.eigenvalues
     out = np.zeros(lam.size)
     e = np.abs(lam.real) > 0
     out[e] = (np.sqrt((lam[e] / T[e]).real / lam[e].real) - 1.0
-              - 0.5 * C[e].real / lam[e].real)
+              - 0.5 * C[e].real / lam[e].real + 0.5 * P[e].real / lam[e].real)
     return out
 
 
@@ -571,17 +573,18 @@ def test_the_antiplane_bound_on_a_thin_skinned_free_beam():
     assert "flexural modes compared: 4" in events
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "open: a remainder the first-order terms leave, 1.77e-5 on this free-free beam (1.08 mm "
-    "skins, 23.4 mm core of 100 MPa) where cross_model_bound allows 1.48e-5; with the skins' "
-    "nu = 0 it is -9e-7. A skins' Poisson effect: on simply supported beams against the exact "
-    "plane solution it is first order in k d, proportional to the skins' share of the mass, "
-    "independent of E_c, growing with G_c / E_s and the core's depth, about 0.004-0.008 k d "
-    "times that share for nu = 0.3. Not yet derived, so not allowed for (found by the nightly "
-    "Hypothesis profile)"))
 def test_the_antiplane_bound_on_a_poisson_remainder():
+    """The nightly profile's counterexample (a strict xfail until the skins' Poisson
+    effect was derived): this free-free beam of 1.08 mm skins on a 23.4 mm, 100 MPa
+    core lay 1.77e-5 above HSAPT after the core field's inertia and the skins' shear,
+    where cross_model_bound allowed 1.48e-5; with the skins' nu = 0 the remainder was
+    -9e-7. HSAPT's skins keep their thickness; a plane-stress skin contracts and moves
+    its bonded face (:func:`hsapt.fields.skin_poisson_coupling`), which takes the
+    remainder into the bound."""
     al = Material("aluminium", 70e9, 0.33, 2700.0, G=26315789473.684208)
     b = Beam("generated", 1.0, 0.0625, Layer(al, 0.00107740179064118),
              Layer(Material("core", 100181347.0, 0.0, 30.0, G=50090673.5), 0.0234375),
              Layer(al, 0.00107740179064118))
-    against_the_antiplane_model(b, ("free", "free"), 1, record=lambda text: None)
+    events = []
+    against_the_antiplane_model(b, ("free", "free"), 1, record=events.append)
+    assert "flexural modes compared: 1" in events
