@@ -357,9 +357,31 @@ def _run_all(work, quick: bool, engine, fig_dir: str, progress: bool,
     plain = [(c, n) for c, n in work if (c, n) not in uq]
 
     def run_uq():
-        for c, name in uq:
-            done((c.name, name), _run_study(str(c.path), name, quick, fig_dir, engine, samples,
-                                            progress))
+        if getattr(engine, "client", None) is None or len(uq) < 2:
+            for c, name in uq:
+                done((c.name, name), _run_study(str(c.path), name, quick, fig_dir, engine,
+                                                samples, progress))
+            return
+        # on a cluster, side by side, a thread each: their points interleave on the workers,
+        # and one study's figures (drawn by the workers, cases.compute.uq) while another's
+        # points run; this process only submits and waits
+        errors: list[BaseException] = []
+
+        def one(c, name):
+            try:
+                done((c.name, name), _run_study(str(c.path), name, quick, fig_dir, engine,
+                                                samples, progress))
+            except BaseException as exc:  # pragma: no cover - re-raised below
+                errors.append(exc)
+
+        threads = [threading.Thread(target=one, args=(c, name), daemon=True,
+                                    name=f"sandwich-vv-uq-{c.name}.{name}") for c, name in uq]
+        for t in threads:
+            t.start()
+        for t in threads:
+            t.join()
+        if errors:
+            raise errors[0]
 
     if engine.kind == "LocalCluster" and len(plain) > 1:
         groups = schedule(plain, quick, measured or {}, jobs)

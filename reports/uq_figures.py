@@ -18,7 +18,7 @@ import numpy as np  # noqa: E402
 
 from .figures import save  # noqa: E402
 
-__all__ = ["panels_plot", "FIGURE_KINDS"]
+__all__ = ["panels_plot", "panels_png", "FIGURE_KINDS"]
 
 FIGURE_KINDS = ("histogram", "convergence", "sensitivity_bars", "sweep_curve")
 
@@ -84,8 +84,18 @@ _DRAW = {"histogram": _histogram, "convergence": _convergence,
          "sensitivity_bars": _sensitivity, "sweep_curve": _sweep}
 
 
+def panels_png(figures: list[dict], *, title: str, ncols: int = 3) -> bytes:
+    """:func:`panels_plot`'s PNG as bytes (for a worker process to draw and return)."""
+    import io
+
+    buf = io.BytesIO()
+    panels_plot(buf, figures, title=title, ncols=ncols)
+    return buf.getvalue()
+
+
 def panels_plot(path, figures: list[dict], *, title: str, ncols: int = 3) -> None:
-    """One PNG of figure data of one kind, a panel per entry (per output)."""
+    """One PNG of figure data of one kind, a panel per entry (per output); ``path``
+    a file name or a binary file object."""
     kinds = {d["kind"] for d in figures}
     if len(kinds) != 1 or not kinds <= set(_DRAW):
         raise ValueError(f"expected figure data of one kind of {FIGURE_KINDS}, got {kinds}")

@@ -229,6 +229,11 @@ def test_jobs_2_runs_on_a_local_cluster_with_the_same_values(case_file, tmp_path
     r1, r2 = rows(one), rows(two)
     assert r1.keys() == r2.keys() and len(r1) == 5
     assert all(r1[k]["computed"] == r2[k]["computed"] for k in r1)   # bit for bit
+    # the figures, drawn by the workers with --jobs 2, are the PNGs drawn here with --jobs 1
+    figs1 = sorted(p.name for p in (one / "figures").glob("*.png"))
+    assert figs1 and figs1 == sorted(p.name for p in (two / "figures").glob("*.png"))
+    assert all((one / "figures" / f).read_bytes() == (two / "figures" / f).read_bytes()
+               for f in figs1)
     p1 = json.loads((one / "provenance.json").read_text())
     p2 = json.loads((two / "provenance.json").read_text())
     for key in ("date_utc", "git_commit", "git_dirty", "python", "packages", "machine", "command"):

@@ -61,16 +61,37 @@ def _add_quantities(res: StudyResult, out) -> None:
         res.add(name, q["values"], q["labels"], q["unit"])
 
 
-def _draw(res: StudyResult, spec, out, ctx: RunContext) -> None:
-    from reports.uq_figures import panels_plot
-
+def _draw(res: StudyResult, spec, out, ctx: RunContext, eng=None) -> None:
+    """The study's figures, one PNG per kind. On a cluster (``eng`` with a client)
+    each is drawn by a worker and returned as bytes, side by side (the workers are
+    idle once the points are done, and drawing is most of a quick study's time in
+    this process; and the runner runs its sweeps and Monte Carlo studies in threads
+    there, where pyplot must not draw); inline here otherwise. The same PNG either
+    way."""
+    items, where = [], []
     for kind in ("histogram", "convergence", "sensitivity_bars", "sweep_curve"):
         data = [d for d in out.figures if d["kind"] == kind]
         if not data:
             continue
-        path, rel = ctx.figure_path(f"{spec.name}_{kind}.png")
-        panels_plot(path, data, title=f"{spec.title}: {kind.replace('_', ' ')}")
+        items.append((data, f"{spec.title}: {kind.replace('_', ' ')}"))
+        where.append((kind, *ctx.figure_path(f"{spec.name}_{kind}.png")))
+    if eng is not None and getattr(eng, "client", None) is not None:
+        pngs = eng.map(_render_task, items, key_prefix=f"figure-{spec.name}",
+                       labels=[f"figure {spec.name}_{k}" for k, _, _ in where], priority=2)
+    else:
+        pngs = [_render_task(item) for item in items]
+    for (kind, path, rel), png in zip(where, pngs):
+        with open(path, "wb") as f:
+            f.write(png)
         res.figures.append(ResultFigure(_TITLES[kind], rel, _caption(kind, out)))
+
+
+def _render_task(item: tuple) -> bytes:
+    """One figure's PNG (module level: workers import it by name)."""
+    from reports.uq_figures import panels_png
+
+    data, title = item
+    return panels_png(data, title=title)
 
 
 def _caption(kind: str, out) -> str:
@@ -119,6 +140,7 @@ class Sweep(StudyType):
         try:
             out = run_sweep(case, spec.params, engine=eng, quick=ctx.quick, name=spec.name,
                             progress=_progress(ctx, spec))
+            _draw(res, spec, out, ctx, eng)
         finally:
             if own:
                 eng.close()
@@ -126,7 +148,6 @@ class Sweep(StudyType):
         res.tables.append(ResultTable("The sweep's points and outputs", out.points,
                                       f"{spec.name}_points",
                                       note="One row per point; units: " + _units(out) + "."))
-        _draw(res, spec, out, ctx)
         res.notes.append(_engine_note(out.provenance))
         return res
 
@@ -156,6 +177,7 @@ class MonteCarlo(StudyType):
             out = run_monte_carlo(case, spec.params, engine=eng, quick=ctx.quick,
                                   progress=_progress(ctx, spec),
                                   samples=ctx.samples, name=spec.name)
+            _draw(res, spec, out, ctx, eng)
         finally:
             if own:
                 eng.close()
@@ -183,7 +205,6 @@ class MonteCarlo(StudyType):
                              f"{'quick_samples' if ctx.quick else 'samples'} "
                              f"({spec.params.n_samples(ctx.quick)}) overridden; non-regression "
                              f"values recorded at that N differ at this one.")
-        _draw(res, spec, out, ctx)
         res.notes.append(_engine_note(out.provenance))
         return res
 
