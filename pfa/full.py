@@ -36,6 +36,7 @@ power balance is a check.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -96,19 +97,44 @@ class FullModel:
         (``A = K - omega^2 M``) and, on the multipliers, the inverse of the
         largest entry of their scaled constraint row.
         """
-        A = sp.csc_matrix((self.K.data - omega ** 2 * self.M.data, self.K.indices,
-                           self.K.indptr), shape=self.K.shape)
-        n = self.n_dofs
-        diag = np.abs(A.diagonal()[:n])
-        d = np.ones(A.shape[0])
-        d[:n] = 1.0 / np.sqrt(np.where(diag > 0, diag, 1.0))
-        if self.n_constraints:
-            C = abs(A[n:, :n]) @ sp.diags(d[:n])
-            d[n:] = 1.0 / np.asarray(C.max(axis=1).todense()).ravel()
-        D = sp.diags(d)
-        As = (D @ A @ D).tocsc()
+        As, d = self.equilibrated(omega)
         rhs = np.concatenate([self.f_ext, np.zeros(self.n_constraints)]) * d
         return d * symmetric_solve(As, rhs)
+
+    def equilibrated(self, omega: float) -> tuple[sp.csc_matrix, np.ndarray]:
+        """``(D A D, d)``, ``A = K - omega^2 M``, ``D = diag(d)``: :meth:`solve`'s
+        scaling, formed on the matrix's pattern (no sparse products a frequency)."""
+        data = self.K.data - omega ** 2 * self.M.data
+        rows, cols, diag, link = self._pattern
+        n = self.n_dofs
+        a = np.zeros(n)
+        a[rows[diag]] = np.abs(data[diag])
+        d = np.ones(self.K.shape[0])
+        d[:n] = 1.0 / np.sqrt(np.where(a > 0, a, 1.0))
+        if self.n_constraints:
+            # the largest entry of each multiplier's scaled constraint row (C is real, and
+            # the same at every frequency; only the dofs' scaling moves it)
+            big = np.zeros(self.n_constraints)
+            np.maximum.at(big, rows[link] - n, np.abs(data[link]) * d[cols[link]])
+            d[n:] = 1.0 / big
+        As = sp.csc_matrix((data * d[rows] * d[cols], self.K.indices, self.K.indptr),
+                           shape=self.K.shape)
+        return As, d
+
+    @functools.cached_property
+    def _pattern(self):
+        """(row, column of every stored entry of K's CSC pattern, the diagonal dof
+        entries, the constraint-row entries in dof columns): the scaling of
+        :meth:`solve` on the pattern, without sparse products a frequency."""
+        K = self.K
+        if not K.has_sorted_indices:  # pragma: no cover - assembled sorted
+            raise ValueError("the full model's matrix must have sorted indices")
+        cols = np.repeat(np.arange(K.shape[1]), np.diff(K.indptr))
+        rows = K.indices
+        n = self.n_dofs
+        diag = np.flatnonzero((rows == cols) & (rows < n))
+        link = np.flatnonzero((rows >= n) & (cols < n))
+        return rows, cols, diag, link
 
 
 def beam_mesh(stage: BeamStage, elements: int = DEFAULT_ELEMENTS,

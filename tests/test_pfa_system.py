@@ -126,3 +126,27 @@ def test_full_against_progressive_below_the_first_raft_mode(full):
         assert abs(e60) < 1e-2, (k, e60)
         assert abs(e60) <= 2 * abs(e60 - e120), (k, e60, e120)
         assert abs(e120) < abs(e60)
+
+
+@pytest.mark.parametrize("f_hz", [1.0, 598.0])
+def test_the_full_models_scaling_on_its_pattern_is_d_a_d(f_hz):
+    """FullModel.equilibrated, formed on the pattern, is ``D A D`` of the sparse
+    products (to the last bit but for the order of two multiplications): a unit
+    diagonal on the dofs, each multiplier's constraint row of largest entry 1; and
+    the solve through it satisfies ``A x = b`` to round-off."""
+    import scipy.sparse as sp
+
+    from pfa.full import build_full_model
+
+    m = build_full_model(section4())
+    w = 2 * np.pi * f_hz
+    As, d = m.equilibrated(w)
+    A = sp.csc_matrix((m.K.data - w ** 2 * m.M.data, m.K.indices, m.K.indptr), shape=m.K.shape)
+    ref = (sp.diags(d) @ A @ sp.diags(d)).tocsc()
+    assert abs(As - ref).max() <= 1e-15 * abs(ref).max()
+    n = m.n_dofs
+    assert np.allclose(np.abs(As.diagonal()[:n]), 1.0, rtol=1e-14, atol=0)
+    assert np.allclose(abs(As[n:, :n]).max(axis=1).toarray().ravel(), 1.0, rtol=1e-14, atol=0)
+    x = m.solve(w)
+    b = np.concatenate([m.f_ext, np.zeros(m.n_constraints)])
+    assert np.abs(A @ x - b).max() <= 1e-10 * (abs(A) @ np.abs(x)).max()
