@@ -14,6 +14,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib.ticker import MaxNLocator  # noqa: E402
 import numpy as np  # noqa: E402
 
 from .figures import save  # noqa: E402
@@ -38,6 +39,9 @@ def _histogram(ax, d: dict) -> None:
     for name, v in d.get("percentiles", {}).items():
         if v is not None and math.isfinite(v):
             ax.axvline(v, color="C3", lw=0.8, ls="--")
+    # at most five ticks along the values: a narrow scatter's labels carry five digits
+    # each, and more of them ran into one another
+    ax.xaxis.set_major_locator(MaxNLocator(nbins=4))
     ax.set_xlabel(_label(d), fontsize=7)
     ax.set_ylabel("samples", fontsize=7)
 
