@@ -125,8 +125,8 @@ def solve_beams(requests, jobs: int = 1) -> None:
             _, status = os.waitpid(pid, 0)
             if status == 0 and payload:
                 for k, sol, caught in pickle.loads(payload):
-                    for w in caught:
-                        warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
+                    for text, category, filename, lineno in caught:
+                        warnings.warn_explicit(text, category, filename, lineno)
                     _READY[k] = sol
     finally:
         for pid, r in children:
@@ -149,7 +149,9 @@ def _child(share, w) -> None:
             with warnings.catch_warnings(record=True) as caught:
                 warnings.simplefilter("always")
                 sol = solve(k[0], k[1], k[2], elements=k[3], degree=k[4])
-            out.append((k, sol, caught))
+            # the warnings as plain values (a warning's own arguments need not pickle)
+            out.append((k, sol, [(str(w.message), w.category, w.filename, w.lineno)
+                                 for w in caught]))
         data = pickle.dumps(out, protocol=pickle.HIGHEST_PROTOCOL)
         with os.fdopen(w, "wb") as f:
             f.write(data)
