@@ -44,6 +44,7 @@ reference machine (a few 1e-9 s per multiply-add), good to a factor of a few.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import os
 import sys
@@ -53,7 +54,8 @@ from sandwich.errors import COMMAND_LINE, CaseError, option_error
 
 __all__ = ["Estimate", "parse_memory", "available_memory", "default_max_memory",
            "fem_estimate", "hsapt_estimate", "power_estimate", "admit", "format_bytes",
-           "add_max_memory_option", "max_memory", "NOTE_BYTES", "NOTE_SECONDS"]
+           "add_max_memory_option", "max_memory", "NOTE_BYTES", "NOTE_SECONDS",
+           "study_estimate", "admit_studies"]
 
 #: A feasible request above either of these is announced on stderr.
 NOTE_BYTES = 1e9
@@ -298,3 +300,58 @@ def max_memory(args) -> int:
         return parse_memory(text)
     except ValueError as exc:
         raise option_error("--max-memory", str(exc)) from None
+
+
+# ------------------------------------------------------------ studies of a run
+def _objects(obj, kind, depth: int = 0):
+    """Every instance of ``kind`` inside dataclasses, dicts, lists and tuples of ``obj``."""
+    if isinstance(obj, kind):
+        yield obj
+    elif depth > 6:
+        return
+    elif dataclasses.is_dataclass(obj) and not isinstance(obj, type):
+        for f in dataclasses.fields(obj):
+            yield from _objects(getattr(obj, f.name), kind, depth + 1)
+    elif isinstance(obj, dict):
+        for v in obj.values():
+            yield from _objects(v, kind, depth + 1)
+    elif isinstance(obj, (list, tuple)):
+        for v in obj:
+            yield from _objects(v, kind, depth + 1)
+
+
+def study_estimate(case, spec) -> Estimate:
+    """The largest FE mesh (as q9, lossy, 30 modes), HSAPT solve (the study's ``*modes``
+    parameters, lossy) or power-flow grid of a study."""
+    from hsapt.solver import default_mesh
+
+    from .compute.femcfg import FemMesh
+    from .compute.power import Grid
+
+    worst = Estimate(0.0, 0.0)
+    params = spec.params
+    if dataclasses.is_dataclass(params):
+        for f in dataclasses.fields(params):
+            m = getattr(params, f.name)
+            if f.name.endswith("modes") and isinstance(m, int) and not isinstance(m, bool):
+                ne, p = default_mesh(m)
+                worst = max(worst, hsapt_estimate(ne, p, m, True), key=lambda x: x.bytes)
+    for m in _objects(spec.params, FemMesh):
+        e = fem_estimate("q9", m.nx, m.ny_skin, m.ny_core, 30, True)
+        worst = max(worst, e, key=lambda x: x.bytes)
+    points = max([g.points for g in _objects(spec.params, Grid)] or [0])
+    for system in case.sections.get("systems", {}).values():
+        if points or spec.type.startswith("power"):
+            e = power_estimate(system, max(points, system.frequency.points), None, "direct")
+            worst = max(worst, e, key=lambda x: x.bytes)
+    return worst
+
+
+def admit_studies(cases: list, quick: bool, parallel: int, max_memory: int) -> None:
+    """Refuse a study that cannot fit (``parallel`` of them at once) in ``max_memory``."""
+    for c in cases:
+        for name, spec in c.sections.get("studies", {}).items():
+            e = study_estimate(c, spec)
+            admit(Estimate(e.bytes * parallel, e.seconds), max_memory,
+                  f"the study {name!r}" + (f" ({parallel} at once, --jobs)" if parallel > 1 else ""),
+                  key=spec.key_path, source=str(c.path), announce=False)

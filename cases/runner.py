@@ -34,7 +34,7 @@ scheduler address and workers go into the provenance (key ``engine``).
 
 from __future__ import annotations
 
-import dataclasses
+import functools
 import os
 import shutil
 import signal
@@ -47,12 +47,11 @@ from pathlib import Path
 
 from .checks import CheckRow, GoldFile, evaluate, summarize
 from sandwich.errors import option_error
-from .limits import (Estimate, admit, default_max_memory, fem_estimate, hsapt_estimate,
-                     power_estimate)
+from .limits import admit_studies, default_max_memory
 from .loader import Case, load_case, shipped_cases
 from .outputs import check_report_dir, staging_dir, write_manifest
 from .results import RunContext, StudyResult
-from .schedule import schedule
+from .schedule import schedule, side_by_side
 
 __all__ = ["run", "RunOutcome", "CaseInfo", "gold_path"]
 
@@ -240,7 +239,7 @@ def run(paths: list[str | Path] | None = None, out: str | Path = "report", *, qu
     out = check_report_dir(out)
     jobs = max(1, int(jobs))
     work = [(c, name) for c in cases for name in c.sections.get("studies", {})]
-    _admit_studies(cases, quick, min(jobs, max(1, len(work))),
+    admit_studies(cases, quick, min(jobs, max(1, len(work))),
                    default_max_memory() if max_memory is None else max_memory)
 
     from . import timings as _timings
@@ -356,32 +355,20 @@ def _run_all(work, quick: bool, engine, fig_dir: str, progress: bool,
     uq = [(c, n) for c, n in work if c.sections["studies"][n].type in ENGINE_STUDY_TYPES]
     plain = [(c, n) for c, n in work if (c, n) not in uq]
 
+    def run_one(c, name):
+        done((c.name, name), _run_study(str(c.path), name, quick, fig_dir, engine, samples,
+                                        progress))
+
     def run_uq():
-        if getattr(engine, "client", None) is None or len(uq) < 2:
-            for c, name in uq:
-                done((c.name, name), _run_study(str(c.path), name, quick, fig_dir, engine,
-                                                samples, progress))
-            return
-        # on a cluster, side by side, a thread each: their points interleave on the workers,
-        # and one study's figures (drawn by the workers, cases.compute.uq) while another's
-        # points run; this process only submits and waits
-        errors: list[BaseException] = []
-
-        def one(c, name):
-            try:
-                done((c.name, name), _run_study(str(c.path), name, quick, fig_dir, engine,
-                                                samples, progress))
-            except BaseException as exc:  # pragma: no cover - re-raised below
-                errors.append(exc)
-
-        threads = [threading.Thread(target=one, args=(c, name), daemon=True,
-                                    name=f"sandwich-vv-uq-{c.name}.{name}") for c, name in uq]
-        for t in threads:
-            t.start()
-        for t in threads:
-            t.join()
-        if errors:
-            raise errors[0]
+        calls = [functools.partial(run_one, c, name) for c, name in uq]
+        if getattr(engine, "client", None) is None:
+            for call in calls:
+                call()
+        else:
+            # on a cluster, side by side: their points interleave on the workers, and one
+            # study's figures (drawn by the workers, cases.compute.uq) while another's
+            # points run; this process only submits and waits
+            side_by_side(calls, name="sandwich-vv-uq")
 
     if engine.kind == "LocalCluster" and len(plain) > 1:
         groups = schedule(plain, quick, measured or {}, jobs)
@@ -432,60 +419,6 @@ def _group_task(items: tuple) -> list[StudyResult]:
     """Studies that share work, one after the other in one worker (its
     :data:`cases.cache.CACHE` shared between them), as one task of the engine."""
     return [_study_task(item) for item in items]
-
-
-def _objects(obj, kind, depth: int = 0):
-    """Every instance of ``kind`` inside dataclasses, dicts, lists and tuples of ``obj``."""
-    if isinstance(obj, kind):
-        yield obj
-    elif depth > 6:
-        return
-    elif dataclasses.is_dataclass(obj) and not isinstance(obj, type):
-        for f in dataclasses.fields(obj):
-            yield from _objects(getattr(obj, f.name), kind, depth + 1)
-    elif isinstance(obj, dict):
-        for v in obj.values():
-            yield from _objects(v, kind, depth + 1)
-    elif isinstance(obj, (list, tuple)):
-        for v in obj:
-            yield from _objects(v, kind, depth + 1)
-
-
-def study_estimate(case: Case, spec) -> Estimate:
-    """The largest FE mesh (as q9, lossy, 30 modes), HSAPT solve (the study's ``*modes``
-    parameters, lossy) or power-flow grid of a study."""
-    from hsapt.solver import default_mesh
-
-    from .compute.femcfg import FemMesh
-    from .compute.power import Grid
-
-    worst = Estimate(0.0, 0.0)
-    params = spec.params
-    if dataclasses.is_dataclass(params):
-        for f in dataclasses.fields(params):
-            m = getattr(params, f.name)
-            if f.name.endswith("modes") and isinstance(m, int) and not isinstance(m, bool):
-                ne, p = default_mesh(m)
-                worst = max(worst, hsapt_estimate(ne, p, m, True), key=lambda x: x.bytes)
-    for m in _objects(spec.params, FemMesh):
-        e = fem_estimate("q9", m.nx, m.ny_skin, m.ny_core, 30, True)
-        worst = max(worst, e, key=lambda x: x.bytes)
-    points = max([g.points for g in _objects(spec.params, Grid)] or [0])
-    for system in case.sections.get("systems", {}).values():
-        if points or spec.type.startswith("power"):
-            e = power_estimate(system, max(points, system.frequency.points), None, "direct")
-            worst = max(worst, e, key=lambda x: x.bytes)
-    return worst
-
-
-def _admit_studies(cases: list[Case], quick: bool, parallel: int, max_memory: int) -> None:
-    """Refuse a study that cannot fit (``parallel`` of them at once) in ``max_memory``."""
-    for c in cases:
-        for name, spec in c.sections.get("studies", {}).items():
-            e = study_estimate(c, spec)
-            admit(Estimate(e.bytes * parallel, e.seconds), max_memory,
-                  f"the study {name!r}" + (f" ({parallel} at once, --jobs)" if parallel > 1 else ""),
-                  key=spec.key_path, source=str(c.path), announce=False)
 
 
 def _display(path: Path) -> str:

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from .loader import Case
 
-__all__ = ["share_keys", "schedule"]
+__all__ = ["share_keys", "schedule", "side_by_side"]
 
 
 def share_keys(case: Case, spec) -> frozenset:
@@ -74,3 +74,29 @@ def schedule(work, quick: bool, measured: dict, jobs: int) -> list[list]:
         else:
             groups.append(g)
     return longest_first(groups, lambda g: sum(cost[(c.name, n)] for c, n in g))
+
+
+def side_by_side(calls, name: str = "worker") -> None:
+    """Run the callables ``calls`` at once, a thread each, and wait for them all; the
+    first exception any of them raised is raised here (after every one has ended).
+
+    For work that only submits tasks to an engine and waits (the sweeps and Monte
+    Carlo studies on a cluster): their threads hold the interpreter only briefly."""
+    import threading
+
+    errors: list[BaseException] = []
+
+    def one(call):
+        try:
+            call()
+        except BaseException as exc:  # noqa: BLE001 - re-raised below
+            errors.append(exc)
+
+    threads = [threading.Thread(target=one, args=(c,), daemon=True, name=f"{name}-{i}")
+               for i, c in enumerate(calls)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    if errors:
+        raise errors[0]
