@@ -131,9 +131,10 @@ def test_the_first_order_terms_explain_hsapts_gap_to_the_exact_plane_model(beam,
     assert max(left) < left_max, left
 
 
-def xfail_beam():
+def poisson_beam():
     """1.08 mm skins on a 23.4 mm, 100 MPa core: the nightly profile's Poisson beam
-    (test_properties_modal.test_the_antiplane_bound_on_a_poisson_remainder)."""
+    (test_properties_modal.test_the_antiplane_bound_on_a_poisson_remainder, once a
+    strict xfail)."""
     return Beam("poisson", 1.0, 0.0625, Layer(AL, 0.00107740179064118),
                 Layer(Material("core", 100181347.0, 0.0, 30.0, G=50090673.5), 0.0234375),
                 Layer(AL, 0.00107740179064118))
@@ -147,7 +148,7 @@ def _skins_without_poisson(beam):
 
 
 @pytest.mark.parametrize("beam", [thin_skinned(), asymmetric_heavy_core(), stiff_thin_core(),
-                                  xfail_beam()], ids=["thin", "heavy", "stiff", "poisson"])
+                                  poisson_beam()], ids=["thin", "heavy", "stiff", "poisson"])
 def test_the_skins_poisson_term_is_the_exact_plane_models_own_nu_effect(beam):
     """Cross-model, closed form: the exact plane-stress solution with HSAPT's core
     (simply supported) for the beam as it is and with its skins' nu set to 0 (the

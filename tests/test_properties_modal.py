@@ -564,13 +564,9 @@ def test_the_antiplane_bound_on_a_thin_skinned_free_beam():
     core's inertia allowed 2.1e-5 and 8.9e-5. The Rayleigh quotient at the modes'
     own fields puts the plane model 4.3e-5 and 1.53e-4 above: the remainders,
     -4e-6 and -1.7e-5, are the field's relaxation."""
-    al = Material("aluminium", 70e9, 0.33, 2700.0, G=26315789473.684208)
-    b = Beam("generated", 1.0, 0.0625, Layer(al, 0.000259662660983444),
-             Layer(Material("core", 5e6, 0.0, 30.0, G=2.5e6), 0.015625),
-             Layer(al, 0.000259662660983444))
-    events = []
-    against_the_antiplane_model(b, ("free", "free"), 4, record=events.append)
-    assert "flexural modes compared: 4" in events
+    _free_aluminium_sandwich_compared(0.000259662660983444,
+                                      Layer(Material("core", 5e6, 0.0, 30.0, G=2.5e6), 0.015625),
+                                      4)
 
 
 def test_the_antiplane_bound_on_a_poisson_remainder():
@@ -581,10 +577,18 @@ def test_the_antiplane_bound_on_a_poisson_remainder():
     -9e-7. HSAPT's skins keep their thickness; a plane-stress skin contracts and moves
     its bonded face (:func:`hsapt.fields.skin_poisson_coupling`), which takes the
     remainder into the bound."""
+    _free_aluminium_sandwich_compared(
+        0.00107740179064118,
+        Layer(Material("core", 100181347.0, 0.0, 30.0, G=50090673.5), 0.0234375), 1)
+
+
+def _free_aluminium_sandwich_compared(skin: float, core: Layer, n: int) -> None:
+    """A nightly counterexample's beam (1 m, 62.5 mm wide, two aluminium skins of
+    ``skin`` m on ``core``), free-free, through :func:`against_the_antiplane_model`:
+    all of its first ``n`` flexural modes compared, within the bound."""
     al = Material("aluminium", 70e9, 0.33, 2700.0, G=26315789473.684208)
-    b = Beam("generated", 1.0, 0.0625, Layer(al, 0.00107740179064118),
-             Layer(Material("core", 100181347.0, 0.0, 30.0, G=50090673.5), 0.0234375),
-             Layer(al, 0.00107740179064118))
     events = []
-    against_the_antiplane_model(b, ("free", "free"), 1, record=events.append)
-    assert "flexural modes compared: 1" in events
+    against_the_antiplane_model(Beam("generated", 1.0, 0.0625, Layer(al, skin), core,
+                                     Layer(al, skin)), ("free", "free"), n,
+                                record=events.append)
+    assert f"flexural modes compared: {n}" in events
