@@ -42,7 +42,8 @@ from hsapt import HsaptSolution, solve
 
 from .twoport import TwoPort
 
-__all__ = ["beam_modes", "solve_beams", "PortModes", "port_modes", "modal_mobility", "beam_mobility"]
+__all__ = ["beam_modes", "solve_beams", "PortModes", "port_modes", "modal_mobility",
+           "beam_mobility"]
 
 
 def beam_modes(beam: Beam, edges: tuple[str, str], n_modes: int,

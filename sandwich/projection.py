@@ -35,8 +35,8 @@ import scipy.linalg as sla
 
 from .inertia import IncompleteSpectrum
 
-__all__ = ["PROJECTION_LIMIT", "projection_count", "projection_cuts", "coupling_matrix", "KeptModes",
-           "frobenius_norms"]
+__all__ = ["PROJECTION_LIMIT", "projection_count", "projection_cuts", "coupling_matrix",
+           "KeptModes", "frobenius_norms"]
 
 #: The sampled projection bound must stay below this (:func:`projection_count`).
 PROJECTION_LIMIT = 0.8
@@ -144,10 +144,10 @@ def projection_count(P11: np.ndarray, lam_elastic: np.ndarray, mu: float, eta_ma
     ``eta_max / 2``; with ``Gamma`` computed (:func:`coupling_matrix`) the
     smaller of the two bounds is taken. The norm (an upper bound of it: the
     Frobenius norm, at every point at once, :func:`frobenius_norms`; where that
-    is not below the limit, ``sqrt(||G||_1 ||G||_inf)``, then the 2-norm) is sampled at the imaginary
-    parts of the spectrum of ``P11`` (where it peaks) and at points each a fifth
-    of its distance to that spectrum past the one before; between two such points
-    the resolvent of a normal ``P11`` grows by at most ``1 / (1 - 1/5) = 1.25``,
+    is not below the limit, ``sqrt(||G||_1 ||G||_inf)``, then the 2-norm) is
+    sampled at the imaginary parts of the spectrum of ``P11`` (where it peaks)
+    and at points each a fifth of its distance to that spectrum past the one
+    before; between two such points the resolvent of a normal ``P11`` grows by at most ``1 / (1 - 1/5) = 1.25``,
     which the limit on the sampled bound, :data:`PROJECTION_LIMIT` = 0.8, covers
     (``P11 = Lambda_1 + i C11`` is close to normal for moderate loss factors; the
     sampling is the one step of the count that is not a strict bound).
@@ -249,7 +249,8 @@ def frobenius_norms(left: np.ndarray, right: np.ndarray, inv: np.ndarray) -> np.
     return np.sqrt(np.clip(quad, 0.0, None) + slack)
 
 
-def projection_cuts(r: np.ndarray, mu: float, eta_max: float, computed: bool = False) -> list[float]:
+def projection_cuts(r: np.ndarray, mu: float, eta_max: float, computed: bool = False
+                    ) -> list[float]:
     """The ``lam_next`` to try for the projection count at ``mu``, fewest modes first.
 
     Every elastic mode below ``lam_next`` is solved for and projected on, and
