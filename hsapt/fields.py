@@ -177,23 +177,22 @@ def skin_poisson_coupling(sol) -> np.ndarray:
     nt, nb = beam.top.material.nu, beam.bottom.material.nu
 
     def contraction(at):
-        """(dw_t, dw_b) at the points ``at``."""
+        """(dw_t, dw_b, w_t'', w_b'') at the points ``at``."""
         ut1, ub1 = sol.field("ut", at, 1), sol.field("ub", at, 1)
         wt2, wb2 = sol.field("wt", at, 2), sol.field("wb", at, 2)
         return (-nt * (ut1 * s.d_t / 2 - wt2 * s.d_t ** 2 / 8),
-                nb * (ub1 * s.d_b / 2 + wb2 * s.d_b ** 2 / 8))
+                nb * (ub1 * s.d_b / 2 + wb2 * s.d_b ** 2 / 8), wt2, wb2)
 
-    dwt, dwb = contraction(x)
+    dwt, dwb, wt2, wb2 = contraction(x)
     normal = Ec * (f["wb"] - f["wt"]) / c
     a = ((normal - 0.5 * c * f["tau'"]) * dwb - (normal + 0.5 * c * f["tau'"]) * dwt) @ wx
     ends = np.array([0.0, beam.length])
-    et, eb = contraction(ends)
+    et, eb, _, _ = contraction(ends)
     edge = sol.field("tau", ends) * c * (et + eb) / 2
     a = a + edge[:, 1] - edge[:, 0]
     top, bottom = beam.top, beam.bottom
-    m = (top.material.rho * top.thickness ** 3 / 24 * nt * f["wt"] * sol.field("wt", x, 2)
-         + bottom.material.rho * bottom.thickness ** 3 / 24 * nb * f["wb"]
-         * sol.field("wb", x, 2)) @ wx
+    m = (top.material.rho * top.thickness ** 3 / 24 * nt * f["wt"] * wt2
+         + bottom.material.rho * bottom.thickness ** 3 / 24 * nb * f["wb"] * wb2) @ wx
     zg, zw = gauss(4)
     z = 0.5 * c * (1 + zg)
     _, w = core_displacements(sol, x, z, _faces_at=f)
