@@ -43,7 +43,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse as sp
 
-from sandwich.linsolve import symmetric_solve
+from sandwich.linsolve import DynamicStiffness, symmetric_solve
 from sandwich.systems import BeamStage, IsolatorSet, MachineSet, System
 from hsapt import Mesh, Section
 
@@ -103,38 +103,13 @@ class FullModel:
 
     def equilibrated(self, omega: float) -> tuple[sp.csc_matrix, np.ndarray]:
         """``(D A D, d)``, ``A = K - omega^2 M``, ``D = diag(d)``: :meth:`solve`'s
-        scaling, formed on the matrix's pattern (no sparse products a frequency)."""
-        data = self.K.data - omega ** 2 * self.M.data
-        rows, cols, diag, link = self._pattern
-        n = self.n_dofs
-        a = np.zeros(n)
-        a[rows[diag]] = np.abs(data[diag])
-        d = np.ones(self.K.shape[0])
-        d[:n] = 1.0 / np.sqrt(np.where(a > 0, a, 1.0))
-        if self.n_constraints:
-            # the largest entry of each multiplier's scaled constraint row (C is real, and
-            # the same at every frequency; only the dofs' scaling moves it)
-            big = np.zeros(self.n_constraints)
-            np.maximum.at(big, rows[link] - n, np.abs(data[link]) * d[cols[link]])
-            d[n:] = 1.0 / big
-        As = sp.csc_matrix((data * d[rows] * d[cols], self.K.indices, self.K.indptr),
-                           shape=self.K.shape)
-        return As, d
+        scaling, formed on the matrix's pattern (no sparse products a frequency:
+        :class:`sandwich.linsolve.DynamicStiffness` with the multipliers' rule)."""
+        return self._dynamic.equilibrated(omega)
 
     @functools.cached_property
-    def _pattern(self):
-        """(row, column of every stored entry of K's CSC pattern, the diagonal dof
-        entries, the constraint-row entries in dof columns): the scaling of
-        :meth:`solve` on the pattern, without sparse products a frequency."""
-        K = self.K
-        if not K.has_sorted_indices:  # pragma: no cover - assembled sorted
-            raise ValueError("the full model's matrix must have sorted indices")
-        cols = np.repeat(np.arange(K.shape[1]), np.diff(K.indptr))
-        rows = K.indices
-        n = self.n_dofs
-        diag = np.flatnonzero((rows == cols) & (rows < n))
-        link = np.flatnonzero((rows >= n) & (cols < n))
-        return rows, cols, diag, link
+    def _dynamic(self) -> DynamicStiffness:
+        return DynamicStiffness(self.K, self.M, multipliers=self.n_constraints)
 
 
 def beam_mesh(stage: BeamStage, elements: int = DEFAULT_ELEMENTS,

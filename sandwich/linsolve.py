@@ -33,9 +33,14 @@ class DynamicStiffness:
     ``d_i = |A_ii|^(-1/2)`` (1 where ``A_ii = 0``): a unit diagonal. Formed on the
     pattern of ``K + M`` by scaling its entries: no sparse products or
     conversions per frequency.
+
+    With ``multipliers = m``, the last m unknowns are Lagrange multipliers of a
+    saddle-point matrix (a zero diagonal block): each is scaled instead by the
+    inverse of the largest entry of its row among the other unknowns, once those
+    are scaled (:class:`pfa.full.FullModel`).
     """
 
-    def __init__(self, K: sp.spmatrix, M: sp.spmatrix):
+    def __init__(self, K: sp.spmatrix, M: sp.spmatrix, multipliers: int = 0):
         Kc, Mc = sp.coo_matrix(K), sp.coo_matrix(M)
         n = Kc.shape[0]
         # the union of the two patterns, column-major (CSC order)
@@ -50,12 +55,21 @@ class DynamicStiffness:
         self.cols, self.indices = np.divmod(pattern, n)
         self.indptr = np.concatenate([[0], np.cumsum(np.bincount(self.cols, minlength=n))])
         self.diag = np.flatnonzero(self.indices == self.cols)
+        self.n_free = n - multipliers
+        # the multipliers' rows, in the other unknowns' columns
+        self.link = np.flatnonzero((self.indices >= self.n_free) & (self.cols < self.n_free))
 
     def equilibrated(self, omega: float) -> tuple[sp.csc_matrix, np.ndarray]:
         data = self.K - omega ** 2 * self.M
         a = np.zeros(self.shape[0])
         a[self.indices[self.diag]] = np.abs(data[self.diag])
         d = 1.0 / np.sqrt(np.where(a > 0, a, 1.0))
+        if self.n_free < self.shape[0]:
+            big = np.zeros(self.shape[0] - self.n_free)
+            link = self.link
+            np.maximum.at(big, self.indices[link] - self.n_free,
+                          np.abs(data[link]) * d[self.cols[link]])
+            d[self.n_free:] = 1.0 / big
         scaled = data * d[self.indices] * d[self.cols]
         return sp.csc_matrix((scaled, self.indices, self.indptr), shape=self.shape), d
 
