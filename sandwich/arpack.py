@@ -113,7 +113,10 @@ class ShiftInvert:
         n = K.shape[0]
         v0 = self.start_vector()
         if self.is_complex:
-            op = spla.LinearOperator((n, n), matvec=lambda v: self.deflated(F.solve(M @ v)),
+            # M converted to complex once: scipy would convert it for every product (a
+            # third of the product's time; the same values to the bit)
+            Mc = M.astype(complex)
+            op = spla.LinearOperator((n, n), matvec=lambda v: self.deflated(F.solve(Mc @ v)),
                                      dtype=complex)
             nu, X = spla.eigs(op, k=k, which="LM", tol=tol, v0=v0, ncv=ncv)
             lam = sigma + 1.0 / nu

@@ -13,6 +13,7 @@ from typing import Callable
 import numpy as np
 
 from .inertia import IncompleteSpectrum
+from .linsolve import real_times
 
 __all__ = ["check_eigenpairs"]
 
@@ -40,13 +41,15 @@ def check_eigenpairs(K, M, lam: np.ndarray, X: np.ndarray, *, residual: float = 
     (a 1.6 m beam of 1.8 and 0.7 mm CFRP skins on a 7 MPa core, q4 with 66
     elements along: 0.49 for the 24th mode, whose vector agrees with a dense
     solve's to 1e-12). With ``shift_invert = (sigma, solve)`` (``solve`` applies
-    ``(K - sigma M)^-1``) the residual is taken where the eigensolver works,
-    on the shift-inverted operator ``OP = (K - sigma M)^-1 M``:
+    ``(K - sigma M)^-1``) a pair that fails the pointwise test is taken again
+    where the eigensolver works, on the shift-inverted operator
+    ``OP = (K - sigma M)^-1 M``, and passes if it passes there:
 
         e = x - c OP x  (c the least-squares multiple),   |e|_M / |x|_M < residual,
         |lambda - sigma - c| / |lambda - sigma| < residual,
 
-    which forms no ``K x``; for a symmetric pencil an eigenvalue of OP then lies
+    which forms no ``K x`` (a solve with the factorization a column, so only for
+    the pairs that need it: on most lists none); for a symmetric pencil an eigenvalue of OP then lies
     within ``|e|_M / |x|_M`` (relative) of ``1 / c`` (OP is self-adjoint in the
     M inner product), and a spurious pair has ``|e|`` of order one. The
     eigenvalue, a Rayleigh quotient through ``K x``, carries the same rounding
@@ -73,23 +76,26 @@ def check_eigenpairs(K, M, lam: np.ndarray, X: np.ndarray, *, residual: float = 
     """
     if lam.size == 0:
         return lam, X
-    MX = M @ X
-    if shift_invert is None:
-        KX = K @ X
-        r = np.linalg.norm(KX - MX * lam[None, :], axis=0)
-        scale = np.linalg.norm(KX, axis=0) + np.abs(lam) * np.linalg.norm(MX, axis=0)
-    else:
+    MX = real_times(M, X)
+    KX = K @ X
+    rel = np.linalg.norm(KX - MX * lam[None, :], axis=0) / _positive(
+        np.linalg.norm(KX, axis=0) + np.abs(lam) * np.linalg.norm(MX, axis=0))
+    fail = np.flatnonzero(~(rel <= residual))
+    if shift_invert is not None and fail.size:
+        # the pairs the pointwise residual's rounding floor could fail: on OP instead
         sigma, solve = shift_invert
-        Y = np.asarray(solve(MX))  # OP x
-        MY = M @ Y
-        c = np.einsum("ij,ij->j", Y.conj(), MX) / np.einsum("ij,ij->j", Y.conj(), MY)
-        E = X - Y * c[None, :]  # x against the nearest multiple of OP x
-        xx = np.abs(np.einsum("ij,ij->j", X.conj(), MX))
-        r = np.sqrt(np.abs(np.einsum("ij,ij->j", E.conj(), M @ E)) / xx)
+        Xf, MXf = X[:, fail], MX[:, fail]
+        Y = np.asarray(solve(MXf))  # OP x
+        MY = real_times(M, Y)
+        c = np.einsum("ij,ij->j", Y.conj(), MXf) / np.einsum("ij,ij->j", Y.conj(), MY)
+        E = Xf - Y * c[None, :]  # x against the nearest multiple of OP x
+        xx = np.abs(np.einsum("ij,ij->j", Xf.conj(), MXf))
+        # |e|_M^2 with M e = M x - c M OP x (no third product; its rounding, about
+        # eps |e| |x|, moves r only where r is near sqrt(eps), far below the test)
+        r = np.sqrt(np.abs(np.einsum("ij,ij->j", E.conj(), MXf - MY * c[None, :])) / xx)
         # and lambda against sigma + c, the eigenvalue of OP that x shows
-        r = np.maximum(r, np.abs(lam - sigma - c) / np.abs(lam - sigma))
-        scale = np.ones_like(r)
-    rel = r / np.where(scale > 0, scale, 1.0)
+        r = np.maximum(r, np.abs(lam[fail] - sigma - c) / np.abs(lam[fail] - sigma))
+        rel[fail] = np.minimum(rel[fail], r)
     bad = np.flatnonzero(~(rel <= residual))
     if wanted is not None and bad.size and bad[0] >= wanted:
         keep = int(bad[0])
@@ -104,3 +110,7 @@ def check_eigenpairs(K, M, lam: np.ndarray, X: np.ndarray, *, residual: float = 
         raise IncompleteSpectrum("two computed eigenvectors are (nearly) the same mode "
                                  f"(smallest Gram eigenvalue {g:.1e})")
     return lam, X
+
+
+def _positive(scale: np.ndarray) -> np.ndarray:
+    return np.where(scale > 0, scale, 1.0)

@@ -23,6 +23,8 @@ from __future__ import annotations
 import numpy as np
 import scipy.linalg as sla
 
+from .linsolve import real_times
+
 __all__ = ["rayleigh_ritz", "m_orthonormal", "symmetric_part", "MAX_CONDITION"]
 
 
@@ -51,7 +53,7 @@ def rayleigh_ritz(K, M, X: np.ndarray, lam: np.ndarray | None = None
     >>> np.round(lam.real, 12).tolist(), np.allclose(Y.T @ M @ Y, np.eye(2))
     ([1.0, 4.0], True)
     """
-    MX = M @ X  # the two sparse products of the step, each formed once
+    MX = real_times(M, X)  # the two sparse products of the step, each formed once
     G = X.T @ MX
     d = np.diagonal(G).copy()
     s = np.sqrt(d.astype(complex) if np.iscomplexobj(X) else d)

@@ -367,6 +367,37 @@ def test_check_eigenpairs_refuses_a_duplicated_vector():
     check_eigenpairs(K, M, np.array([1.0, 4.0, 9.0]), np.eye(3))  # the true pairs pass
 
 
+def test_check_eigenpairs_takes_a_pair_on_op_only_where_its_pointwise_residual_fails():
+    """A true pair whose ``K x`` is all rounding (a stiff direction, the vector's error
+    in it 1e-12) fails the pointwise test and passes on ``OP = (K - sigma M)^-1 M``;
+    a spurious pair fails both; only the pairs that fail pointwise are solved for."""
+    K, M = sp.diags([1.0, 4.0, 9.0, 1e16]).tocsr(), sp.identity(4, format="csr")
+    sigma = -0.5
+    X = np.eye(4)[:, :3].copy()
+    X[3, 0] = 1e-12  # |K x| = 1e4 from the error alone: pointwise residual ~1
+    lam = np.array([1.0, 4.0, 9.0])
+    with pytest.raises(IncompleteSpectrum, match="residual"):
+        check_eigenpairs(K, M, lam, X)
+    columns = []
+
+    def solve(B):
+        columns.append(B.shape[1])
+        return B / (K.diagonal() - sigma)[:, None]
+
+    kept, _ = check_eigenpairs(K, M, lam, X, shift_invert=(sigma, solve))
+    np.testing.assert_array_equal(kept, lam)
+    assert columns == [1]  # the first pair only
+    columns.clear()
+    check_eigenpairs(K, M, lam, np.eye(4)[:, :3], shift_invert=(sigma, solve))
+    assert columns == []  # every pair passes pointwise: no solve
+    spurious = np.eye(4)[:, :3].copy()
+    spurious[:, 1] = [1.0, 1.0, 0.0, 0.0]  # no eigenvector, whatever its lambda
+    for value in (1.0, 2.5, 4.0):
+        with pytest.raises(IncompleteSpectrum, match="residual"):
+            check_eigenpairs(K, M, np.array([1.0, value, 9.0]), spurious,
+                             shift_invert=(sigma, solve))
+
+
 def test_check_eigenpairs_cuts_off_a_bad_candidate_past_the_wanted_ones():
     """A pair that is no eigenpair past the ``wanted`` first is cut off with every pair
     above it (the candidates only place a cut); among the wanted ones it is refused."""
