@@ -42,21 +42,22 @@ import hsapt
 import hsapt.eigen
 import hsapt.solver
 import sandwich.spectrum
+from sandwich.inertia import BandedPencil
 from cases.loader import CASES_DIR, load_case
 
 TARGET = 0.10
 
 
 class _CountTimer:
-    """Wraps negative_count in the solvers' namespaces and sums its time."""
+    """Wraps the Sturm counts (``negative_count`` in the solvers' namespaces, and
+    :class:`sandwich.inertia.BandedPencil`: its layout and its counts) and sums
+    their time."""
 
     def __init__(self):
         self.seconds = 0.0
         self.calls = 0
 
-    def __enter__(self):
-        real = sandwich.spectrum.negative_count
-
+    def _timed(self, real, counted=True):
         @functools.wraps(real)
         def timed(*a, **kw):
             t = time.perf_counter()
@@ -64,14 +65,21 @@ class _CountTimer:
                 return real(*a, **kw)
             finally:
                 self.seconds += time.perf_counter() - t
-                self.calls += 1
+                self.calls += counted
+        return timed
 
-        self._saved = (hsapt.eigen.negative_count, fem.eigen.negative_count)
-        hsapt.eigen.negative_count = fem.eigen.negative_count = timed
+    def __enter__(self):
+        self._saved = (hsapt.eigen.negative_count, fem.eigen.negative_count,
+                       BandedPencil.negative_count, BandedPencil.__init__)
+        hsapt.eigen.negative_count = fem.eigen.negative_count = self._timed(
+            sandwich.spectrum.negative_count)
+        BandedPencil.negative_count = self._timed(BandedPencil.negative_count)
+        BandedPencil.__init__ = self._timed(BandedPencil.__init__, counted=False)  # its layout
         return self
 
     def __exit__(self, *exc):
-        hsapt.eigen.negative_count, fem.eigen.negative_count = self._saved
+        (hsapt.eigen.negative_count, fem.eigen.negative_count,
+         BandedPencil.negative_count, BandedPencil.__init__) = self._saved
 
 
 def _unproved(module, real):

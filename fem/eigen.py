@@ -32,6 +32,7 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 from sandwich.arpack import ShiftInvert
+from sandwich.inertia import BandedPencil
 from sandwich.ritz import rayleigh_ritz
 from sandwich.spectrum import (Completeness, IncompleteSpectrum, KeptModes, check_eigenpairs,
                                coupling_matrix, lowest_complete, negative_count,
@@ -250,8 +251,14 @@ def lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int, *, sigma: float,
         return _refined(K, M, *unproven())
     K_elastic = K.real if is_complex else K
 
+    @functools.cache
+    def banded_pencil():  # the pencil's block form, laid out once for every count
+        return BandedPencil(K_elastic, M, order)
+
     def count_below(mu):
-        return negative_count((K_elastic - mu * M).tocsr(), order)
+        if order is None:
+            return negative_count((K_elastic - mu * M).tocsr())
+        return banded_pencil().negative_count(mu)
 
     @functools.cache
     def elastic_factor():

@@ -31,7 +31,10 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 from scipy.linalg import blas, lapack
 
-__all__ = ["negative_count", "block_negative_count", "band_blocks", "IncompleteSpectrum"]
+from .linsolve import union_pattern
+
+__all__ = ["negative_count", "block_negative_count", "band_blocks", "BandedPencil",
+           "IncompleteSpectrum"]
 
 
 class IncompleteSpectrum(RuntimeError):
@@ -40,41 +43,61 @@ class IncompleteSpectrum(RuntimeError):
     :mod:`sandwich.spectrum`."""
 
 
-def band_blocks(A, order: np.ndarray | None = None, b: int | None = None):
+def band_blocks(A, order: np.ndarray | None = None):
     """The block-tridiagonal form of a sparse matrix permuted by ``order``.
 
     Returns ``(D, U, b)``: the diagonal blocks ``D`` (nb, b, b) and the
     super-diagonal blocks ``U`` (nb - 1, b, b) of ``A[order][:, order]``,
-    ``b`` at least its half bandwidth (so that no other block is nonzero);
+    ``b`` its half bandwidth (at least 1; so that no other block is nonzero);
     the last block is padded with an identity (positive pivots, which change
     no count and no solve).
     """
-    canonical = getattr(A, "format", None) == "csr" and A.has_canonical_format  # none to sum
-    A = sp.coo_matrix(A)
-    if not canonical:
-        A.sum_duplicates()
-    n = A.shape[0]
-    if order is None:
-        r, c = A.row, A.col
-    else:
-        inv = np.empty(n, dtype=np.int64)
-        inv[np.asarray(order)] = np.arange(n)
-        r, c = inv[A.row], inv[A.col]
-    kd = int(np.max(np.abs(r - c))) if r.size else 0
-    b = max(b or kd, kd, 1)
-    nb = -(-n // b)
-    D = np.zeros((nb, b, b), dtype=A.dtype)
-    U = np.zeros((max(nb - 1, 0), b, b), dtype=A.dtype)
-    bi, bj = r // b, c // b
-    d = bi == bj
-    D[bi[d], r[d] % b, c[d] % b] = A.data[d]
-    u = bj == bi + 1
-    U[bi[u], r[u] % b, c[u] % b] = A.data[u]
-    pad = nb * b - n
-    if pad:
-        idx = np.arange(b - pad, b)
-        D[-1, idx, idx] = 1.0
-    return D, U, b
+    return BandedPencil(A, None, order).blocks(0.0)
+
+
+class BandedPencil:
+    """``K - mu M`` in the block-tridiagonal form of :func:`band_blocks`, for many cuts.
+
+    The union of the two patterns, its permutation by ``order`` and every entry's
+    place in the blocks are found once; :meth:`negative_count` then fills the
+    blocks with ``k - mu m`` and counts (:func:`block_negative_count`). On the q9
+    default mesh of the Appendix B beam (28,310 unknowns, b = 81) forming the
+    sparse ``K - mu M`` and its blocks took 80 of a count's 130 ms.
+    """
+
+    def __init__(self, K, M=None, order: np.ndarray | None = None):
+        n = K.shape[0]
+        rows, cols, k, m = union_pattern(K, sp.csr_matrix(K.shape) if M is None else M)
+        if order is not None:
+            inv = np.empty(n, dtype=np.int64)
+            inv[np.asarray(order)] = np.arange(n)
+            rows, cols = inv[rows], inv[cols]
+        kd = int(np.max(np.abs(rows - cols))) if rows.size else 0
+        b = self.b = max(kd, 1)
+        self.nb = -(-n // b)
+        self.pad = self.nb * b - n
+        (bi, ri), (bj, ci) = np.divmod(rows, b), np.divmod(cols, b)
+        where = (bi * b + ri) * b + ci  # the flat place in (nb, b, b)
+        d, u = bi == bj, bj == bi + 1
+        self._d_at, self._d_k, self._d_m = where[d], k[d], m[d]
+        self._u_at, self._u_k, self._u_m = where[u], k[u], m[u]
+
+    def blocks(self, mu: float):
+        """``(D, U, b)`` of ``K - mu M`` (:func:`band_blocks`)."""
+        nb, b = self.nb, self.b
+        D = np.zeros(nb * b * b)
+        D[self._d_at] = self._d_k - mu * self._d_m
+        U = np.zeros(max(nb - 1, 0) * b * b)
+        U[self._u_at] = self._u_k - mu * self._u_m
+        D, U = D.reshape(nb, b, b), U.reshape(-1, b, b)
+        if self.pad:
+            idx = np.arange(b - self.pad, b)
+            D[-1, idx, idx] = 1.0
+        return D, U, b
+
+    def negative_count(self, mu: float) -> int:
+        """Negative eigenvalues of ``K - mu M``: the eigenvalues of the pencil below mu."""
+        return _block_count(*self.blocks(mu))
 
 
 def _negatives_of_sytrf(ldu: np.ndarray, ipiv: np.ndarray) -> int:
@@ -103,7 +126,10 @@ def block_negative_count(A, order: np.ndarray | None = None) -> int:
     >>> block_negative_count(A) == int(np.sum(np.linalg.eigvalsh(A.toarray()) < 0))
     True
     """
-    D, U, b = band_blocks(A, order)
+    return _block_count(*band_blocks(A, order))
+
+
+def _block_count(D: np.ndarray, U: np.ndarray, b: int) -> int:
     lwork = int(lapack.dsytrf_lwork(b)[0])
     count, S = 0, D[0]
     last = D.shape[0] - 1

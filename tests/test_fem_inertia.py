@@ -18,7 +18,8 @@ import scipy.linalg as sla
 from cases.loader import CASES_DIR, load_case
 from fem.assembly import assemble
 from fem.mesh import SandwichMesh
-from sandwich.inertia import band_blocks, block_negative_count, negative_count
+from sandwich.inertia import BandedPencil, band_blocks, block_negative_count, negative_count
+from sandwich.linsolve import union_pattern
 from sandwich.spectrum import IncompleteSpectrum
 
 
@@ -99,6 +100,7 @@ def test_fe_pencil_counts():
     loc = lm.basis.doflocs
     order = np.lexsort((loc[1], loc[0]))
     lam = sla.eigh(K.toarray(), M.toarray(), eigvals_only=True)
+    pencil = BandedPencil(K, M, order)  # as fem.eigen counts: the layout once
     for j in (3, 4, 10, 25, 60):
         mu = 0.5 * (lam[j - 1] + lam[j])
         A = (K - mu * M).tocsr()
@@ -107,3 +109,39 @@ def test_fe_pencil_counts():
                        options={"SymmetricMode": True})
         superlu = int(np.count_nonzero(lu.U.diagonal() < 0))
         assert negative_count(A, order) == superlu == j
+        assert pencil.negative_count(mu) == j
+
+
+def test_union_pattern_is_k_and_m_on_one_pattern():
+    """``k - s m`` on the union pattern is ``K - s M``: M's pattern inside K's (a plane
+    model's mass), the two overlapping in part, with duplicates and unsorted indices."""
+    rng = np.random.default_rng(3)
+    A = sp.random(30, 30, density=0.2, random_state=rng)
+    B = sp.random(30, 30, density=0.2, random_state=rng)
+    dup = sp.coo_matrix((np.ones(3), ([1, 1, 4], [2, 2, 0])), shape=(30, 30))
+    for K, M in [(A + B, A), (A, B), (sp.coo_matrix(A) + 0 * B, dup), (A.tocsr(), B.tocsr())]:
+        rows, cols, k, m = union_pattern(K, M)
+        keys = cols * 30 + rows
+        assert np.all(np.diff(keys) > 0)  # CSC order, each entry once
+        for s in (0.0, 2.5):
+            got = sp.coo_matrix((k - s * m, (rows, cols)), shape=(30, 30)).toarray()
+            assert np.array_equal(got, (K - s * M).toarray())
+
+
+def test_banded_pencil_blocks_are_those_of_k_minus_mu_m():
+    """The layout found once gives, at every cut, the blocks band_blocks forms from
+    ``K - mu M`` itself, in a band order (a mass pattern inside the stiffness')."""
+    rng = np.random.default_rng(5)
+    K = sp.csr_matrix(banded(57, 5, rng))
+    M = sp.csr_matrix(np.diag(rng.uniform(1.0, 2.0, 57)) + banded(57, 2, rng, True) * 0.1)
+    perm = rng.permutation(57)
+    inv = np.empty(57, int)
+    inv[perm] = np.arange(57)
+    Ks, Ms = K[inv][:, inv], M[inv][:, inv]
+    pencil = BandedPencil(Ks, Ms, perm)
+    lam = sla.eigh(K.toarray(), M.toarray(), eigvals_only=True)
+    for mu in (-3.0, 0.7, 4.2):
+        expected = band_blocks((Ks - mu * Ms).tocsr(), perm)
+        for got, want in zip(pencil.blocks(mu), expected):
+            np.testing.assert_array_equal(got, want)
+        assert pencil.negative_count(mu) == int(np.sum(lam < mu))
