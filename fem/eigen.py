@@ -160,8 +160,8 @@ def factorize(A: sp.spmatrix, order: np.ndarray | None = None):
 
 def lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int, *, sigma: float,
                  deflate: np.ndarray | None = None, order: np.ndarray | None = None,
-                 tol: float = 1e-10, eta_max: float = 0.0, prove: bool = True, factor=None
-                 ) -> tuple[np.ndarray, np.ndarray, Completeness]:
+                 tol: float = 1e-10, eta_max: float = 0.0, prove: bool = True, factor=None,
+                 counter=None) -> tuple[np.ndarray, np.ndarray, Completeness]:
     """The ``k`` lowest eigenpairs of ``K x = lambda M x`` outside span(deflate), shown complete.
 
     "Lowest" is by ``Re lambda`` (frequency), whatever the loss factors.
@@ -197,6 +197,9 @@ def lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int, *, sigma: float,
         completeness ``none``.
     factor : optional
         A factorization of ``K - sigma M`` (:func:`factorize`) to use.
+    counter : callable, optional
+        ``counter(mu)``: the Sturm count of ``Re K - mu M`` to use (the projection's
+        elastic solve takes its caller's, whose block layout is already made).
 
     Returns
     -------
@@ -256,6 +259,8 @@ def lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int, *, sigma: float,
         return BandedPencil(K_elastic, M, order)
 
     def count_below(mu):
+        if counter is not None:
+            return counter(mu)
         if order is None:
             return negative_count((K_elastic - mu * M).tocsr())
         return banded_pencil().negative_count(mu)
@@ -267,7 +272,7 @@ def lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int, *, sigma: float,
     def elastic_below(cut):
         lam_e, Phi, _ = lowest_modes(K_elastic, M, count_below(cut) - n_rigid, sigma=sigma,
                                      deflate=deflate, order=order, tol=tol,
-                                     factor=elastic_factor())
+                                     factor=elastic_factor(), counter=count_below)
         return lam_e.real, Phi / np.sqrt(np.einsum("ij,ij->j", Phi, M @ Phi))
 
     kept = KeptModes(elastic_below)

@@ -157,9 +157,15 @@ def lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int, massless: np.ndarray, *
         def elastic_solver():
             return _Sparse(Ke, Ms, sigma, R)
 
+        def elastic_solve(m, wanted):
+            lam_e, Phi = elastic_solver()(m)
+            return check_eigenpairs(Ke, Ms, lam_e, Phi, wanted=wanted,
+                                    shift_invert=(sigma, elastic_solver().factor.solve))
+
         def elastic_below(cut):
-            lam_e, Phi, _ = lowest_complete(elastic_solver(), count_below(cut) - n_zero,
-                                            count_below=count_below, eta_max=0.0,
+            wanted = count_below(cut) - n_zero
+            lam_e, Phi, _ = lowest_complete(functools.partial(elastic_solve, wanted=wanted),
+                                            wanted, count_below=count_below, eta_max=0.0,
                                             n_rigid=n_zero, available=available,
                                             first_extra=0)
             Phi = Phi.real

@@ -106,6 +106,35 @@ def test_sparse_eigensolver_path_agrees_with_the_dense_one(name, request, monkey
     assert np.allclose(a.w_t, b.w_t, atol=1e-7 * np.abs(a.w_t).max())
 
 
+@pytest.mark.parametrize("eta", [0.2, 0.5])
+def test_the_sparse_projection_count_lists_the_dense_solves_modes(beam_b_lossy, eta, monkeypatch):
+    """A very lossy core on the sparse path closes its list by the projection count on
+    the elastic modes, each elastic pair checked (sandwich.pairs.check_eigenpairs) like
+    the lossy ones; the list is the dense solve's (every eigenvalue of the pencil)."""
+    import dataclasses
+
+    import hsapt.eigen as eigen
+
+    core = dataclasses.replace(beam_b_lossy.core, material=dataclasses.replace(
+        beam_b_lossy.core.material, eta=eta))
+    beam = dataclasses.replace(beam_b_lossy, core=core)
+    dense = solve(beam, ("free", "free"), 12, elements=4, degree=10)
+    assert dense.completeness.method == "dense-all"
+    checked = []
+    real = eigen.check_eigenpairs
+
+    def spy(K, M, lam, X, **kw):
+        checked.append(np.iscomplexobj(K.data))
+        return real(K, M, lam, X, **kw)
+
+    monkeypatch.setattr(eigen, "check_eigenpairs", spy)
+    monkeypatch.setattr(eigen, "DENSE_LIMIT", (0, 0))
+    sparse = solve(beam, ("free", "free"), 12, elements=4, degree=10)
+    assert sparse.completeness.method == "projection"
+    assert True in checked and False in checked  # the lossy pairs and the elastic ones
+    np.testing.assert_allclose(sparse.eigenvalues, dense.eigenvalues, rtol=1e-9, atol=1e-6)
+
+
 def test_the_dense_solve_by_value_counts_by_its_own_sturm_sequence():
     """hsapt.eigen._below_by_value: every eigenpair below the cut, its count that
     of the LDL^T inertia of K - mu M; a cut too low is raised until it holds the
