@@ -39,6 +39,8 @@ def test_material_template_gives_a_report_without_code(tmp_path, cli):
     assert "HSAPT against FE" in md and "FE/HSAPT - 1 [%]" in md
 
 
+@pytest.mark.slow  # a whole case file run from the CLI (10 s: its FE power flow, UQ study
+# and report study): the slow tier, with the other case files' runs
 def test_material_template_with_an_elastic_beam(tmp_path, cli):
     """No lossy layer: the loss-factor check has no rows, and nothing fails."""
     case = tmp_path / "elastic.toml"
