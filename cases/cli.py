@@ -34,6 +34,10 @@ import os
 # than on several competing for this machine's cores; a user's own setting wins.
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
+from .malloc import tune  # noqa: E402
+
+tune()  # the solvers' large arrays from the heap, not mapped anew each time (cases.malloc)
+
 import argparse  # noqa: E402
 import json  # noqa: E402
 import sys  # noqa: E402

@@ -16,6 +16,10 @@ os.environ["PYTHONPATH"] = os.pathsep.join(
 import pytest  # noqa: E402
 from hypothesis import HealthCheck, settings  # noqa: E402
 
+from cases.malloc import tune  # noqa: E402
+
+tune()  # as the command line does: large arrays from the heap (this worker and its children)
+
 # default: a quick property test in every CI run; nightly: a thorough one
 settings.register_profile("default", max_examples=80, deadline=30_000, derandomize=True,
                           suppress_health_check=[HealthCheck.too_slow,
