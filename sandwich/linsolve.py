@@ -19,60 +19,11 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-__all__ = ["symmetric_solve", "DynamicStiffness", "BACKWARD_ERROR", "real_times", "union_pattern"]
+__all__ = ["symmetric_solve", "DynamicStiffness", "BACKWARD_ERROR", "real_times"]
 
 #: Largest normwise backward error ``|A x - b| / (|A| |x| + |b|)`` (infinity
 #: norms, per column) accepted from the diagonal-pivot factorization.
 BACKWARD_ERROR = 1e-12
-
-
-def union_pattern(K: sp.spmatrix, M: sp.spmatrix
-                  ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """``(rows, cols, k, m)``: K and M on the union of their patterns, column-major
-    (CSC order), duplicates summed, so that ``K - s M`` on that pattern is
-    ``k - s m`` for any s.
-
-    Two matrices of one pattern (an FE model's K and M) take it as it is; others
-    are merged by their sorted keys.
-    """
-    Kc, Mc = _canonical_csc(K), _canonical_csc(M)
-    n = Kc.shape[0]
-    k_type, m_type = np.result_type(Kc.dtype, float), np.result_type(Mc.dtype, float)
-    if np.array_equal(Kc.indptr, Mc.indptr) and np.array_equal(Kc.indices, Mc.indices):
-        cols = np.repeat(np.arange(n, dtype=np.int64), np.diff(Kc.indptr))
-        return (Kc.indices.astype(np.int64), cols, Kc.data.astype(k_type),
-                Mc.data.astype(m_type))
-    key_k, key_m = _keys(Kc), _keys(Mc)
-    at_m = np.searchsorted(key_k, key_m)
-    if key_m.size and at_m[-1] < key_k.size and np.array_equal(key_k[at_m], key_m):
-        pattern, at_k = key_k, None  # M's pattern inside K's (a plane model's mass)
-    else:
-        # each key once in each (canonical); both sorted, so a stable sort merges two runs
-        merged = np.sort(np.concatenate([key_k, key_m]), kind="stable")
-        pattern = merged[np.concatenate([[True], merged[1:] != merged[:-1]])]
-        at_k, at_m = np.searchsorted(pattern, key_k), np.searchsorted(pattern, key_m)
-    k = Kc.data.astype(k_type) if at_k is None else np.zeros(pattern.size, dtype=k_type)
-    if at_k is not None:
-        k[at_k] = Kc.data
-    m = np.zeros(pattern.size, dtype=m_type)
-    m[at_m] = Mc.data
-    cols, rows = np.divmod(pattern, n)
-    return rows, cols, k, m
-
-
-def _keys(C: sp.csc_matrix) -> np.ndarray:
-    """``col * n + row`` of every entry of a canonical CSC matrix: ascending."""
-    n = C.shape[0]
-    return np.repeat(np.arange(n, dtype=np.int64) * n, np.diff(C.indptr)) + C.indices
-
-
-def _canonical_csc(A: sp.spmatrix) -> sp.csc_matrix:
-    """A in CSC form, indices sorted and duplicates summed (a copy where A is not)."""
-    C = sp.csc_matrix(A)
-    if not C.has_canonical_format:
-        C = C.copy()
-        C.sum_duplicates()
-    return C
 
 
 class DynamicStiffness:
@@ -90,9 +41,18 @@ class DynamicStiffness:
     """
 
     def __init__(self, K: sp.spmatrix, M: sp.spmatrix, multipliers: int = 0):
-        n = K.shape[0]
-        self.indices, self.cols, self.K, self.M = union_pattern(K, M)
-        self.shape = K.shape
+        Kc, Mc = sp.coo_matrix(K), sp.coo_matrix(M)
+        n = Kc.shape[0]
+        # the union of the two patterns, column-major (CSC order)
+        keys = np.concatenate([Kc.col.astype(np.int64) * n + Kc.row,
+                               Mc.col.astype(np.int64) * n + Mc.row])
+        pattern, where = np.unique(keys, return_inverse=True)
+        self.K = np.zeros(pattern.size, dtype=np.result_type(Kc.dtype, float))
+        self.M = np.zeros(pattern.size, dtype=np.result_type(Mc.dtype, float))
+        np.add.at(self.K, where[:Kc.nnz], Kc.data)
+        np.add.at(self.M, where[Kc.nnz:], Mc.data)
+        self.shape = Kc.shape
+        self.cols, self.indices = np.divmod(pattern, n)
         self.indptr = np.concatenate([[0], np.cumsum(np.bincount(self.cols, minlength=n))])
         self.diag = np.flatnonzero(self.indices == self.cols)
         self.n_free = n - multipliers

@@ -19,7 +19,6 @@ from cases.loader import CASES_DIR, load_case
 from fem.assembly import assemble
 from fem.mesh import SandwichMesh
 from sandwich.inertia import BandedPencil, band_blocks, block_negative_count, negative_count
-from sandwich.linsolve import union_pattern
 from sandwich.spectrum import IncompleteSpectrum
 
 
@@ -110,22 +109,6 @@ def test_fe_pencil_counts():
         superlu = int(np.count_nonzero(lu.U.diagonal() < 0))
         assert negative_count(A, order) == superlu == j
         assert pencil.negative_count(mu) == j
-
-
-def test_union_pattern_is_k_and_m_on_one_pattern():
-    """``k - s m`` on the union pattern is ``K - s M``: M's pattern inside K's (a plane
-    model's mass), the two overlapping in part, with duplicates and unsorted indices."""
-    rng = np.random.default_rng(3)
-    A = sp.random(30, 30, density=0.2, random_state=rng)
-    B = sp.random(30, 30, density=0.2, random_state=rng)
-    dup = sp.coo_matrix((np.ones(3), ([1, 1, 4], [2, 2, 0])), shape=(30, 30))
-    for K, M in [(A + B, A), (A, B), (sp.coo_matrix(A) + 0 * B, dup), (A.tocsr(), B.tocsr())]:
-        rows, cols, k, m = union_pattern(K, M)
-        keys = cols * 30 + rows
-        assert np.all(np.diff(keys) > 0)  # CSC order, each entry once
-        for s in (0.0, 2.5):
-            got = sp.coo_matrix((k - s * m, (rows, cols)), shape=(30, 30)).toarray()
-            assert np.array_equal(got, (K - s * M).toarray())
 
 
 def test_banded_pencil_blocks_are_those_of_k_minus_mu_m():
