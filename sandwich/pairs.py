@@ -49,9 +49,10 @@ def check_eigenpairs(K, M, lam: np.ndarray, X: np.ndarray, *, residual: float = 
         |lambda - sigma - c| / |lambda - sigma| < residual,
 
     which forms no ``K x`` (a solve with the factorization a column, so only for
-    the pairs that need it: on most lists none); for a symmetric pencil an eigenvalue of OP then lies
-    within ``|e|_M / |x|_M`` (relative) of ``1 / c`` (OP is self-adjoint in the
-    M inner product), and a spurious pair has ``|e|`` of order one. The
+    the pairs that need it: on most lists none); for a symmetric pencil an
+    eigenvalue of OP then lies within ``|e|_M / |x|_M`` (relative) of ``1 / c``
+    (OP is self-adjoint in the M inner product), and a spurious pair has
+    ``|e|`` of order one. The
     eigenvalue, a Rayleigh quotient through ``K x``, carries the same rounding
     as the pointwise residual, at second order: about 1e-6 relative on that
     beam. Arnoldi's eigenvectors of a lossy pencil in a dense cluster of its
