@@ -10,8 +10,9 @@ matrices), in this process, the runner's workers, the forked beam solves and
 the dask workers: ``sandwich-vv run --quick --jobs 2`` took 7.2 million page
 faults, 9.5 s of system time of its 56 s of CPU (2026-12-17, this machine).
 With the threshold at :data:`MMAP_THRESHOLD` (64 MiB, and the heap trimmed only
-past twice that free) 0.84 million and 2.9 s, and 2 s less user time; the
-largest process grew from 677 to 758 MB.
+past twice that free) 0.40 million and 2.3-2.4 s, 25.2 s of wall time against
+28.2-32.9 s (alternated with the code before); the largest process grew from
+677 to 837 MB.
 
 :func:`tune` sets it for this process (``mallopt``) and, through the
 environment glibc reads at a process's start, for every process it starts.
