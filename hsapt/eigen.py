@@ -58,8 +58,13 @@ __all__ = ["lowest_modes", "DENSE_LIMIT"]
 #: Largest condensed size solved densely: (real K, complex K). Complex: the lossy
 #: Appendix B beam, 20 modes on its 6-element default mesh, took 0.22 s densely and
 #: 0.098 s by ARPACK (one process, single-threaded BLAS); on 4 elements the two were
-#: even (0.068 / 0.071 s), so the crossing is near 300.
-DENSE_LIMIT = (2000, 300)
+#: even (0.068 / 0.071 s), so the crossing is near 300. Real: the elastic Appendix B
+#: beam free-free, whole solves, dense / ARPACK, medians of 3 (2026-12-17): 486
+#: condensed unknowns 0.050 / 0.065 s (20 modes), 0.073 / 0.096 s (60), 0.055 / 0.041 s
+#: (5); 606: 0.066 / 0.071 s (20), 0.087 / 0.074 s (60), 0.075 / 0.032 s (5); 726,
+#: 60 modes: 0.11 / 0.09 s; the default meshes of 100 and 150 modes (1206 and 1806):
+#: 0.38 / 0.19 s and 1.30 / 0.49 s. The crossing is between 486 and 606 (2000 before).
+DENSE_LIMIT = (550, 300)
 
 
 def lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int, massless: np.ndarray, *,
