@@ -37,6 +37,7 @@ from sandwich.ritz import rayleigh_ritz
 from sandwich.spectrum import (Completeness, IncompleteSpectrum, KeptModes, check_eigenpairs,
                                coupling_matrix, lowest_complete, negative_count,
                                projection_count)
+from sandwich.window import modal_coupling, window_count, window_edges, window_modes
 
 __all__ = ["lowest_modes", "factorize", "BandedCholesky", "BandedLU", "bandwidth"]
 
@@ -156,6 +157,19 @@ def factorize(A: sp.spmatrix, order: np.ndarray | None = None):
         except np.linalg.LinAlgError:  # not positive definite: let SuperLU decide
             pass
     return _SuperLU(A)
+
+
+def indefinite_factor(A: sp.spmatrix, order: np.ndarray | None = None):
+    """A factorization of a real symmetric indefinite A with a ``solve(b)`` method: a banded LU
+    (partial pivoting) when the band, with the unknowns permuted by ``order``, is narrow
+    enough, else SuperLU with partial pivoting (its symmetric mode, :class:`_SuperLU`, takes
+    diagonal pivots, which an indefinite matrix may not have)."""
+    if A.shape[0] * bandwidth(A, order) ** 2 <= BANDED_LIMIT[1]:
+        try:
+            return BandedLU(A, order)
+        except np.linalg.LinAlgError:
+            pass
+    return spla.splu(A.tocsc())
 
 
 def lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int, *, sigma: float,
@@ -287,12 +301,23 @@ def lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int, *, sigma: float,
         return projection_count(Phi.T @ (K @ Phi), lam_e, mu, eta_max, lam_next, n_rigid,
                                 coupling=gamma)
 
+    def window(mu):
+        """The window count at mu (:func:`sandwich.window.window_count`): the elastic modes
+        of the window by shift-invert at mu (``K_R - mu M`` is indefinite: a banded LU, or
+        SuperLU with partial pivoting), Sturm-counted at its edges."""
+        a, b = window_edges(mu, eta_max)
+        n_a = count_below(a)
+        factor = indefinite_factor((K_elastic - mu * M).tocsc(), order)
+        _, Phi = window_modes(K_elastic, M, mu, a, b, count_below(b) - n_a, factor)
+        gamma = modal_coupling(Phi, K.imag @ Phi, M @ Phi, M, factor.solve, mu)
+        return window_count(Phi.T @ (K @ Phi), mu, eta_max, n_a, gamma)
+
     fallback = projection if is_complex else None
     try:
         found = lowest_complete(solve, k, count_below=count_below,
                                 eta_max=eta_max if is_complex else 0.0, n_rigid=n_rigid,
                                 available=n - n_rigid - 2, total=n - n_rigid, fallback=fallback,
-                                computed_coupling=True)
+                                computed_coupling=True, window=window if is_complex else None)
     except IncompleteSpectrum as exc:
         if n <= DENSE_FALLBACK:
             found = _dense_all(K, M, k, n_rigid)

@@ -52,6 +52,7 @@ from sandwich.ritz import rayleigh_ritz
 from sandwich.spectrum import (Completeness, IncompleteSpectrum, KeptModes, check_eigenpairs,
                                coupling_matrix, lowest_complete, negative_count,
                                projection_count)
+from sandwich.window import modal_coupling, window_count, window_edges, window_modes
 
 __all__ = ["lowest_modes", "DENSE_LIMIT"]
 
@@ -178,28 +179,52 @@ def lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int, massless: np.ndarray, *
 
         kept = KeptModes(elastic_below)
 
+        @functools.cache
+        def lossy_tt():
+            return spla.splu(Ks[t][:, t].tocsc())
+
+        def condensed_lossy(Phi):
+            """``(Y, K Y)``: the elastic modes ``Phi`` with the shear stress condensed with
+            the lossy moduli (``Y^T K Y`` is the condensed lossy stiffness on them)."""
+            Y = Phi.astype(complex)
+            if t.size:
+                Y[t] = -lossy_tt().solve(Ks[t][:, dd] @ Phi[dd])
+            return Y, Ks @ Y
+
+        def condensed(factor):
+            """The condensed elastic solve from a factorization of the mixed pencil: the
+            mixed solve with no load on the shear stress."""
+            def solve(B):
+                rhs = np.zeros((n, B.shape[1]))
+                rhs[dd] = B
+                return factor.solve(rhs)[dd]
+            return solve
+
         def projection(mu, lam_next):
             """The projection count at mu (:func:`sandwich.spectrum.projection_count`) on the
             elastic modes, with the shear stress condensed with the lossy moduli, and the
             coupling to the modes left out computed from the kept ones
-            (:func:`sandwich.spectrum.coupling_matrix`; the condensed elastic solve is the
-            mixed one with no load on the shear stress)."""
+            (:func:`sandwich.spectrum.coupling_matrix`)."""
             lam_e, Phi = kept.below(lam_next)
-            Y = Phi.astype(complex)
-            if t.size:
-                Y[t] = -spla.splu(Ks[t][:, t].tocsc()).solve(Ks[t][:, dd] @ Phi[dd])
-            KY = Ks @ Y
-            factor = elastic_solver().factor
-
-            def condensed_solve(B):
-                rhs = np.zeros((n, B.shape[1]))
-                rhs[dd] = B
-                return factor.solve(rhs)[dd]
-
+            Y, KY = condensed_lossy(Phi)
             gamma = coupling_matrix(Phi[dd], lam_e, KY[dd].imag, Ms[dd][:, dd] @ Phi[dd],
-                                    condensed_solve, sigma, lam_next)
+                                    condensed(elastic_solver().factor), sigma, lam_next)
             return projection_count(Y.T @ KY, lam_e, mu, eta_max, lam_next, n_zero,
                                     coupling=gamma)
+
+        def window(mu):
+            """The window count at mu (:func:`sandwich.window.window_count`): the elastic
+            modes of the window by shift-invert at mu, Sturm-counted at its edges, the
+            shear stress condensed as in the projection."""
+            a, b = window_edges(mu, eta_max)
+            n_a = count_below(a)
+            factor = spla.splu((Ke - mu * Ms).tocsc())
+            _, Phi = window_modes(Ke, Ms, mu, a, b, count_below(b) - n_a, factor)
+            Y, KY = condensed_lossy(Phi)
+            Mdd = Ms[dd][:, dd]
+            gamma = modal_coupling(Phi[dd], KY[dd].imag, Mdd @ Phi[dd], Mdd, condensed(factor),
+                                   mu)
+            return window_count(Y.T @ KY, mu, eta_max, n_a, gamma)
 
         fallback = projection if is_complex else None
         try:
@@ -216,6 +241,7 @@ def lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int, massless: np.ndarray, *
             lam, X, cert = lowest_complete(solve, k, count_below=count_below, eta_max=eta_max,
                                            n_rigid=n_zero, available=available, fallback=fallback,
                                            computed_coupling=True,
+                                           window=window if is_complex else None,
                                            first_extra=2 if is_complex else 0)
             lam, X = rayleigh_ritz(Ks, Ms, X, lam)
         except IncompleteSpectrum:

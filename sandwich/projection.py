@@ -36,7 +36,8 @@ import scipy.linalg as sla
 from .inertia import IncompleteSpectrum
 
 __all__ = ["PROJECTION_LIMIT", "projection_count", "projection_cuts", "coupling_matrix",
-           "KeptModes", "frobenius_norms"]
+           "KeptModes", "frobenius_norms", "sampled_bound",
+           "psd_sqrt"]
 
 #: The sampled projection bound must stay below this (:func:`projection_count`).
 PROJECTION_LIMIT = 0.8
@@ -171,9 +172,42 @@ def projection_count(P11: np.ndarray, lam_elastic: np.ndarray, mu: float, eta_ma
     worst = (0.5 * eta_max) ** 2
     sides = [(left, right, worst)]
     if coupling is not None and lam1.size:
-        w, Q = np.linalg.eigh(0.5 * (coupling + coupling.T))
-        half = (Q * np.sqrt(np.clip(w, 0.0, None))[None, :]) @ Q.T
+        half = psd_sqrt(coupling)
         sides.append((half @ left, right @ half, 1.0))
+    bound = sampled_bound(d, sides, mu, eta_max, lam_next / (lam_next - mu), "projection")
+    detail = {"projected_modes": int(lam1.size),
+              "projection_hz": math.sqrt(lam_next) / (2 * math.pi),
+              "projection_bound": float(bound), "eta_max": eta_max}
+    if coupling is not None:
+        detail["coupling"] = "computed"
+    return count, detail
+
+
+def psd_sqrt(G: np.ndarray) -> np.ndarray:
+    """The symmetric square root of a symmetric positive semi-definite matrix (its negative
+    round-off eigenvalues taken as zero)."""
+    w, Q = np.linalg.eigh(0.5 * (G + G.T))
+    return (Q * np.sqrt(np.clip(w, 0.0, None))[None, :]) @ Q.T
+
+def sampled_bound(d: np.ndarray, sides: list, mu: float, eta_max: float, ratio: float,
+                  what: str) -> float:
+    """The largest over the sampled segment ``z = mu + i s``, ``0 <= s <= eta_max mu``, of the
+    least over ``sides`` of ``c ratio ||left diag(1 / (d - z)) right||`` (an upper bound of it).
+
+    ``d`` is the spectrum of a small diagonalisable pencil ``P = V diag(d) V^-1``; each side
+    ``(left, right, c)`` holds the factors of ``X (P - z)^-1 X^T`` with ``V`` and ``V^-1``
+    absorbed. The points: ``s = 0``, steps of a fifth of the distance from the point to ``d``
+    (:func:`projection_count` on what that covers), and every ``Im d`` in the segment. At
+    each point first the Frobenius bound of every side (:func:`frobenius_norms`, every point
+    at once); where none is below :data:`PROJECTION_LIMIT`, the sides in the order of those
+    bounds, each with the 1-inf bound of the 2-norm, then the 2-norm itself.
+
+    Raises
+    ------
+    IncompleteSpectrum
+        The cut too close to ``d`` to sample, or the bound not below
+        :data:`PROJECTION_LIMIT` at a point (``what`` names the count in the message).
+    """
     top = eta_max * mu
     s_grid = [0.0]
     if d.size and top > 0:
@@ -182,11 +216,10 @@ def projection_count(P11: np.ndarray, lam_elastic: np.ndarray, mu: float, eta_ma
         while s_grid[-1] < top:
             step = 0.2 * float(np.min(np.abs(d - (mu + 1j * s_grid[-1]))))
             if step <= 1e-6 * top or len(s_grid) > 20000:
-                raise IncompleteSpectrum("the cut is too close to the spectrum for the "
-                                         "projection count")
+                raise IncompleteSpectrum(f"the cut is too close to the spectrum for the "
+                                         f"{what} count")
             s_grid.append(min(top, s_grid[-1] + step))
         s_grid = np.unique(np.concatenate([s_grid, np.clip(d.imag, 0.0, top)]))
-    ratio = lam_next / (lam_next - mu)
     s_grid = np.asarray(s_grid, dtype=float)
     inv_all = 1.0 / (d[None, :] - (mu + 1j * s_grid[:, None]))
     # first, at every point at once, each side's Frobenius bound (:func:`frobenius_norms`); only
@@ -211,15 +244,9 @@ def projection_count(P11: np.ndarray, lam_elastic: np.ndarray, mu: float, eta_ma
             if here[p] < PROJECTION_LIMIT:
                 break
         else:
-            raise IncompleteSpectrum(f"the projection bound is {here[p]:.3g} "
+            raise IncompleteSpectrum(f"the {what} bound is {here[p]:.3g} "
                                      f"(>= {PROJECTION_LIMIT}) at the cut")
-    bound = float(np.max(here)) if here.size else 0.0
-    detail = {"projected_modes": int(lam1.size),
-              "projection_hz": math.sqrt(lam_next) / (2 * math.pi),
-              "projection_bound": float(bound), "eta_max": eta_max}
-    if coupling is not None:
-        detail["coupling"] = "computed"
-    return count, detail
+    return float(np.max(here)) if here.size else 0.0
 
 
 def frobenius_norms(left: np.ndarray, right: np.ndarray, inv: np.ndarray) -> np.ndarray:

@@ -55,13 +55,19 @@ Fallbacks
 * Dense solvers that compute every eigenvalue of the pencil are complete by
   construction (``dense-all``).
 * Where no gap is wide enough (high modes, whose relative spacing falls
-  below ``eta_max / 2``; a very lossy layer), the lossy stiffness is
+  below ``eta_max / 2``; a very lossy layer), the window count first
+  (:mod:`sandwich.window`): two Sturm counts at the edges of a window around
+  the cut, about ``eta_max`` wide on each side, the lossy stiffness projected
+  on the few elastic modes in it and counted densely, and their coupling to
+  the modes outside bounded from their residuals. It costs a shift-invert
+  solve for the modes near the cut.
+* Where that bound fails, the projection count: the lossy stiffness
   projected on every elastic mode below a higher Sturm-counted cut, the
-  small projected pencil is counted densely, and the coupling to the modes
-  left out is bounded; it enters at second order in the loss factor
-  (:mod:`sandwich.projection`), and the FE solver computes it from the modes
-  rather than taking its worst case. It costs an elastic solve, so it comes
-  second.
+  small projected pencil counted densely, and the coupling to the modes left
+  out bounded; it enters at second order in the loss factor
+  (:mod:`sandwich.projection`), computed from the modes rather than taken at
+  its worst case. It costs an elastic solve of every mode below the cut, so it
+  comes last.
 
 Every solver records how its list was shown complete in a
 :class:`Completeness`, which the command line and the reports print.
@@ -93,6 +99,9 @@ METHODS = {
     "dense-all": "dense solve of the whole discrete pencil: every eigenvalue computed",
     "projection": "the lossy stiffness projected on every elastic mode below a Sturm-counted "
                   "cut, counted densely, with a bound on the coupling to the modes left out",
+    "window": "Sturm counts of the elastic pencil at the edges of a window around the cut, the "
+              "lossy stiffness projected on every elastic mode in the window, counted densely, "
+              "with a bound on their coupling to the modes outside (sandwich.window)",
     "none": "not established (a diagnostic model whose discrete spectrum has no gaps to cut in)",
 }
 
@@ -284,7 +293,9 @@ def lowest_complete(solve: Callable[[int], tuple[np.ndarray, np.ndarray]], k: in
                     count_below: Callable[[float], int], eta_max: float, n_rigid: int,
                     available: int, total: int | None = None, first_extra: int | None = None,
                     fallback: Callable[[float], tuple[int, int]] | None = None, max_solves: int = 5,
-                    computed_coupling: bool = False) -> tuple[np.ndarray, np.ndarray, Completeness]:
+                    computed_coupling: bool = False,
+                    window: Callable[[float], tuple[int, dict]] | None = None
+                    ) -> tuple[np.ndarray, np.ndarray, Completeness]:
     """The k lowest elastic eigenpairs, with a proof that none is missing.
 
     Asks ``solve(m)`` for m > k candidates (ascending real part), and for more
@@ -319,6 +330,10 @@ def lowest_complete(solve: Callable[[int], tuple[np.ndarray, np.ndarray]], k: in
         projection that cannot succeed, does not hold, and ``3 mu`` and ``5 mu``
         are tried after ``2 mu`` (the coupling, and the factor
         ``lam_next / (lam_next - mu)``, fall as more modes are kept).
+    window : callable, optional
+        ``window(mu) -> (count, detail)``: the window count at the cut
+        (:func:`sandwich.window.window_count`), tried at each cut before the
+        fallback.
 
     Returns
     -------
@@ -330,9 +345,10 @@ def lowest_complete(solve: Callable[[int], tuple[np.ndarray, np.ndarray]], k: in
     projected = 0
 
     def project():
-        mu, count, detail = _projection(lam.real, k, n_rigid, eta_max, fallback, computed_coupling)
-        return lam[:k], X[:, :k], Completeness("projection", mu, count, count, k + n_rigid,
-                                               solves, detail)
+        mu, count, detail, method = _projection(lam.real, k, n_rigid, eta_max, fallback,
+                                                computed_coupling, window=window)
+        return lam[:k], X[:, :k], Completeness(method, mu, count, count, k + n_rigid, solves,
+                                               detail)
 
     for solves in range(1, max_solves + 1):
         lam, X = solve(m)
@@ -346,8 +362,9 @@ def lowest_complete(solve: Callable[[int], tuple[np.ndarray, np.ndarray]], k: in
             return lam[:k], X[:, :k], _with_solves(cert, solves)
         if m >= available:
             break
-        if missed is None and fallback is not None and lam.size > k:
-            # no gap wide enough for the loss factors: the projection count instead; with
+        if missed is None and (fallback or window) is not None and lam.size > k:
+            # no gap wide enough for the loss factors: the window, then the projection count
+            # instead; with
             # the coupling computed, once more on more candidates (more gaps to cut in)
             projected += 1
             try:
@@ -362,7 +379,7 @@ def lowest_complete(solve: Callable[[int], tuple[np.ndarray, np.ndarray]], k: in
         n = lam.size + n_rigid
         return lam[:k], X[:, :k], Completeness("dense-all", float(np.max(lam.real)), n, n,
                                                k + n_rigid, solves, {"eigenvalues_computed": n})
-    if missed is None and fallback is not None and lam.size > k and not projected:
+    if missed is None and (fallback or window) is not None and lam.size > k and not projected:
         try:
             return project()
         except IncompleteSpectrum as exc:
@@ -373,14 +390,16 @@ def lowest_complete(solve: Callable[[int], tuple[np.ndarray, np.ndarray]], k: in
 
 
 def _projection(r: np.ndarray, k: int, n_rigid: int, eta_max: float, fallback, computed_coupling,
-                tries: int = 3) -> tuple[float, int, dict]:
-    """The projection count at a cut in one of the widest gaps past the k-th candidate.
+                tries: int = 3, window=None) -> tuple[float, int, dict, str]:
+    """The window or the projection count at a cut in one of the widest gaps past the k-th
+    candidate.
 
     Up to ``tries`` gaps, widest (relative) first, below the top tenth of the
-    candidates (at least two), each with the ``lam_next`` of
-    :func:`projection_cuts`. Returns ``(mu, count, detail)`` when a count closes;
-    raises :class:`IncompleteSpectrum` when none does, or at once when a count
-    shows an eigenvalue the candidates lack.
+    candidates (at least two): first the window count at the widest (``window``,
+    if given), then the projection count (``fallback``, if given) at each, with
+    the ``lam_next`` of :func:`projection_cuts`. Returns ``(mu, count, detail,
+    method)`` when a count closes; raises :class:`IncompleteSpectrum` when none
+    does, or at once when a count shows an eigenvalue the candidates lack.
     """
     # not among the top candidates, where a Krylov solve's list is least reliable (it may
     # step over an eigenvalue there: the count then shows it, and the cut is lost)
@@ -391,7 +410,26 @@ def _projection(r: np.ndarray, k: int, n_rigid: int, eta_max: float, fallback, c
     if not order:
         raise IncompleteSpectrum("no gap past the wanted modes to cut in")
     missed = None
-    for j in order:
+
+    def checked(count, j, mu, what):
+        if count != j + n_rigid:
+            raise IncompleteSpectrum(
+                f"the {what} counts {count} eigenvalues below "
+                f"{math.sqrt(mu) / (2 * math.pi):.6g} Hz and the eigensolver found {j + n_rigid}")
+        return count
+
+    # the window at the widest gap only: where its bound fails there (loss factors of 0.3
+    # and more on an FE beam: 0.80-1.7 at each of the three widest), it mostly fails at the
+    # others too, and each try costs a factorization and a solve
+    for j in order[:1] if window is not None else ():
+        mu = 0.5 * (r[j - 1] + r[j])
+        try:
+            count, detail = window(mu)
+        except IncompleteSpectrum as exc:
+            missed = exc
+            continue
+        return mu, checked(count, j, mu, "window count"), detail, "window"
+    for j in order if fallback is not None else ():
         mu = 0.5 * (r[j - 1] + r[j])
         # the projection's bound is at least about (eta/2)^2 lam_next / (lam_next - mu) times
         # the computed spectrum's scaled distance to the cut when the coupling is taken at its
@@ -410,11 +448,7 @@ def _projection(r: np.ndarray, k: int, n_rigid: int, eta_max: float, fallback, c
             except IncompleteSpectrum as exc:
                 missed = exc
                 continue
-            if count != j + n_rigid:
-                raise IncompleteSpectrum(
-                    f"the projection counts {count} eigenvalues below "
-                    f"{math.sqrt(mu) / (2 * math.pi):.6g} Hz and the eigensolver found {j + n_rigid}")
-            return mu, count, detail
+            return mu, checked(count, j, mu, "projection"), detail, "projection"
     raise missed
 
 

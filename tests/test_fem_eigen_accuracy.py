@@ -54,32 +54,42 @@ def test_paper_mesh_q4_residuals_and_proof(beam):
     assert sol.frequency_hz[3] == pytest.approx(689.4 if beam == "appendix_b" else 689.65, abs=0.05)
 
 
-def test_a_very_lossy_core_is_proven_complete_by_the_computed_coupling(monkeypatch):
-    """A core with eta = 0.5 and 30 modes: no gap of the spectrum is wide enough for the
+@pytest.mark.parametrize("eta, method", [(0.2, "window"), (0.5, "projection")])
+def test_a_very_lossy_core_is_proven_complete_by_the_computed_coupling(eta, method, monkeypatch):
+    """A core with eta = 0.2 or 0.5 and 30 modes: no gap of the spectrum is wide enough for the
     continuation, nor for the projection count with the coupling at its worst case
     (``eta_max / 2``): a pencil too large to solve densely (here: any, the dense
     fall-back switched off) used to be returned with completeness ``none``. With the
-    coupling computed from the kept modes (:func:`sandwich.projection.coupling_matrix`)
-    the projection count closes, and it counts what dense ``eig`` of the whole pencil
-    counts below the cut; the 30 modes are the 30 lowest of that pencil."""
+    coupling computed, from the window's modes (:func:`sandwich.window.modal_coupling`:
+    eta = 0.2) or, where the window's bound fails (eta = 0.5: 1.15-1.74), from every
+    mode below the cut (:func:`sandwich.projection.coupling_matrix`), the count closes,
+    and it counts what dense ``eig`` of the whole pencil counts below the cut; the 30
+    modes are the 30 lowest of that pencil."""
     import fem.eigen
+    from sandwich.inertia import IncompleteSpectrum
     from sandwich.model import Beam, Layer, Material
 
+    def refuse(*a, **kw):
+        raise IncompleteSpectrum("refused for the test")
+
     al = Material("aluminium", 70e9, 0.33, 2700.0)
-    core = Material("core", 50e6, 0.3, 100.0, G=20e6, eta=0.5)
+    core = Material("core", 50e6, 0.3, 100.0, G=20e6, eta=eta)
     beam = Beam("very_lossy", 1.0, 0.03, Layer(al, 1e-3), Layer(core, 0.02), Layer(al, 1e-3))
     monkeypatch.setattr(fem.eigen, "DENSE_FALLBACK", 0)
     mesh = dict(element="q4", nx=40, ny_skin=1, ny_core=4)
     sol = fem.solve(beam, ("free", "free"), 30, **mesh)
     c = sol.completeness
-    assert c.method == "projection" and c.detail["coupling"] == "computed" and c.complete
+    assert c.method == method and c.detail["coupling"] == "computed" and c.complete
     K, M = sol.matrices.total_stiffness(), sol.matrices.total_mass()
     z = np.sort_complex(sla.eigvals(K.toarray(), M.toarray()))
     z = z[np.argsort(z.real)]
     assert c.count == np.count_nonzero(z.real < c.cut)
     np.testing.assert_allclose(sol.eigenvalues[3:], z[3:33], rtol=1e-9, atol=1e-6 * abs(z[3]))
 
-    # the same without the computed coupling: the worst case refuses every cut
+    # the same without the computed couplings: the worst case refuses every cut
+    if eta < 0.5:
+        return
     monkeypatch.setattr(fem.eigen, "coupling_matrix", lambda *a, **k: None)
+    monkeypatch.setattr(fem.eigen, "window_edges", refuse)
     worst = fem.solve(beam, ("free", "free"), 30, **mesh)
     assert worst.completeness.method == "none" and any("completeness" in w for w in worst.warnings)

@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 from hsapt import solve
+from sandwich.inertia import IncompleteSpectrum
 
 
 def test_free_free_has_three_labelled_rigid_modes(beam_b):
@@ -106,14 +107,19 @@ def test_sparse_eigensolver_path_agrees_with_the_dense_one(name, request, monkey
     assert np.allclose(a.w_t, b.w_t, atol=1e-7 * np.abs(a.w_t).max())
 
 
+@pytest.mark.parametrize("method", ["window", "projection"])
 @pytest.mark.parametrize("eta", [0.2, 0.5])
-def test_the_sparse_projection_count_lists_the_dense_solves_modes(beam_b_lossy, eta, monkeypatch):
-    """A very lossy core on the sparse path closes its list by the projection count on
-    the elastic modes, each elastic pair checked (sandwich.pairs.check_eigenpairs) like
-    the lossy ones; the list is the dense solve's (every eigenvalue of the pencil)."""
+def test_the_sparse_window_and_projection_counts_list_the_dense_solves_modes(
+        beam_b_lossy, eta, method, monkeypatch):
+    """A very lossy core on the sparse path closes its list by the window count on the
+    elastic modes near the cut (or, where the window refuses, here forced, by the
+    projection count on every elastic mode below it), each elastic pair checked
+    (sandwich.pairs.check_eigenpairs) like the lossy ones; the list is the dense solve's
+    (every eigenvalue of the pencil)."""
     import dataclasses
 
     import hsapt.eigen as eigen
+    import sandwich.window
 
     core = dataclasses.replace(beam_b_lossy.core, material=dataclasses.replace(
         beam_b_lossy.core.material, eta=eta))
@@ -127,10 +133,16 @@ def test_the_sparse_projection_count_lists_the_dense_solves_modes(beam_b_lossy, 
         checked.append(np.iscomplexobj(K.data))
         return real(K, M, lam, X, **kw)
 
+    def refuse(*a, **kw):
+        raise IncompleteSpectrum("refused for the test")
+
     monkeypatch.setattr(eigen, "check_eigenpairs", spy)
+    monkeypatch.setattr(sandwich.window, "check_eigenpairs", spy)
     monkeypatch.setattr(eigen, "DENSE_LIMIT", (0, 0))
+    if method == "projection":
+        monkeypatch.setattr(eigen, "window_edges", refuse)
     sparse = solve(beam, ("free", "free"), 12, elements=4, degree=10)
-    assert sparse.completeness.method == "projection"
+    assert sparse.completeness.method == method
     assert True in checked and False in checked  # the lossy pairs and the elastic ones
     np.testing.assert_allclose(sparse.eigenvalues, dense.eigenvalues, rtol=1e-9, atol=1e-6)
 

@@ -27,6 +27,7 @@ from cases.cli import main
 from cases.loader import CASES_DIR
 from strategies import budget
 from sandwich.projection import frobenius_norms
+from sandwich.window import modal_coupling, window_count, window_edges, window_modes
 from sandwich.spectrum import (IncompleteSpectrum, check_eigenpairs, coupling_matrix, crossing_bound,
                                lowest_complete, negative_count, projection_count)
 
@@ -249,6 +250,94 @@ def test_frobenius_norms_bound_the_sampled_matrices(seed, n, points, spread):
         fro, two = np.linalg.norm(A), np.linalg.norm(A, 2)
         assert got[p] >= two * (1 - 1e-12)
         assert abs(got[p] - fro) <= 1e-10 * fro + 1e-300, (got[p], fro)
+
+
+# ----------------------------------------------------------------- window
+def window_case(seed, n, layers, eta, j, where, rank_deficient=False):
+    """A window count's inputs: a random hysteretic pencil, a cut between its j-th and
+    (j+1)-th elastic eigenvalues and the window around it (:func:`window_edges`).
+    Returns ``(KR, KI, M, lam, Phi, mu, inside)``."""
+    KR, KI, M = hysteretic_pencil(seed, n, layers, eta, rank_deficient)
+    lam, Phi = elastic_spectrum(KR, M)
+    assume(j < n - 1)
+    scale = lam.max()
+    mu = float(lam[j] + where * (lam[j + 1] - lam[j]))
+    assume(mu > 1e-6 * scale)
+    a, b = window_edges(mu, eta)
+    assume(np.min(np.abs(lam - a)) > 1e-9 * scale and np.min(np.abs(lam - b)) > 1e-9 * scale)
+    return KR, KI, M, lam, Phi, mu, (lam >= a) & (lam < b)
+
+
+@settings(deadline=None, max_examples=budget(60))
+@given(seed=SEEDS, n=st.integers(3, 16), layers=st.integers(1, 3), eta=st.floats(0.01, 0.5),
+       j=st.integers(0, 15), where=st.floats(0.05, 0.95), rank_deficient=st.booleans())
+def test_window_coupling_bounds_the_coupling_to_the_modes_outside(seed, n, layers, eta, j, where,
+                                                                  rank_deficient):
+    """``Gamma >= C_WO |Lambda_O - mu|^-1 C_OW`` (Loewner order) from the whole elastic
+    basis, though Gamma comes from the window's modes and one solve at the cut; and the
+    rest's resolvent, scaled by ``|Lambda_O - mu|^(1/2)``, is at most ``1 / (1 - q) = 2``
+    on the segment ``mu + i s``, ``0 <= s <= eta mu`` (sandwich.window)."""
+    KR, KI, M, lam, Phi, mu, inside = window_case(seed, n, layers, eta, j, where, rank_deficient)
+    assume(inside.any() and not inside.all())
+    W, O = Phi[:, inside], Phi[:, ~inside]
+    gamma = modal_coupling(W, KI @ W, M @ W, M, lambda B: np.linalg.solve(KR - mu * M, B), mu)
+    C = Phi.T @ KI @ Phi
+    CWO = C[np.ix_(inside, ~inside)]
+    exact = (CWO / np.abs(lam[~inside] - mu)[None, :]) @ CWO.T
+    gap = np.linalg.eigvalsh(gamma - exact)
+    assert gap[0] >= -1e-9 * max(1.0, np.abs(gamma).max()), gap
+    D = np.sqrt(np.abs(lam[~inside] - mu))
+    COO = C[np.ix_(~inside, ~inside)]
+    for s in np.linspace(0.0, eta * mu, 7):
+        T = np.linalg.inv(np.diag(lam[~inside]) + 1j * COO - (mu + 1j * s) * np.eye(D.size))
+        assert np.linalg.norm(D[:, None] * T * D[None, :], 2) <= 2.0 * (1 + 1e-9)
+
+
+@settings(deadline=None, max_examples=budget(60))
+@given(seed=SEEDS, n=st.integers(3, 16), layers=st.integers(1, 3), eta=st.floats(0.0, 0.5),
+       j=st.integers(0, 15), where=st.floats(0.05, 0.95))
+def test_window_count_equals_the_dense_count(seed, n, layers, eta, j, where):
+    """The window count (the window's modes, the Sturm count below it, Gamma from one
+    solve at the cut) counts, where it does not refuse, what dense ``eig`` of the whole
+    lossy pencil counts below mu."""
+    KR, KI, M, lam, Phi, mu, inside = window_case(seed, n, layers, eta, j, where)
+    z = sla.eigvals(KR + 1j * KI, M)
+    scale = lam.max()
+    assume(np.min(np.abs(z.real - mu)) > 1e-9 * scale)
+    W = Phi[:, inside]
+    gamma = modal_coupling(W, KI @ W, M @ W, M, lambda B: np.linalg.solve(KR - mu * M, B), mu)
+    n_below = int(np.count_nonzero(lam < window_edges(mu, eta)[0]))
+    try:
+        count, detail = window_count(W.T @ (KR + 1j * KI) @ W, mu, eta, n_below, gamma)
+    except IncompleteSpectrum:
+        event("window refused")
+        return
+    event("window counted")
+    assert count == int(np.count_nonzero(z.real < mu)), detail
+    assert detail["window_bound"] < 0.8 and detail["window_modes"] == int(inside.sum())
+
+
+def test_window_modes_are_every_pair_in_the_window_and_refuse_a_wrong_count():
+    """:func:`window_modes` returns the window's pairs (M-orthonormal, ascending), asking
+    ARPACK for more when the pairs nearest the cut do not hold them all (a cut near the
+    window's lower edge: the first pairs are mostly below it), and refuses a count the
+    pairs cannot meet."""
+    n = 50
+    m = np.linspace(1.0, 1.5, n)
+    K, M = sp.diags(np.arange(1.0, n + 1) ** 2 * m).tocsc(), sp.diags(m).tocsc()
+    lam_all = np.arange(1.0, n + 1) ** 2
+    mu, a, b = 310.0, 300.0, 2000.0
+    inside = (lam_all >= a) & (lam_all < b)
+    count = int(np.count_nonzero(inside))  # 27, and only 7 among the 31 nearest mu
+    F = sp.linalg.splu((K - mu * M).tocsc())
+    lam, X = window_modes(K, M, mu, a, b, count, F)
+    np.testing.assert_allclose(lam, lam_all[inside], rtol=1e-12)
+    np.testing.assert_allclose(X.T @ M @ X, np.eye(count), atol=1e-10)
+    with pytest.raises(IncompleteSpectrum, match="found in a window"):
+        window_modes(K, M, mu, a, b, count - 1, F)
+    with pytest.raises(IncompleteSpectrum, match="fewer than"):
+        window_modes(K, M, mu, a, b, count + 1, F, tries=2)
+
 
 # ----------------------------------------------------------------- driver
 def diagonal_solver(values, drop=(), duplicate=None):

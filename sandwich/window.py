@@ -1,0 +1,258 @@
+"""The window count: a lossy pencil's count below a cut from the elastic modes near the cut.
+
+The continuation of :mod:`sandwich.spectrum` needs a gap of about ``eta_max / 2``
+(relative) in the elastic spectrum on each side of the cut; the projection count
+(:mod:`sandwich.projection`) needs every elastic mode below the cut. The window
+count needs only the elastic modes near it, in a window ``[a, b)`` around the
+cut ``mu`` wide enough for the loss factors, plus two Sturm counts.
+
+In the M-orthonormal elastic modal basis the lossy pencil is ``Lambda + i C``,
+``0 <= C <= eta_max Lambda``. Split the modes into the window ``W`` (every
+elastic eigenvalue in ``[a, b)``: ``N(b) - N(a)`` of them by two Sturm counts,
+all computed) and the rest ``O`` (below ``a`` or from ``b`` up), and continue
+in ``t`` from the block-diagonal pencil (``C_WO`` times ``t``) to the whole one;
+its loss stiffness stays between 0 and ``eta_max Lambda`` (a convex combination
+of ``C`` and ``(C + J C J) / 2``, ``J = diag(I_W, -I_O)``), so every eigenvalue
+stays in the sector ``0 <= Im z <= eta_max Re z`` and crosses ``Re z = mu`` only
+at some ``z = mu + i s``, ``0 <= s <= eta_max mu``.
+
+**The rest, alone.** With ``D = |Lambda_O - mu|^(1/2)`` and
+``C_OO = (eta_max / 2) Lambda_O + C'``, ``-(eta_max / 2) Lambda_O <= C' <=
+(eta_max / 2) Lambda_O``,
+
+    D^-1 (Lambda_O + i C_OO - z) D^-1 = Q + i D^-1 C' D^-1,
+
+``Q`` diagonal with real part ``sign(lambda - mu)`` (``|Q_kk| >= 1``) and
+``||D^-1 C' D^-1|| <= q = (eta_max / 2) max_O lambda / |lambda - mu|``. For
+``q < 1`` the block is invertible on the segment, with
+
+    ||D (Lambda_O + i C_OO - z)^-1 D|| <= 1 / (1 - q),
+
+and the same holds for ``s C_OO``, ``0 <= s <= 1``: continued from its elastic
+part, the block has exactly ``N(a)`` eigenvalues below ``mu``. The worst
+``lambda`` of ``O`` are ``a`` and ``b``; with ``a = mu / (1 + h)``,
+``b = mu / (1 - h)`` and ``h = eta_max / (2 q)``, ``q`` is the chosen
+:data:`WINDOW_Q` (:func:`window_edges`).
+
+**The coupling.** At ``t = 0`` the count below ``mu`` is ``N(a)`` plus that of
+``P = Lambda_W + i C_WW`` (dense, small). An eigenvalue crosses at ``z`` only if
+the Schur complement ``P - z + t^2 E T E^T`` is singular, ``E = C_WO D^-1``,
+``T = D (Lambda_O + i C_OO - z)^-1 D``, which needs ``rho((P - z)^-1 E T E^T) >=
+1``; and ``rho((P - z)^-1 E T E^T) <= ||T|| ||Gamma^(1/2) (P - z)^-1
+Gamma^(1/2)||`` for any ``Gamma >= E E^T`` (the polar factor of ``E``, as in
+:func:`sandwich.projection.projection_count`). So no eigenvalue crosses while
+
+    ||Gamma^(1/2) (P - z)^-1 Gamma^(1/2)|| / (1 - q) < 1
+
+on the segment (sampled as the projection count samples it,
+:func:`sandwich.projection.sampled_bound`, against the same limit 0.8).
+
+``E E^T = C_WO |Lambda_O - mu|^-1 C_OW`` comes from the window modes alone
+(:func:`window_coupling`): their residual ``R = K_I Phi_W - M Phi_W C_WW =
+M Phi_O C_OW`` and one block solve ``F R = (K_R - mu M)^-1 R`` give
+
+    X = R^T F R = A - B,      Y = (F R)^T M (F R) = sum_O C_Ok^2 / (lambda_k - mu)^2
+
+(``A``, ``B`` the sums over the modes above ``b`` and below ``a`` of
+``C_Ok^2 / |lambda_k - mu|``), and since ``1 / (mu - lambda) <= mu / (mu - lambda)^2``
+for ``0 < lambda < mu`` (rigid-body modes carry no loss, ``C = 0`` there),
+``B <= mu Y``, so ``Gamma = X + 2 mu Y >= A + B = E E^T``.
+
+It rests, as the projection count does, on the window modes being eigenvectors
+(checked residuals) and M-orthonormal; the cost is two Sturm counts, one
+factorization at ``mu`` and a shift-invert solve for the few modes near it.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import scipy.sparse.linalg as spla
+
+from .arpack import ShiftInvert, arpack_ncv
+from .inertia import IncompleteSpectrum
+from .pairs import check_eigenpairs
+from .projection import psd_sqrt, sampled_bound
+from .ritz import rayleigh_ritz
+
+__all__ = ["WINDOW_Q", "window_edges", "window_modes", "modal_coupling", "window_coupling",
+           "window_count"]
+
+#: The rest's bound ``q`` the window is made for: ``1 / (1 - q) = 2``.
+WINDOW_Q = 0.5
+
+
+def window_edges(mu: float, eta_max: float, q: float = WINDOW_Q) -> tuple[float, float]:
+    """``(a, b)``: the window around ``mu`` whose rest has the bound ``q``.
+
+    ``h = eta_max / (2 q)``, ``a = mu / (1 + h)``, ``b = mu / (1 - h)``: then
+    ``(eta_max / 2) lambda / |lambda - mu| <= q`` for every ``lambda`` outside
+    ``(a, b)``.
+
+    Examples
+    --------
+    >>> a, b = window_edges(1.0, 0.05)
+    >>> round(a, 6), round(b, 6)
+    (0.952381, 1.052632)
+    >>> window_edges(1.0, 1.0)
+    Traceback (most recent call last):
+    ...
+    sandwich.inertia.IncompleteSpectrum: a loss factor of 1 is too large for a window count
+    """
+    h = 0.5 * eta_max / q
+    if not h < 1.0:
+        raise IncompleteSpectrum(f"a loss factor of {eta_max:.3g} is too large for a window count")
+    return mu / (1.0 + h), mu / (1.0 - h)
+
+
+def window_modes(K, M, mu: float, a: float, b: float, count: int, factor, tries: int = 3
+                 ) -> tuple[np.ndarray, np.ndarray]:
+    """Every eigenpair of the real pencil ``(K, M)`` with ``a <= lambda < b``: ``count`` of them.
+
+    ``count`` is ``N(b) - N(a)`` by two Sturm counts. ARPACK's shift-invert at
+    ``mu`` (:class:`sandwich.arpack.ShiftInvert`, ``factor`` a factorization of
+    ``K - mu M``; no deflation: rigid-body modes lie far below) gives the pairs
+    nearest ``mu``, ``count + 4`` and then 1.6 times more until ``count`` of them
+    lie in the window. Those are checked (:func:`sandwich.pairs.check_eigenpairs`:
+    true pairs, independent), so ``count`` of them are all there are. Returned
+    after Rayleigh-Ritz in their span: M-orthonormal to round-off, ascending.
+
+    Raises
+    ------
+    IncompleteSpectrum
+        Fewer than ``count`` found after ``tries`` solves, more than ``count`` (an
+        eigenvalue on an edge, within round-off), or an ARPACK failure.
+
+    Examples
+    --------
+    >>> import scipy.sparse as sp
+    >>> K = sp.diags(np.arange(1.0, 41.0) ** 2).tocsc(); M = sp.identity(40, format="csc")
+    >>> F = spla.splu((K - 110.0 * M).tocsc())
+    >>> lam, X = window_modes(K, M, 110.0, 90.0, 130.0, 2, F)
+    >>> np.round(lam, 9).tolist()
+    [100.0, 121.0]
+    """
+    n = K.shape[0]
+    if count <= 0:
+        return np.zeros(0), np.zeros((n, 0))
+    op = ShiftInvert(K, M, mu, factor)
+    m = count + 4
+    for _ in range(tries):
+        kk = min(m, n - 2)
+        try:
+            lam, X = op(kk, ncv=min(n - 1, arpack_ncv(kk)), tol=1e-13)
+        except spla.ArpackError as exc:
+            raise IncompleteSpectrum(f"ARPACK failed in the window: {exc}") from exc
+        inside = np.flatnonzero((lam.real >= a) & (lam.real < b))
+        if inside.size > count:
+            raise IncompleteSpectrum(f"{inside.size} eigenvalues found in a window that the "
+                                     f"Sturm counts give {count}")
+        if inside.size == count:
+            lam, X = check_eigenpairs(K, M, lam[inside], X[:, inside],
+                                      shift_invert=(mu, factor.solve))
+            lam, X = rayleigh_ritz(K, M, X.real, lam)
+            return lam.real, X.real
+        if kk >= n - 2:
+            break
+        m = int(math.ceil(1.6 * m))
+    raise IncompleteSpectrum(f"fewer than the {count} eigenvalues of the window found")
+
+
+def modal_coupling(Phi: np.ndarray, KI_Phi: np.ndarray, M_Phi: np.ndarray, M, solve, mu: float
+                   ) -> np.ndarray:
+    """:func:`window_coupling` from the window modes: ``C_WW = Phi^T K_I Phi``, the residual
+    ``R = K_I Phi - M Phi C_WW`` and ``solve(R) = (K_R - mu M)^-1 R``.
+
+    Parameters
+    ----------
+    Phi : ndarray (n, w), real
+        The window's elastic modes, M-orthonormal.
+    KI_Phi, M_Phi : ndarray (n, w)
+        The loss stiffness and the mass applied to them.
+    M : sparse (n, n)
+    solve : callable
+    mu : float
+    """
+    C = Phi.T @ KI_Phi
+    R = KI_Phi - M_Phi @ (0.5 * (C + C.T))
+    FR = np.asarray(solve(R))
+    return window_coupling(R, FR, M @ FR, mu)
+
+
+def window_coupling(R: np.ndarray, FR: np.ndarray, M_FR: np.ndarray, mu: float) -> np.ndarray:
+    """``Gamma = R^T F R + 2 mu (F R)^T M (F R) >= C_WO |Lambda_O - mu|^-1 C_OW`` (module
+    docstring), symmetric positive semi-definite.
+
+    Parameters
+    ----------
+    R : ndarray (n, w), real
+        The window modes' residual ``K_I Phi_W - M Phi_W C_WW``.
+    FR, M_FR : ndarray (n, w)
+        ``(K_R - mu M)^-1 R`` and ``M`` applied to it.
+    mu : float
+
+    Examples
+    --------
+    One window mode at 1, coupled to modes at 0.5 and 2 (``C_Ow = 0.1, 0.2``); the cut at 1.1:
+
+    >>> lam_o = np.array([0.5, 2.0]); c = np.array([0.1, 0.2])
+    >>> R = c[:, None]; FR = R / (lam_o - 1.1)[:, None]
+    >>> G = window_coupling(R, FR, FR, 1.1)
+    >>> exact = float(np.sum(c ** 2 / np.abs(lam_o - 1.1)))
+    >>> bool(G[0, 0] >= exact), round(exact, 6)
+    (True, 0.061111)
+    """
+    G = np.asarray(R).T @ np.asarray(FR) + 2.0 * mu * (np.asarray(FR).T @ np.asarray(M_FR))
+    return 0.5 * (G + G.T)
+
+
+def window_count(P: np.ndarray, mu: float, eta_max: float, n_below: int, coupling: np.ndarray,
+                 q: float = WINDOW_Q) -> tuple[int, dict]:
+    """Eigenvalues of the lossy pencil below ``mu``, from its elastic modes near ``mu``.
+
+    Parameters
+    ----------
+    P : ndarray (w, w), complex
+        ``Phi_W^T K Phi_W``: the lossy stiffness on every elastic mode of the
+        window :func:`window_edges` ``(mu, eta_max, q)`` (M-orthonormal).
+    mu, eta_max : float
+    n_below : int
+        ``N(a)``: elastic eigenvalues below the window (Sturm count; rigid-body
+        modes included).
+    coupling : ndarray (w, w)
+        ``Gamma`` of :func:`window_coupling`.
+    q : float
+        The rest's bound the window was made for.
+
+    Returns
+    -------
+    (count, detail)
+        ``n_below`` plus the eigenvalues of ``P`` below ``mu``.
+
+    Raises
+    ------
+    IncompleteSpectrum
+        When the sampled bound is not below the limit (module docstring).
+
+    Examples
+    --------
+    A window of two modes, weakly coupled to the rest, one of them below the cut:
+
+    >>> P = np.diag([1.0, 1.2]) + 0.01j * np.eye(2)
+    >>> count, detail = window_count(P, 1.1, 0.05, 3, 1e-6 * np.eye(2))
+    >>> count, detail["window_modes"], detail["window_bound"] < 1e-4
+    (4, 2, True)
+    """
+    d, V = np.linalg.eig(P)
+    count = int(np.count_nonzero(d.real < mu)) + int(n_below)
+    a, b = window_edges(mu, eta_max, q)
+    bound = 0.0
+    if d.size:
+        half = psd_sqrt(coupling)
+        bound = sampled_bound(d, [(half @ V, np.linalg.inv(V) @ half, 1.0)], mu, eta_max,
+                              1.0 / (1.0 - q), "window")
+    detail = {"window_modes": int(d.size),
+              "window_hz": [math.sqrt(a) / (2 * math.pi), math.sqrt(b) / (2 * math.pi)],
+              "window_bound": float(bound), "eta_max": eta_max, "coupling": "computed"}
+    return count, detail
