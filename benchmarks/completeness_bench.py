@@ -18,9 +18,10 @@ eigensolution, shapes, kinds) with the eigensolver as is and with
   (the rest of the cost is the extra candidates and any re-solve).
 
 Cases, all on the Appendix B beam free-free (elastic and with the lossy core):
-HSAPT 20, 60, 150 modes on the default mesh (dense condensed path; 150 lossy
-modes exceed the dense complex limit and take the sparse path), HSAPT 20 and
-60 modes with the sparse path forced; fem q4 on the paper's mesh (150 x 12),
+HSAPT 20, 60, 150 modes on the default mesh (the condensed path is dense up to
+``hsapt.eigen.DENSE_LIMIT`` unknowns: elastic 20 and 60 modes; lossy ones and
+the elastic 150-mode mesh take the sparse path, the lossy 150 modes closing
+by the window count), HSAPT 20 and 60 modes with the sparse path forced; fem q4 on the paper's mesh (150 x 12),
 30 modes; fem q9 on its default mesh, 20 modes.
 
 Run: ``python benchmarks/completeness_bench.py [--rounds N] [--quick]``
