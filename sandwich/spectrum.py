@@ -105,6 +105,14 @@ METHODS = {
     "none": "not established (a diagnostic model whose discrete spectrum has no gaps to cut in)",
 }
 
+#: The largest loss factor for which the window count is tried before the projection
+#: count (above it, after). Over 60 random FE lists with a core's eta of 0.3-0.5
+#: (``benchmarks/completeness_sweep.py --beams 60``, 2026-12-17) the window closed 17:
+#: its bound was 0.80-5.4 on the rest (the limit 0.8), and with it first a solve took
+#: 0.13-0.18 s (median) against 0.11 s with the projection alone; at eta 0.05 and 0.2 it
+#: closed every list tried (HSAPT and FE), at a fraction of the projection's cost.
+WINDOW_FIRST_ETA = 0.25
+
 #: Two computed eigenvalues closer than this (relative) are taken as one
 #: cluster: a cut is never placed between them.
 CLUSTER_RTOL = 1e-7
@@ -395,9 +403,10 @@ def _projection(r: np.ndarray, k: int, n_rigid: int, eta_max: float, fallback, c
     candidate.
 
     Up to ``tries`` gaps, widest (relative) first, below the top tenth of the
-    candidates (at least two): first the window count at the widest (``window``,
-    if given), then the projection count (``fallback``, if given) at each, with
-    the ``lam_next`` of :func:`projection_cuts`. Returns ``(mu, count, detail,
+    candidates (at least two): the window count at the widest (``window``, if
+    given) and the projection count (``fallback``, if given) at each, with the
+    ``lam_next`` of :func:`projection_cuts`; the window first up to a loss factor
+    of :data:`WINDOW_FIRST_ETA`, the projection first above it. Returns ``(mu, count, detail,
     method)`` when a count closes; raises :class:`IncompleteSpectrum` when none
     does, or at once when a count shows an eigenvalue the candidates lack.
     """
@@ -418,37 +427,52 @@ def _projection(r: np.ndarray, k: int, n_rigid: int, eta_max: float, fallback, c
                 f"{math.sqrt(mu) / (2 * math.pi):.6g} Hz and the eigensolver found {j + n_rigid}")
         return count
 
-    # the window at the widest gap only: where its bound fails there (loss factors of 0.3
-    # and more on an FE beam: 0.80-1.7 at each of the three widest), it mostly fails at the
-    # others too, and each try costs a factorization and a solve
-    for j in order[:1] if window is not None else ():
-        mu = 0.5 * (r[j - 1] + r[j])
-        try:
-            count, detail = window(mu)
-        except IncompleteSpectrum as exc:
-            missed = exc
-            continue
-        return mu, checked(count, j, mu, "window count"), detail, "window"
-    for j in order if fallback is not None else ():
-        mu = 0.5 * (r[j - 1] + r[j])
-        # the projection's bound is at least about (eta/2)^2 lam_next / (lam_next - mu) times
-        # the computed spectrum's scaled distance to the cut when the coupling is taken at its
-        # worst case; where that estimate is already above 1, the elastic solve it needs is
-        # skipped (the caller's dense fallback follows)
-        if not computed_coupling and (0.5 * eta_max) ** 2 * 2.0 * max(
-                r[j - 1] / (mu - r[j - 1]), r[j] / (r[j] - mu)) >= 1.0:
-            missed = IncompleteSpectrum("the loss factors are too large for the gaps of the "
-                                        "spectrum, even for the projection count")
-            continue
-        cuts = projection_cuts(r, mu, eta_max, computed_coupling) + (
-            [3.0 * mu, 5.0 * mu] if computed_coupling else [])
-        for lam_next in cuts:
+    def by_window():
+        # at the widest gap only: where the window's bound fails there, it mostly fails at
+        # the other gaps too (loss factors of 0.3 and more on an FE beam), and each try costs
+        # two counts, a factorization and a solve
+        nonlocal missed
+        for j in order[:1]:
+            mu = 0.5 * (r[j - 1] + r[j])
             try:
-                count, detail = fallback(mu, lam_next)
+                count, detail = window(mu)
             except IncompleteSpectrum as exc:
                 missed = exc
                 continue
-            return mu, checked(count, j, mu, "projection"), detail, "projection"
+            return mu, checked(count, j, mu, "window count"), detail, "window"
+        return None
+
+    def by_projection():
+        nonlocal missed
+        for j in order:
+            mu = 0.5 * (r[j - 1] + r[j])
+            # the projection's bound is at least about (eta/2)^2 lam_next / (lam_next - mu)
+            # times the computed spectrum's scaled distance to the cut when the coupling is
+            # taken at its worst case; where that estimate is already above 1, the elastic
+            # solve it needs is skipped (the caller's dense fallback follows)
+            if not computed_coupling and (0.5 * eta_max) ** 2 * 2.0 * max(
+                    r[j - 1] / (mu - r[j - 1]), r[j] / (r[j] - mu)) >= 1.0:
+                missed = IncompleteSpectrum("the loss factors are too large for the gaps of "
+                                            "the spectrum, even for the projection count")
+                continue
+            cuts = projection_cuts(r, mu, eta_max, computed_coupling) + (
+                [3.0 * mu, 5.0 * mu] if computed_coupling else [])
+            for lam_next in cuts:
+                try:
+                    count, detail = fallback(mu, lam_next)
+                except IncompleteSpectrum as exc:
+                    missed = exc
+                    continue
+                return mu, checked(count, j, mu, "projection"), detail, "projection"
+        return None
+
+    steps = [(window, by_window), (fallback, by_projection)]
+    if eta_max > WINDOW_FIRST_ETA:
+        steps.reverse()
+    for given, step in steps:
+        found = step() if given is not None else None
+        if found is not None:
+            return found
     raise missed
 
 

@@ -61,8 +61,9 @@ def test_a_very_lossy_core_is_proven_complete_by_the_computed_coupling(eta, meth
     (``eta_max / 2``): a pencil too large to solve densely (here: any, the dense
     fall-back switched off) used to be returned with completeness ``none``. With the
     coupling computed, from the window's modes (:func:`sandwich.window.modal_coupling`:
-    eta = 0.2) or, where the window's bound fails (eta = 0.5: 1.15-1.74), from every
-    mode below the cut (:func:`sandwich.projection.coupling_matrix`), the count closes,
+    eta = 0.2, the window first) or from every mode below the cut
+    (:func:`sandwich.projection.coupling_matrix`: eta = 0.5, the projection first; the
+    window's bound is 1.15-1.74 there), the count closes,
     and it counts what dense ``eig`` of the whole pencil counts below the cut; the 30
     modes are the 30 lowest of that pencil."""
     import fem.eigen

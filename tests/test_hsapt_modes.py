@@ -107,15 +107,17 @@ def test_sparse_eigensolver_path_agrees_with_the_dense_one(name, request, monkey
     assert np.allclose(a.w_t, b.w_t, atol=1e-7 * np.abs(a.w_t).max())
 
 
-@pytest.mark.parametrize("method", ["window", "projection"])
-@pytest.mark.parametrize("eta", [0.2, 0.5])
+@pytest.mark.parametrize("eta, method, refused", [
+    (0.2, "window", None), (0.2, "projection", "window_edges"),
+    (0.5, "projection", None), (0.5, "window", "projection_count")])
 def test_the_sparse_window_and_projection_counts_list_the_dense_solves_modes(
-        beam_b_lossy, eta, method, monkeypatch):
+        beam_b_lossy, eta, method, refused, monkeypatch):
     """A very lossy core on the sparse path closes its list by the window count on the
-    elastic modes near the cut (or, where the window refuses, here forced, by the
-    projection count on every elastic mode below it), each elastic pair checked
-    (sandwich.pairs.check_eigenpairs) like the lossy ones; the list is the dense solve's
-    (every eigenvalue of the pencil)."""
+    elastic modes near the cut (tried first up to eta 0.25) or by the projection count
+    on every elastic mode below it (first above), and by the other where the first
+    refuses (here forced), each elastic pair checked (sandwich.pairs.check_eigenpairs)
+    like the lossy ones; the list is the dense solve's (every eigenvalue of the
+    pencil)."""
     import dataclasses
 
     import hsapt.eigen as eigen
@@ -139,8 +141,8 @@ def test_the_sparse_window_and_projection_counts_list_the_dense_solves_modes(
     monkeypatch.setattr(eigen, "check_eigenpairs", spy)
     monkeypatch.setattr(sandwich.window, "check_eigenpairs", spy)
     monkeypatch.setattr(eigen, "DENSE_LIMIT", (0, 0))
-    if method == "projection":
-        monkeypatch.setattr(eigen, "window_edges", refuse)
+    if refused:
+        monkeypatch.setattr(eigen, refused, refuse)
     sparse = solve(beam, ("free", "free"), 12, elements=4, degree=10)
     assert sparse.completeness.method == method
     assert True in checked and False in checked  # the lossy pairs and the elastic ones

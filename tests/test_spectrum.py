@@ -606,3 +606,34 @@ def test_rayleigh_ritz_refines_and_refuses_a_nearly_dependent_basis():
     np.testing.assert_allclose(np.einsum("ij,ij->j", Y, M @ Y), 1.0)
     with pytest.raises(ValueError, match="nearly dependent"):
         rayleigh_ritz(K, M, X)
+
+
+@pytest.mark.parametrize("eta, first", [(0.05, "window"), (0.25, "window"), (0.3, "projection"),
+                                        (0.5, "projection")])
+def test_the_window_comes_first_up_to_its_loss_factor_and_each_count_stands_in_for_the_other(
+        eta, first):
+    """``_projection`` asks the window count first up to ``WINDOW_FIRST_ETA`` and the
+    projection count first above it; where the first refuses, the other closes; a count
+    that differs from the candidates' is an error at once."""
+    from sandwich.spectrum import WINDOW_FIRST_ETA, _projection
+
+    assert WINDOW_FIRST_ETA == 0.25
+    r = np.array([1.0, 2.0, 3.0, 3.5, 5.0, 5.2, 5.3, 5.4])
+    for refuse in ("window", "projection"):
+        calls = []
+
+        def count(what):
+            def run(mu, *lam_next):
+                calls.append(what)
+                if what == refuse:
+                    raise IncompleteSpectrum("refused")
+                return int(np.count_nonzero(r < mu)) + 1, {what: True}
+            return run
+
+        mu, n, detail, method = _projection(r, 2, 1, eta, count("projection"), True,
+                                            window=count("window"))
+        assert method != refuse and calls[0] == first and n == np.count_nonzero(r < mu) + 1
+        assert calls.count("window") <= 1  # the window at the widest gap only
+    with pytest.raises(IncompleteSpectrum, match="eigensolver found"):
+        _projection(r, 2, 1, eta, lambda mu, lam_next: (0, {}), True,
+                    window=lambda mu: (0, {}))
