@@ -565,6 +565,31 @@ def test_lossy_appendix_b_simply_supported_10_modes_by_the_cli(capsys):
     assert c["returned"] == 11 <= c["found_below_cut"]
 
 
+def test_a_window_closed_list_by_the_cli_is_the_dense_solves(capsys, monkeypatch):
+    """The lossy Appendix B beam, 30 free-free HSAPT modes: no gap of the candidates is
+    wide enough for the continuation and the window count closes the list (its JSON says
+    so, with the window's modes, frequencies and bound); the modes are those of a dense
+    solve of every eigenvalue of the same pencil."""
+    from cases.loader import load_case
+    from sandwich.spectrum import METHODS
+
+    code = main(["modes", str(CASE), "--beam", "appendix_b_lossy", "--bc", "free",
+                 "--model", "hsapt", "--modes", "30", "--json"])
+    out, err = capsys.readouterr()
+    assert code == 0, err
+    data = json.loads(out)
+    c = data["completeness"]
+    assert c["method"] == "window" and c["explanation"] == METHODS["window"] and c["complete"]
+    assert 0 < c["window_modes"] < c["found_below_cut"] and c["window_bound"] < 0.8
+    lo, hi = c["window_hz"]
+    assert lo < c["cut_hz"] < hi
+    monkeypatch.setattr(hsapt.eigen, "DENSE_LIMIT", (10 ** 6, 10 ** 6))
+    dense = hsapt.solve(load_case(CASE).beams["appendix_b_lossy"], ("free", "free"), 30)
+    assert dense.completeness.method == "dense-all"
+    got = np.array([m["frequency_hz"] for m in data["modes"]])
+    np.testing.assert_allclose(got, dense.frequency_hz, rtol=1e-9, atol=1e-6)
+
+
 def test_kept_modes_solve_only_for_a_higher_cut():
     """A lower cut takes its modes from those of the highest cut solved so far; a higher
     one solves again; each answer is every mode below its cut."""
