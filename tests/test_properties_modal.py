@@ -134,6 +134,49 @@ def test_every_modal_list_is_ordered_complete_and_orthonormal(beam, edges, n):
         assert np.all(eta[r:] <= eta_max * (1 + 1e-9) + 1e-12), (why, eta)
 
 
+@settings(deadline=None, max_examples=budget(4))
+@given(beam=beams(core_eta_max=0.5), edges=edge_pairs(), n=st.integers(5, 30))
+@example(beam=Beam("generated", 2.0, 0.03125,
+                   Layer(Material("aluminium", 70e9, 0.33, 2700.0, G=26315789473.684208), 2e-4),
+                   Layer(Material("core", 45975129.0, 0.0, 30.0, G=22987564.5, eta=0.5),
+                         0.00390625),
+                   Layer(Material("aluminium", 70e9, 0.33, 2700.0, G=26315789473.684208), 2e-4)),
+         edges=("free", "free"), n=17)  # its 17th mode 1.8e-6 off, in a cluster; the count
+# needs more than the mesh's modes past it (the dense solve asks for fewer)
+def test_the_sparse_lossy_list_is_the_dense_solves(beam, edges, n):
+    """For any lossy beam, the sparse path's count, however it was closed (the
+    continuation, the window or the projection count), is what a dense solve of every
+    eigenvalue of the same pencil (4 elements of degree 10) counts below its cut, and its
+    list is the dense solve's n lowest: a count that closed on a list with a mode missing
+    would show here. (The list to 1e-5: on a 2 m beam of 0.2 mm skins the two paths'
+    first eigenvalue differ by 1.4e-8, the rounding of so ill-conditioned a pencil; on
+    one with eta = 0.5 its 17th, in a cluster, by 1.8e-6: Arnoldi's vectors there are
+    mixed within the cluster, :mod:`sandwich.pairs`.)"""
+    assume(beam.is_lossy)
+    saved = hsapt.eigen.DENSE_LIMIT
+    hsapt.eigen.DENSE_LIMIT = (0, 0)
+    try:
+        sparse = hsapt.solve(beam, edges, n, elements=4, degree=10)
+    finally:
+        hsapt.eigen.DENSE_LIMIT = saved
+    c = sparse.completeness
+    event(c.method)
+    r = rigid_count(edges)
+    for more in (3, 2, 1, 0):  # past the count, as far as the mesh has modes
+        try:
+            dense = hsapt.solve(beam, edges, c.count - r + more, elements=4, degree=10)
+            break
+        except ValueError:  # the mesh has fewer modes
+            continue
+    assert dense.completeness.method == "dense-all"
+    why = describe(beam) + f" {edges} n={n} {c}"
+    if c.method != "dense-all":  # (complete by construction: every eigenvalue computed)
+        assert np.count_nonzero(dense.eigenvalues.real < c.cut) == c.count, why
+    scale = abs(dense.eigenvalues[r])
+    np.testing.assert_allclose(sparse.eigenvalues, dense.eigenvalues[:n + r], rtol=1e-5,
+                               atol=1e-9 * scale, err_msg=why)
+
+
 @settings(deadline=None, max_examples=budget(3))
 @given(beam=beams(), edges=edge_pairs(), n=st.integers(1, 20))
 @example(beam=Beam("generated", 1.5, 0.04255776259723131,
