@@ -20,7 +20,7 @@ import math
 
 import numpy as np
 
-from sandwich.modal_tail import finish, stack_modes
+from sandwich.modal_tail import finish, no_spurious_zero, stack_modes
 from sandwich.model import EDGE_CONDITIONS, Beam
 
 from . import meshrule
@@ -141,8 +141,7 @@ def solve(beam: Beam, edges: tuple[str, str] = ("free", "free"), n_modes: int = 
     lam, vec, completeness = lowest_modes(K[free][:, free], M[free][:, free], n_modes, sigma=sigma,
                                           deflate=rigid[free], order=band_order, tol=tol,
                                           eta_max=eta_max, prove=core != "antiplane")
-    if abs(lam[0]) < 1e-8 * abs(lam[-1]):
-        raise RuntimeError("a zero-frequency mode that the edge conditions do not admit")
+    no_spurious_zero(lam)
 
     eigenvalues, vectors = stack_modes(lam, vec, free, M, rigid)
     sol = FemSolution(beam=beam, edges=tuple(edges), eigenvalues=eigenvalues, labels=[],

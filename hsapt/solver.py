@@ -29,7 +29,8 @@ import numpy as np
 import scipy.sparse as sp
 
 from sandwich.modal import ModalSolution, SkinShapes
-from sandwich.modal_tail import RIGID_ORDER, admissible_rigid_modes, finish, stack_modes
+from sandwich.modal_tail import (RIGID_ORDER, admissible_rigid_modes, finish, no_spurious_zero,
+                                 stack_modes)
 from sandwich.model import EDGE_CONDITIONS, Beam
 
 from .assembly import Mesh
@@ -293,9 +294,7 @@ def solve(beam: Beam, edges: tuple[str, str] = ("free", "free"), n_modes: int = 
     if lam.size < n_modes:
         raise ValueError(f"the mesh ({ne} elements of degree {p}) has only {lam.size} "
                          f"elastic modes; ask for fewer or refine it")
-    if abs(lam[0]) < 1e-8 * abs(lam[-1]):
-        raise RuntimeError("a zero-frequency mode that the edge conditions do not admit: "
-                           "is the beam held at all?")
+    no_spurious_zero(lam)
 
     eigenvalues, vectors = stack_modes(lam, vec, free, M, rigid_vectors)
     sol = HsaptSolution(

@@ -23,7 +23,7 @@ import scipy.linalg as sla
 
 from .modal import ModalSolution, classify, negative_loss_warnings, orientation_signs, skin_lever
 
-__all__ = ["RIGID_ORDER", "admissible_rigid_modes", "stack_modes", "finish"]
+__all__ = ["RIGID_ORDER", "admissible_rigid_modes", "no_spurious_zero", "stack_modes", "finish"]
 
 #: Rigid motions in the order they are made mass-orthonormal and listed.
 RIGID_ORDER = ("axial", "translation", "rotation")
@@ -95,6 +95,31 @@ def _echelon(null: np.ndarray) -> np.ndarray:
         out = [o - o[lead] * pivot for o in out]
         out.append(pivot)
     return np.array(out).T if out else np.zeros((null.shape[0], 0))
+
+
+def no_spurious_zero(lam: np.ndarray) -> None:
+    """Refuse an elastic list whose first eigenvalue is a zero-frequency mode the edge
+    conditions do not admit (the beam not held as its edges say).
+
+    A zero-energy mode the rigid-body deflation missed comes out at the rounding of
+    the pencil, ``|lambda| ~ eps lambda_max``; a true first mode lies far above that.
+    It is taken against the fourth eigenvalue of the list (or its last): a plane beam
+    has at most three rigid-body motions, so that one is a true mode. (It was taken
+    against the last, which misfired on every list of nearly all a mesh's modes: a 2 m
+    beam of 0.2 mm skins on 4 elements, 140 of its 147 modes, its first at 3.1e3 and
+    its last above 1e12 rad^2/s^2; found by a property test.)
+
+    Examples
+    --------
+    >>> no_spurious_zero(np.array([3.1e3, 2.1e4, 8.8e4, 2.4e5, 1.0e13]))
+    >>> no_spurious_zero(np.array([1e-4, 3.1e3, 2.1e4, 8.8e4, 2.4e5]))
+    Traceback (most recent call last):
+    ...
+    RuntimeError: a zero-frequency mode that the edge conditions do not admit: is the beam held at all?
+    """
+    if lam.size and abs(lam[0]) < 1e-8 * abs(lam[min(lam.size - 1, 3)]):
+        raise RuntimeError("a zero-frequency mode that the edge conditions do not admit: "
+                           "is the beam held at all?")
 
 
 def stack_modes(lam: np.ndarray, vec: np.ndarray, free: np.ndarray, M, rigid: np.ndarray

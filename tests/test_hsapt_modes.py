@@ -174,3 +174,21 @@ def test_the_dense_solve_by_value_counts_by_its_own_sturm_sequence():
     lam, _, cert = _below_by_value(M, K - sigma * M, sigma, low, 5)
     assert lam.size >= 5 and cert.count == lam.size and cert.cut > low
     assert _below_by_value(M, K - sigma * M, sigma, low, 61) is None
+
+
+def test_nearly_all_of_a_meshs_modes_are_not_taken_for_a_zero_frequency_mode():
+    """A 2 m beam of 0.2 mm skins on 4 elements, 140 of its 147 modes: its first elastic
+    eigenvalue (3.1e3) is 6e-9 of its last (5e11), which the check for a zero-frequency
+    mode the edges do not admit took, against the last, for one (a property test found
+    it); against the fourth it is a mode, the same as that of a shorter list (to 1e-8:
+    2.1e-9 apart, the rounding of a pencil whose spectrum spans eight decades, in the
+    Rayleigh-Ritz step of each list)."""
+    from sandwich.model import Beam, Layer, Material
+
+    al = Material("aluminium", 70e9, 0.33, 2700.0)
+    core = Material("core", 45975129.0, 0.0, 30.0, G=22987564.5, eta=0.5)
+    beam = Beam("slender", 2.0, 0.03125, Layer(al, 2e-4), Layer(core, 0.00390625), Layer(al, 2e-4))
+    many = solve(beam, ("free", "free"), 140, elements=4, degree=10)
+    few = solve(beam, ("free", "free"), 5, elements=4, degree=10)
+    assert abs(many.eigenvalues[3]) < 1e-8 * abs(many.eigenvalues[-1])  # what misfired
+    np.testing.assert_allclose(many.eigenvalues[:8], few.eigenvalues, rtol=1e-8)
