@@ -178,6 +178,40 @@ def test_the_sparse_lossy_list_is_the_dense_solves(beam, edges, n):
 
 
 @settings(deadline=None, max_examples=budget(3))
+@given(beam=beams(core_eta_max=0.5), edges=edge_pairs(), n=st.integers(5, 30))
+def test_the_fe_lossy_count_is_dense_eigs(beam, edges, n):
+    """The plane FE model's lossy lists on a coarse q4 mesh (30 x (1, 2, 1), about 500
+    unknowns), the dense fall-back off: the count at the cut, however it was closed
+    (the continuation, the window or the projection count), is what dense ``eig`` of
+    the whole pencil counts below it, and the list is its lowest (to 1e-4: on a 1 m beam
+    of 0.2 mm skins dense QZ's first eigenvalue is 1.0e-5 from the checked Krylov pair,
+    both at the rounding floor of ``K x`` on such skins, :mod:`sandwich.pairs`; on a
+    like beam the dense pair's residual was 1.1e-4, the Krylov pair's 1.7e-5)."""
+    import fem.eigen
+
+    assume(beam.is_lossy)
+    saved = fem.eigen.DENSE_FALLBACK
+    fem.eigen.DENSE_FALLBACK = 0
+    try:
+        sol = fem.solve(beam, edges, n, element="q4", nx=30, ny_skin=1, ny_core=2)
+    finally:
+        fem.eigen.DENSE_FALLBACK = saved
+    c = sol.completeness
+    event(c.method)
+    assume(c.method != "none")  # (completeness not shown: a warning, tested elsewhere)
+    K, M = sol.matrices.total_stiffness(), sol.matrices.total_mass()
+    free = np.setdiff1d(np.arange(K.shape[0]), fem.solver.held_dofs(sol.matrices, tuple(edges)))
+    z = sla.eigvals(K[free][:, free].toarray(), M[free][:, free].toarray())
+    z = z[np.argsort(z.real)]
+    why = describe(beam) + f" {edges} n={n} {c}"
+    assert np.count_nonzero(z.real < c.cut) == c.count, why
+    r = rigid_count(edges)
+    scale = abs(z[r])
+    np.testing.assert_allclose(sol.eigenvalues[r:], z[r:n + r], rtol=1e-4, atol=1e-9 * scale,
+                               err_msg=why)
+
+
+@settings(deadline=None, max_examples=budget(3))
 @given(beam=beams(), edges=edge_pairs(), n=st.integers(1, 20))
 @example(beam=Beam("generated", 1.5, 0.04255776259723131,
                    Layer(Material("aluminium", 70e9, 0.33, 2700.0, G=26315789473.684208,
