@@ -18,11 +18,12 @@ eigensolution, shapes, kinds) with the eigensolver as is and with
   (the rest of the cost is the extra candidates and any re-solve).
 
 Cases, all on the Appendix B beam free-free (elastic and with the lossy core):
-HSAPT 20, 30, 60, 150 modes on the default mesh (the condensed path is dense up to
-``hsapt.eigen.DENSE_LIMIT`` unknowns: elastic 20 and 60 modes; lossy ones and
+HSAPT 20, 30, 60, 150 modes on the default mesh (the condensed path is dense up
+to ``hsapt.eigen.DENSE_LIMIT`` unknowns: elastic 20 to 60 modes; lossy ones and
 the elastic 150-mode mesh take the sparse path, the lossy 30 and 150 modes
-closing by the window count: 30 around a dense cluster, 18 modes in the window), HSAPT 20 and 60 modes with the sparse path forced; fem q4 on the paper's mesh (150 x 12),
-30 modes; fem q9 on its default mesh, 20 modes.
+closing by the window count, the 30 around a dense cluster: 18 modes in the
+window), HSAPT 20 and 60 modes with the sparse path forced; fem q4 on the
+paper's mesh (150 x 12), 30 modes; fem q9 on its default mesh, 20 modes.
 
 Run: ``python benchmarks/completeness_bench.py [--rounds N] [--quick]``
 (last line: JSON, seconds).
