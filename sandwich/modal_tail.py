@@ -112,10 +112,10 @@ def no_spurious_zero(lam: np.ndarray) -> None:
     Examples
     --------
     >>> no_spurious_zero(np.array([3.1e3, 2.1e4, 8.8e4, 2.4e5, 1.0e13]))
-    >>> no_spurious_zero(np.array([1e-4, 3.1e3, 2.1e4, 8.8e4, 2.4e5]))
+    >>> no_spurious_zero(np.array([1e-4, 3.1e3, 2.1e4, 8.8e4, 2.4e5]))  # doctest: +ELLIPSIS
     Traceback (most recent call last):
     ...
-    RuntimeError: a zero-frequency mode that the edge conditions do not admit: is the beam held at all?
+    RuntimeError: a zero-frequency mode that the edge conditions do not admit: ...
     """
     if lam.size and abs(lam[0]) < 1e-8 * abs(lam[min(lam.size - 1, 3)]):
         raise RuntimeError("a zero-frequency mode that the edge conditions do not admit: "

@@ -340,8 +340,9 @@ def lowest_complete(solve: Callable[[int], tuple[np.ndarray, np.ndarray]], k: in
         ``lam_next / (lam_next - mu)``, fall as more modes are kept).
     window : callable, optional
         ``window(mu) -> (count, detail)``: the window count at the cut
-        (:func:`sandwich.window.window_count`), tried at each cut before the
-        fallback.
+        (:func:`sandwich.window.window_count`), tried at the widest gap, before
+        the fallback up to a loss factor of :data:`WINDOW_FIRST_ETA` and after
+        it above.
 
     Returns
     -------
@@ -406,9 +407,10 @@ def _projection(r: np.ndarray, k: int, n_rigid: int, eta_max: float, fallback, c
     candidates (at least two): the window count at the widest (``window``, if
     given) and the projection count (``fallback``, if given) at each, with the
     ``lam_next`` of :func:`projection_cuts`; the window first up to a loss factor
-    of :data:`WINDOW_FIRST_ETA`, the projection first above it. Returns ``(mu, count, detail,
-    method)`` when a count closes; raises :class:`IncompleteSpectrum` when none
-    does, or at once when a count shows an eigenvalue the candidates lack.
+    of :data:`WINDOW_FIRST_ETA`, the projection first above it. Returns ``(mu,
+    count, detail, method)`` when a count closes; raises
+    :class:`IncompleteSpectrum` when none does, or at once when a count shows an
+    eigenvalue the candidates lack.
     """
     # not among the top candidates, where a Krylov solve's list is least reliable (it may
     # step over an eigenvalue there: the count then shows it, and the cut is lost)
