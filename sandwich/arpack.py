@@ -53,7 +53,8 @@ class ShiftInvert:
     K, M : sparse (n, n)
         K real or complex symmetric, M real symmetric.
     sigma : float
-        A negative shift below the spectrum.
+        A negative shift below the spectrum (the lowest modes), or one inside it
+        (the modes nearest it: :func:`sandwich.window.window_modes`, no deflation).
     factor : object
         A factorization of ``K - sigma M`` with a ``solve(b)`` method (kept for
         every call).
