@@ -149,32 +149,24 @@ def bandwidth(A: sp.spmatrix, order: np.ndarray | None = None) -> int:
     return int(np.max(np.abs(inv[A.row] - inv[A.col])))
 
 
-def factorize(A: sp.spmatrix, order: np.ndarray | None = None):
+def factorize(A: sp.spmatrix, order: np.ndarray | None = None, *, indefinite: bool = False):
     """A factorization of A with a ``solve(b)`` method.
 
     With the unknowns permuted by ``order``: a banded Cholesky (real A) or a
     banded LU (complex A) when the band is narrow enough, else SuperLU.
+    ``indefinite``: A real symmetric indefinite (the window count's ``K - mu M``):
+    a banded LU (partial pivoting, the complex limit of the band), else SuperLU
+    in its symmetric mode with threshold pivoting (:class:`_SuperLU` with
+    ``pivot=0.1``: with only diagonal pivots an indefinite matrix may meet a tiny
+    one).
     """
-    is_complex = np.iscomplexobj(A.data)
-    if A.shape[0] * bandwidth(A, order) ** 2 <= BANDED_LIMIT[int(is_complex)]:
+    lu = np.iscomplexobj(A.data) or indefinite
+    if A.shape[0] * bandwidth(A, order) ** 2 <= BANDED_LIMIT[int(lu)]:
         try:
-            return BandedLU(A, order) if is_complex else BandedCholesky(A, order)
-        except np.linalg.LinAlgError:  # not positive definite: let SuperLU decide
+            return BandedLU(A, order) if lu else BandedCholesky(A, order)
+        except np.linalg.LinAlgError:  # singular, or not positive definite: let SuperLU decide
             pass
-    return _SuperLU(A)
-
-
-def indefinite_factor(A: sp.spmatrix, order: np.ndarray | None = None):
-    """A factorization of a real symmetric indefinite A with a ``solve(b)`` method: a banded LU
-    (partial pivoting) when the band, with the unknowns permuted by ``order``, is narrow
-    enough, else SuperLU in its symmetric mode with threshold pivoting (:class:`_SuperLU`
-    with ``pivot=0.1``: with only diagonal pivots an indefinite matrix may meet a tiny one)."""
-    if A.shape[0] * bandwidth(A, order) ** 2 <= BANDED_LIMIT[1]:
-        try:
-            return BandedLU(A, order)
-        except np.linalg.LinAlgError:
-            pass
-    return _SuperLU(A, pivot=0.1)
+    return _SuperLU(A, pivot=0.1 if indefinite else 0.0)
 
 
 def lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int, *, sigma: float,
@@ -312,7 +304,7 @@ def lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int, *, sigma: float,
         SuperLU with threshold pivoting), Sturm-counted at its edges."""
         a, b = window_edges(mu, eta_max)
         n_a = count_below(a)
-        factor = indefinite_factor((K_elastic - mu * M).tocsc(), order)
+        factor = factorize((K_elastic - mu * M).tocsc(), order, indefinite=True)
         _, Phi = window_modes(K_elastic, M, mu, a, b, count_below(b) - n_a, factor)
         gamma = modal_coupling(Phi, K.imag @ Phi, M @ Phi, M, factor.solve, mu)
         return window_count(Phi.T @ (K @ Phi), mu, eta_max, n_a, gamma)
