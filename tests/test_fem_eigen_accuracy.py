@@ -94,3 +94,45 @@ def test_a_very_lossy_core_is_proven_complete_by_the_computed_coupling(eta, meth
     monkeypatch.setattr(fem.eigen, "window_edges", refuse)
     worst = fem.solve(beam, ("free", "free"), 30, **mesh)
     assert worst.completeness.method == "none" and any("completeness" in w for w in worst.warnings)
+
+
+_GRID_NX = 25
+
+
+def _grid_pencil(ny: int, nx: int = _GRID_NX):
+    """A 5-point Laplacian on an nx x ny grid (numbered along ny: half band ny) and the
+    identity: a pencil with the band of a layered mesh ``ny`` unknowns deep."""
+    import scipy.sparse as sp
+
+    def lap(m):
+        return sp.diags([-1.0, 2.0, -1.0], [-1, 0, 1], shape=(m, m))
+
+    K = (sp.kron(lap(nx), sp.identity(ny)) + sp.kron(sp.identity(nx), lap(ny))).tocsc()
+    return K, sp.identity(K.shape[0], format="csc")
+
+
+@pytest.mark.parametrize("ny, kind, expected", [
+    (20, "spd", "BandedCholesky"), (80, "spd", "BandedCholesky"),
+    (20, "complex", "BandedLU"), (80, "complex", "_SuperLU"),
+    (20, "indefinite", "BandedLU"), (80, "indefinite", "_SuperLU")])
+def test_factorize_takes_the_band_where_it_is_faster_and_every_choice_solves(ny, kind,
+                                                                              expected):
+    """:func:`fem.eigen.factorize`: banded Cholesky for a positive definite matrix
+    (``BANDED_LIMIT``), banded LU only up to ``BANDED_LU_MAX_KD`` (measured: SuperLU's
+    symmetric mode solves faster past it), and each solves ``A x = b`` to round-off."""
+    from fem.eigen import BANDED_LU_MAX_KD, bandwidth, factorize
+
+    K, M = _grid_pencil(ny)
+    s = [4 * np.sin(np.arange(1, m + 1) * np.pi / (2 * (m + 1))) ** 2 for m in (_GRID_NX, ny)]
+    lam = np.sort(np.add.outer(*s).ravel())  # the grid's eigenvalues, in closed form
+    j = np.searchsorted(lam, 3.0)
+    mu = 0.5 * (lam[j - 1] + lam[j])  # between two eigenvalues: well posed
+    A = {"spd": K + 0.1 * M, "complex": K * (1 + 0.05j) + 0.1 * M,
+         "indefinite": K - mu * M}[kind].tocsc()
+    assert (bandwidth(A) > BANDED_LU_MAX_KD) == (ny > BANDED_LU_MAX_KD)
+    F = factorize(A, indefinite=kind == "indefinite")
+    assert type(F).__name__ == expected
+    b = np.random.default_rng(ny).standard_normal(A.shape[0])
+    x = F.solve(b)
+    exact = sla.solve(A.toarray(), b)
+    assert np.linalg.norm(x - exact) / np.linalg.norm(exact) < 1e-10
