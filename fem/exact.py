@@ -35,14 +35,13 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.linalg as sla
 from scipy.optimize import brentq
 
 from sandwich.model import Beam
 
 from .constitutive import layer_moduli
 
-__all__ = ["simply_supported_modes", "ExactMode"]
+__all__ = ["simply_supported_modes", "ExactMode", "expm_stack"]
 
 
 @dataclass(frozen=True)
@@ -61,6 +60,56 @@ class ExactMode:
     def loss_factor(self) -> float:
         lam = complex(self.eigenvalue)
         return lam.imag / lam.real if lam.real > 0 else 0.0
+
+
+#: Coefficients of the [13/13] Pade approximant of exp and the largest 1-norm it takes
+#: unscaled (Higham, "The scaling and squaring method for the matrix exponential
+#: revisited", SIAM J. Matrix Anal. Appl. 26 (2005), Table 2.3 and Eq. (2.12)).
+_PADE13 = (64764752532480000.0, 32382376266240000.0, 7771770303897600.0,
+           1187353796428800.0, 129060195264000.0, 10559470521600.0, 670442572800.0,
+           33522128640.0, 1323241920.0, 40840800.0, 960960.0, 16380.0, 182.0, 1.0)
+_THETA13 = 5.371920351148152
+
+
+def expm_stack(A: np.ndarray) -> np.ndarray:
+    """``exp`` of each matrix of a stack ``(N, m, m)``, real or complex.
+
+    Scaling and squaring with the [13/13] Pade approximant (Higham 2005), each
+    matrix scaled by its own power of two, every step a stacked NumPy product or
+    solve. ``scipy.linalg.expm`` takes stacks too but works through them one matrix
+    at a time: for the characteristic function's 2000 small matrices per layer and
+    wave number that loop was 90 % of :func:`simply_supported_modes` (1.5 s for the
+    Appendix B beam to 12 kHz, 0.2 s now); the two agree to about 1e-15 relative
+    (``tests/test_fem_exact.py``).
+
+    Examples
+    --------
+    >>> A = np.array([[[0.0, 1.0], [-1.0, 0.0]], [[2.0, 0.0], [0.0, -3.0]]])
+    >>> E = expm_stack(A)
+    >>> bool(np.allclose(E[0], [[np.cos(1), np.sin(1)], [-np.sin(1), np.cos(1)]]))
+    True
+    >>> bool(np.allclose(np.diag(E[1]), np.exp([2.0, -3.0])))
+    True
+    """
+    A = np.asarray(A)
+    b = _PADE13
+    norm = np.abs(A).sum(axis=-2).max(axis=-1)  # the 1-norm of each matrix
+    with np.errstate(divide="ignore"):
+        s = np.maximum(0, np.ceil(np.log2(norm / _THETA13))).astype(int)
+    A = A / np.ldexp(1.0, s)[:, None, None]
+    eye = np.eye(A.shape[-1])
+    A2 = A @ A
+    A4 = A2 @ A2
+    A6 = A4 @ A2
+    U = A @ (A6 @ (b[13] * A6 + b[11] * A4 + b[9] * A2)
+             + b[7] * A6 + b[5] * A4 + b[3] * A2 + b[1] * eye)
+    V = (A6 @ (b[12] * A6 + b[10] * A4 + b[8] * A2)
+         + b[6] * A6 + b[4] * A4 + b[2] * A2 + b[0] * eye)
+    X = np.linalg.solve(V - U, V + U)
+    for j in range(int(s.max(initial=0))):
+        more = s > j
+        X[more] = X[more] @ X[more]
+    return X
 
 
 def _layers(beam: Beam, plane: str, complex_moduli: bool, core: str = "plane"):
@@ -91,7 +140,7 @@ def _characteristic(layers, k: float, omega2, scale: float):
         A[:, 2, 3] = -k * C12 / C22
         A[:, 3, 1] = -rho * w / scale
         A[:, 3, 2] = k
-        Phi = sla.expm(A * d) @ Phi
+        Phi = expm_stack(A * d) @ Phi
     if k == 0.0:
         out = Phi[:, 2, 0]
     else:

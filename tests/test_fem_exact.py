@@ -19,6 +19,64 @@ from sandwich.model import Beam, Layer, Material
 from fem.exact import simply_supported_modes
 
 
+@pytest.mark.parametrize("lossy", [False, True])
+def test_the_stacked_exponential_is_scipys(beam_b, lossy):
+    """:func:`fem.exact.expm_stack` (scaling and squaring, [13/13] Pade, each matrix its
+    own scaling) against ``scipy.linalg.expm`` matrix by matrix: on the transfer
+    matrices of the Appendix B layers, real and lossy, over 0-20 kHz and wave numbers
+    up to n = 40 (1-norms 2e-3 to 72), and against the closed form on random normal
+    matrices of 1-norms 1e-3 to 40 (2 x 2 to 6 x 6): within ``2e-14 ||A||_1`` relative
+    (the round-off grows with the norm; measured 4e-14 on the layers)."""
+    import scipy.linalg as sla
+
+    from fem.exact import _layers, expm_stack
+
+    layers = _layers(beam_b, "strain", lossy)
+    scale = max(max(abs(l[0]), abs(l[2])) for l in layers)
+    w = (2 * np.pi * np.linspace(0.0, 2e4, 25)) ** 2
+    stacks = []
+    for k in np.pi / beam_b.length * np.array([0, 1, 7, 40]):
+        for C11, C12, C22, G, rho, d in layers:
+            A = np.zeros((w.size, 4, 4), dtype=complex if lossy else float)
+            A[:, 0, 1], A[:, 0, 2], A[:, 1, 0], A[:, 1, 3] = -k, scale / G, k * C12 / C22, \
+                scale / C22
+            A[:, 2, 0] = (k * k * (C11 - C12 * C12 / C22) - rho * w) / scale
+            A[:, 2, 3], A[:, 3, 1], A[:, 3, 2] = -k * C12 / C22, -rho * w / scale, k
+            stacks.append(A * d)
+    worst = 0.0  # the relative difference over the round-off a norm allows, 2e-14 ||A||_1
+
+    def within(A, E, ref):
+        allowed = 2e-14 * np.maximum(1.0, np.abs(A).sum(axis=-2).max(axis=-1))
+        return np.max(np.linalg.norm(E - ref, axis=(1, 2)) / np.linalg.norm(ref, axis=(1, 2))
+                      / allowed)
+
+    for A in stacks:
+        worst = max(worst, within(A, expm_stack(A), np.array([sla.expm(a) for a in A])))
+    # normal matrices Q T Q^H (Q unitary; T diagonal, or real 2 x 2 blocks [[a, w], [-w, a]]),
+    # whose exponential Q exp(T) Q^H is known in closed form
+    rng = np.random.default_rng(3)
+    A, ref = [], []
+    for m in (2, 4, 6):
+        for _ in range(40):
+            size = 10.0 ** rng.uniform(-3, 1.6) / np.sqrt(2)
+            a, w = rng.uniform(-size, size, (2, m))
+            if lossy:
+                Q = np.linalg.qr(rng.standard_normal((m, m)) + 1j * rng.standard_normal((m, m)))[0]
+                T, ET = np.diag(a + 1j * w), np.diag(np.exp(a + 1j * w))
+            else:
+                Q = np.linalg.qr(rng.standard_normal((m, m)))[0]
+                blocks = [(np.array([[a[b], w[b]], [-w[b], a[b]]]),
+                           np.exp(a[b]) * np.array([[np.cos(w[b]), np.sin(w[b])],
+                                                    [-np.sin(w[b]), np.cos(w[b])]]))
+                          for b in range(0, m, 2)]
+                T, ET = (sla.block_diag(*[blk[i] for blk in blocks]) for i in (0, 1))
+            A.append(Q @ T @ Q.conj().T)
+            ref.append(Q @ ET @ Q.conj().T)
+        worst = max(worst, within(np.array(A[-40:]), expm_stack(np.array(A[-40:])),
+                                  np.array(ref[-40:])))
+    assert worst < 1.0, worst
+
+
 def test_exact_solution_knows_the_axial_bar_mode():
     st = Material("st", 200e9, 0.0, 7800.0)
     bar = Beam("bar", 1.0, 0.01, Layer(st, 0.01), Layer(st, 0.01), Layer(st, 0.01))
