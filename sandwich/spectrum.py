@@ -113,6 +113,14 @@ METHODS = {
 #: closed every list tried (HSAPT and FE), at a fraction of the projection's cost.
 WINDOW_FIRST_ETA = 0.25
 
+#: Gaps the window count is tried at (widest first) where it comes before the projection,
+#: and where it follows it. The default q9 mesh of the lossy Appendix B beam (eta 0.05),
+#: 30 modes: the window's bound 0.857 at the widest gap (the limit 0.8), 0.696 at the
+#: next; the window there costs 0.8 s, the projection that followed 2.5 s (the whole
+#: solve 5.8 -> 5.0 s). Above ``WINDOW_FIRST_ETA``, where its bound mostly fails at
+#: every gap, one try.
+WINDOW_TRIES = (2, 1)
+
 #: Two computed eigenvalues closer than this (relative) are taken as one
 #: cluster: a cut is never placed between them.
 CLUSTER_RTOL = 1e-7
@@ -404,9 +412,9 @@ def _projection(r: np.ndarray, k: int, n_rigid: int, eta_max: float, fallback, c
     candidate.
 
     Up to ``tries`` gaps, widest (relative) first, below the top tenth of the
-    candidates (at least two): the window count at the widest (``window``, if
-    given) and the projection count (``fallback``, if given) at each, with the
-    ``lam_next`` of :func:`projection_cuts`; the window first up to a loss factor
+    candidates (at least two): the window count at the :data:`WINDOW_TRIES` widest
+    (``window``, if given) and the projection count (``fallback``, if given) at each,
+    with the ``lam_next`` of :func:`projection_cuts`; the window first up to a loss factor
     of :data:`WINDOW_FIRST_ETA`, the projection first above it. Returns ``(mu,
     count, detail, method)`` when a count closes; raises
     :class:`IncompleteSpectrum` when none does, or at once when a count shows an
@@ -430,11 +438,11 @@ def _projection(r: np.ndarray, k: int, n_rigid: int, eta_max: float, fallback, c
         return count
 
     def by_window():
-        # at the widest gap only: where the window's bound fails there, it mostly fails at
-        # the other gaps too (loss factors of 0.3 and more on an FE beam), and each try costs
-        # two counts, a factorization and a solve
+        # at the widest gaps (WINDOW_TRIES: each try costs two counts, a factorization and a
+        # solve; with large loss factors, where the window follows the projection, its bound
+        # mostly fails at every gap)
         nonlocal missed
-        for j in order[:1]:
+        for j in order[:WINDOW_TRIES[int(eta_max > WINDOW_FIRST_ETA)]]:
             mu = 0.5 * (r[j - 1] + r[j])
             try:
                 count, detail = window(mu)

@@ -640,16 +640,18 @@ def test_the_window_comes_first_up_to_its_loss_factor_and_each_count_stands_in_f
     """``_projection`` asks the window count first up to ``WINDOW_FIRST_ETA`` and the
     projection count first above it; where the first refuses, the other closes; a count
     that differs from the candidates' is an error at once."""
-    from sandwich.spectrum import WINDOW_FIRST_ETA, _projection
+    from sandwich.spectrum import WINDOW_FIRST_ETA, WINDOW_TRIES, _projection
 
-    assert WINDOW_FIRST_ETA == 0.25
+    assert WINDOW_FIRST_ETA == 0.25 and WINDOW_TRIES == (2, 1)
     r = np.array([1.0, 2.0, 3.0, 3.5, 5.0, 5.2, 5.3, 5.4])
     for refuse in ("window", "projection"):
-        calls = []
+        calls, window_cuts = [], []
 
         def count(what):
             def run(mu, *lam_next):
                 calls.append(what)
+                if what == "window":
+                    window_cuts.append(mu)
                 if what == refuse:
                     raise IncompleteSpectrum("refused")
                 return int(np.count_nonzero(r < mu)) + 1, {what: True}
@@ -658,7 +660,13 @@ def test_the_window_comes_first_up_to_its_loss_factor_and_each_count_stands_in_f
         mu, n, detail, method = _projection(r, 2, 1, eta, count("projection"), True,
                                             window=count("window"))
         assert method != refuse and calls[0] == first and n == np.count_nonzero(r < mu) + 1
-        assert calls.count("window") <= 1  # the window at the widest gap only
+        # the window at the WINDOW_TRIES widest gaps, widest first: 2.5 (gap 1/3), then 4.25
+        # (0.3), where it comes first; at the widest only where it follows the projection
+        tries = WINDOW_TRIES[int(eta > WINDOW_FIRST_ETA)]
+        expected = {("window", "window"): tries, ("projection", "window"): 1,
+                    ("window", "projection"): 0, ("projection", "projection"): 1}
+        assert calls.count("window") == expected[(refuse, first)], calls
+        assert window_cuts == [2.5, 4.25][:len(window_cuts)]
     with pytest.raises(IncompleteSpectrum, match="eigensolver found"):
         _projection(r, 2, 1, eta, lambda mu, lam_next: (0, {}), True,
                     window=lambda mu: (0, {}))
