@@ -23,7 +23,9 @@ to ``hsapt.eigen.DENSE_LIMIT`` unknowns: elastic 20 to 60 modes; lossy ones and
 the elastic 150-mode mesh take the sparse path, the lossy 30 and 150 modes
 closing by the window count, the 30 around a dense cluster: 18 modes in the
 window), HSAPT 20 and 60 modes with the sparse path forced; fem q4 on the
-paper's mesh (150 x 12), 30 modes; fem q9 on its default mesh, 20 modes.
+paper's mesh (150 x 12), 30 modes; fem q9 on its default mesh, 20 and 30 modes
+(the lossy 30-mode list closes by the window at the second-widest gap: the most
+expensive proof measured).
 
 Run: ``python benchmarks/completeness_bench.py [--rounds N] [--quick]``
 (last line: JSON, seconds).
@@ -140,8 +142,9 @@ def main(argv=None) -> int:
         cases.append((f"fem_q4_paper_mesh_{kind}_30modes", "fem", beam, 30,
                       dict(element="q4", nx=150, ny_skin=1, ny_core=10), False))
         if not args.quick:
-            cases.append((f"fem_q9_default_{kind}_20modes", "fem", beam, 20,
-                          dict(element="q9"), False))
+            for n in (20, 30):
+                cases.append((f"fem_q9_default_{kind}_{n}modes", "fem", beam, n,
+                              dict(element="q9"), False))
     out = {}
     print(f"{'case':40s} {'proved s':>9s} {'unproved s':>10s} {'fraction':>8s} "
           f"{'counts s':>8s} {'share':>6s}  method")
