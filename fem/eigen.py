@@ -51,15 +51,19 @@ DENSE_FALLBACK = 1500
 #: eight times the work) before SuperLU is used instead.
 BANDED_LIMIT = (1e9, 1.25e8)
 
-#: Widest half band ``kd`` for a banded LU (complex, or real indefinite) before SuperLU
-#: in its symmetric mode is used instead, whatever ``n kd^2``. LAPACK's ``gbtrs`` for one
-#: right-hand side sweeps the whole band of L and twice of U, and SuperLU's minimum
-#: degree fill grows more slowly than the band. Measured here (single solves, best of
-#: 15; lossy Appendix B beam, ``K - sigma M`` below the spectrum, and the elastic one's
-#: ``K - mu M`` about its 30th mode): banded / SuperLU solve time 0.5-0.9 up to kd 41,
-#: 0.87-1.35 at kd 57 (q4 / q9), 1.2-2.2 at kd 73-89, 1.5-3.6 at kd 121-217. The
+#: Widest half band ``kd`` for the banded LU of the window count's real indefinite
+#: ``K - mu M`` before SuperLU in its symmetric mode is used instead, whatever
+#: ``n kd^2``. LAPACK's ``gbtrs`` for one right-hand side sweeps the whole band of L
+#: and twice of U, and SuperLU's minimum degree fill grows more slowly than the band.
+#: Measured here (single solves, best of 15; the elastic Appendix B beam's ``K - mu M``
+#: about its 30th mode): banded / SuperLU solve time 0.5-1.0 up to kd 41, 1.0-1.1 at
+#: kd 57, 1.2-1.4 at kd 89, 1.5-1.9 at kd 153. The complex ``K - sigma M`` of a lossy
+#: beam measured the same (1.2-2.2 at kd 73-89), but its SuperLU solve moves the FE
+#: lossy eigenvalues within ARPACK's tolerance (up to 1.75e-10 relative on the
+#: asymmetric beam of the committed report, more than the report's 1e-10): it keeps the
+#: banded LU to ``BANDED_LIMIT`` until that report is regenerated on purpose. The
 #: banded Cholesky (real, positive definite) is no slower than SuperLU at any band
-#: measured (kd 101, 58,898 unknowns: 5.6 against 16.6 ms) and keeps ``BANDED_LIMIT``.
+#: measured (kd 101, 58,898 unknowns: 5.6 against 16.6 ms).
 BANDED_LU_MAX_KD = 48
 
 
@@ -164,17 +168,19 @@ def factorize(A: sp.spmatrix, order: np.ndarray | None = None, *, indefinite: bo
     """A factorization of A with a ``solve(b)`` method.
 
     With the unknowns permuted by ``order``: a banded Cholesky (real A) or a
-    banded LU (complex A) when the band is narrow enough (:data:`BANDED_LIMIT`;
-    for the LU also :data:`BANDED_LU_MAX_KD`), else SuperLU in its symmetric mode.
+    banded LU (complex A) when the band is narrow enough (:data:`BANDED_LIMIT`),
+    else SuperLU in its symmetric mode.
     ``indefinite``: A real symmetric indefinite (the window count's ``K - mu M``):
-    a banded LU (partial pivoting, the complex limit of the band), else SuperLU
+    a banded LU (partial pivoting, the complex limit of the band and at most
+    :data:`BANDED_LU_MAX_KD`), else SuperLU
     in its symmetric mode with threshold pivoting (:class:`_SuperLU` with
     ``pivot=0.1``: with only diagonal pivots an indefinite matrix may meet a tiny
     one).
     """
     lu = np.iscomplexobj(A.data) or indefinite
     kd = bandwidth(A, order)
-    if A.shape[0] * kd ** 2 <= BANDED_LIMIT[int(lu)] and not (lu and kd > BANDED_LU_MAX_KD):
+    if A.shape[0] * kd ** 2 <= BANDED_LIMIT[int(lu)] and not (indefinite
+                                                              and kd > BANDED_LU_MAX_KD):
         try:
             return BandedLU(A, order) if lu else BandedCholesky(A, order)
         except np.linalg.LinAlgError:  # singular, or not positive definite: let SuperLU decide

@@ -113,13 +113,14 @@ def _grid_pencil(ny: int, nx: int = _GRID_NX):
 
 @pytest.mark.parametrize("ny, kind, expected", [
     (20, "spd", "BandedCholesky"), (80, "spd", "BandedCholesky"),
-    (20, "complex", "BandedLU"), (80, "complex", "_SuperLU"),
+    (20, "complex", "BandedLU"), (80, "complex", "BandedLU"),
     (20, "indefinite", "BandedLU"), (80, "indefinite", "_SuperLU")])
 def test_factorize_takes_the_band_where_it_is_faster_and_every_choice_solves(ny, kind,
                                                                               expected):
-    """:func:`fem.eigen.factorize`: banded Cholesky for a positive definite matrix
-    (``BANDED_LIMIT``), banded LU only up to ``BANDED_LU_MAX_KD`` (measured: SuperLU's
-    symmetric mode solves faster past it), and each solves ``A x = b`` to round-off."""
+    """:func:`fem.eigen.factorize`: banded Cholesky for a positive definite matrix and
+    banded LU for a complex one (``BANDED_LIMIT``), the real indefinite one's banded LU
+    only up to ``BANDED_LU_MAX_KD`` (measured: SuperLU's symmetric mode solves faster
+    past it), and each solves ``A x = b`` to round-off."""
     from fem.eigen import BANDED_LU_MAX_KD, bandwidth, factorize
 
     K, M = _grid_pencil(ny)
