@@ -29,6 +29,26 @@ settings.register_profile("nightly", max_examples=1000, deadline=60_000,
                                                  HealthCheck.function_scoped_fixture])
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "default"))
 
+#: The slowest test modules, slowest first (seconds of one default-tier run on the 2-core
+#: machine, 2026-12-17: 25, 21, 18, 17, 16, 16, 12, 9, 9, 7). pytest-xdist's ``loadscope``
+#: hands whole modules to the workers in collection order (``--no-loadscope-reorder`` in
+#: ``pyproject.toml``; by default it orders them by their number of tests, which put
+#: these few-test modules last, one worker finishing alone); with the longest first
+#: the workers end together (the longest-processing-time rule). A stale list costs
+#: only balance, never a test.
+SLOWEST_FIRST = ["test_properties_modal.py", "test_fem_cross_model.py", "test_fem_convergence.py",
+                 "test_runner_uq.py", "test_uq_cluster.py", "test_full_fem.py",
+                 "test_cli_signals.py", "test_cli_property.py", "test_runner_schedule.py",
+                 "test_fem_exact.py"]
+
+
+def pytest_collection_modifyitems(config, items):
+    """The modules of :data:`SLOWEST_FIRST` first, in its order; each module's tests in
+    their own order (a stable sort)."""
+    rank = {name: i for i, name in enumerate(SLOWEST_FIRST)}
+    items.sort(key=lambda item: rank.get(item.path.name, len(rank)))
+
+
 from cases.loader import CASES_DIR, load_case  # noqa: E402
 from sandwich.model import Beam, Layer, Material  # noqa: E402
 
