@@ -79,8 +79,8 @@ def expm_stack(A: np.ndarray) -> np.ndarray:
     solve. ``scipy.linalg.expm`` takes stacks too but works through them one matrix
     at a time: for the characteristic function's 2000 small matrices per layer and
     wave number that loop was 90 % of :func:`simply_supported_modes` (1.5 s for the
-    Appendix B beam to 12 kHz, 0.2 s now); the two agree to about 1e-15 relative
-    (``tests/test_fem_exact.py``).
+    Appendix B beam to 12 kHz, 0.4 s now); the two agree to 4e-14 relative on the
+    layers' matrices (``tests/test_fem_exact.py``).
 
     Examples
     --------

@@ -118,9 +118,10 @@ def window_modes(K, M, mu: float, a: float, b: float, count: int, factor, tries:
     pairs nearest an interior shift are the best separated of OP, and the smaller
     space needs fewer solves than :func:`sandwich.arpack.arpack_ncv`'s ``k + 40``
     (Appendix B beam, lossy, free-free: HSAPT 30 / 40 / 90 / 150 modes 64 / 83 / 51 /
-    50 -> 56 / 64 / 43 / 42 solves, FE q9 20 modes 55 -> 52). Those are checked (:func:`sandwich.pairs.check_eigenpairs`:
-    true pairs, independent), so ``count`` of them are all there are. Returned
-    after Rayleigh-Ritz in their span: M-orthonormal to round-off, ascending.
+    50 -> 56 / 64 / 43 / 42 solves, FE q9 20 modes 55 -> 52). Those are checked
+    (:func:`sandwich.pairs.check_eigenpairs`: true pairs, independent), so ``count`` of
+    them are all there are. Returned after Rayleigh-Ritz in their span: M-orthonormal to
+    round-off, ascending.
 
     Raises
     ------
