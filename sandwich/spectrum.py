@@ -348,9 +348,9 @@ def lowest_complete(solve: Callable[[int], tuple[np.ndarray, np.ndarray]], k: in
         ``lam_next / (lam_next - mu)``, fall as more modes are kept).
     window : callable, optional
         ``window(mu) -> (count, detail)``: the window count at the cut
-        (:func:`sandwich.window.window_count`), tried at the widest gap, before
-        the fallback up to a loss factor of :data:`WINDOW_FIRST_ETA` and after
-        it above.
+        (:func:`sandwich.window.window_count`), tried at the :data:`WINDOW_TRIES`
+        widest gaps, before the fallback up to a loss factor of
+        :data:`WINDOW_FIRST_ETA` and after it above.
 
     Returns
     -------

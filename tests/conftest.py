@@ -30,7 +30,8 @@ settings.register_profile("nightly", max_examples=1000, deadline=60_000,
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "default"))
 
 #: The slowest test modules, slowest first (seconds of one default-tier run on the 2-core
-#: machine, 2026-12-17: 25, 21, 18, 17, 16, 16, 12, 9, 9, 7). pytest-xdist's ``loadscope``
+#: machine beside another job, 2026-12-17: 25, 21, 18, 17, 16, 16, 12, 9, 9, 7; the last,
+#: test_fem_exact, has since become faster). pytest-xdist's ``loadscope``
 #: hands whole modules to the workers in collection order (``--no-loadscope-reorder`` in
 #: ``pyproject.toml``; by default it orders them by their number of tests, which put
 #: these few-test modules last, one worker finishing alone); with the longest first
