@@ -21,7 +21,7 @@ BANDS = (LOW, MEDIUM, HIGH)
 PROMINENCE_DB = 6.0
 
 __all__ = ["LOW", "MEDIUM", "HIGH", "BANDS", "PROMINENCE_DB",
-           "level_db", "band_mask", "band_power", "band_change_db", "spread_db",
+           "level_db", "peak_indices", "band_mask", "band_power", "band_change_db", "spread_db",
            "max_spread_db", "mean_spread_db", "peak_frequencies", "peak_levels_db",
            "settle_frequency"]
 
@@ -29,6 +29,56 @@ __all__ = ["LOW", "MEDIUM", "HIGH", "BANDS", "PROMINENCE_DB",
 def level_db(p: np.ndarray) -> np.ndarray:
     """10 log10(p) [dB re 1 W]."""
     return 10.0 * np.log10(np.asarray(p, float))
+
+
+def peak_indices(x: np.ndarray, prominence: float) -> np.ndarray:
+    """Indices of the peaks of ``x`` whose prominence is at least ``prominence``:
+    ``scipy.signal.find_peaks(x, prominence=prominence)[0]``, the same indices.
+
+    scipy.signal takes a second to import (it imports scipy.stats), longer than the
+    rest of a ``power`` command or of a Monte Carlo worker's task; this is the part of
+    it used here. A peak is a sample higher than its left neighbour and than the first
+    sample after it that differs from it (a flat top of equal samples is one peak, at
+    its middle sample, rounded down), the two ends excluded. Its prominence is its
+    height above the higher of its two bases, a base being the lowest sample between
+    the peak and the nearest sample on that side that is higher than the peak (or
+    not comparable with it: NaN), or the end of ``x``. Both rules are scipy's
+    (``_local_maxima_1d``, ``_peak_prominences`` with no window); the arithmetic is
+    the same (a minimum, one subtraction), so the prominences are equal to the bit;
+    ``tests/test_pfa_metrics.py`` checks the indices against scipy's on generated
+    spectra with flat tops, ties, infinities and NaN.
+
+    Examples
+    --------
+    >>> peak_indices(np.array([0.0, 2.0, 1.0, 1.0, 5.0, 5.0, 5.0, 0.0, 4.5, 0.0]), 1.0).tolist()
+    [1, 5, 8]
+    >>> peak_indices(np.array([0.0, 2.0, 1.0, 1.0, 5.0, 5.0, 5.0, 0.0, 4.5, 0.0]), 4.6).tolist()
+    [5]
+    """
+    x = np.ascontiguousarray(x, dtype=float)
+    if x.ndim != 1:
+        raise ValueError(f"peak_indices takes a 1-D array, got shape {x.shape}")
+    n = x.size
+    if n < 3:
+        return np.zeros(0, dtype=np.intp)
+    # a rise x[r - 1] < x[r] (r = 1 ... n - 2) starts a top: the run of samples equal
+    # to x[r] (NaN equals nothing), ended at the last sample; the top is a peak if the
+    # sample after it is lower
+    rise = np.flatnonzero(x[:-2] < x[1:-1]) + 1
+    starts = np.append(np.flatnonzero(x[1:] != x[:-1]) + 1, n - 1)  # of runs, and the end
+    ahead = starts[np.searchsorted(starts[:-1], rise, side="right")]  # first sample past the top
+    tops = x[ahead] < x[rise]
+    out = []
+    for p in (rise[tops] + ahead[tops] - 1) // 2:
+        top = x[p]
+        # a side's base: the lowest sample before the first one not <= the peak
+        left = np.flatnonzero(~(x[:p] <= top))
+        lo = x[(left[-1] + 1 if left.size else 0):p + 1].min()
+        right = np.flatnonzero(~(x[p + 1:] <= top))
+        hi = x[p:(p + 1 + right[0] if right.size else n)].min()
+        if top - max(lo, hi) >= prominence:
+            out.append(p)
+    return np.asarray(out, dtype=np.intp)
 
 
 def band_mask(f: np.ndarray, band: tuple[float, float]) -> np.ndarray:
@@ -90,10 +140,7 @@ def peak_frequencies(f: np.ndarray, p: np.ndarray, band: tuple[float, float] | N
     >>> np.round(peak_frequencies(f, p), 1)
     array([10.])
     """
-    L = level_db(p)
-    from scipy.signal import find_peaks  # 3 s to import: only when peaks are asked for
-
-    idx, _ = find_peaks(L, prominence=prominence_db)
+    idx = peak_indices(level_db(p), prominence_db)
     out = f[idx]
     if band is not None:
         out = out[(out >= band[0]) & (out <= band[1])]

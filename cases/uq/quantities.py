@@ -242,11 +242,11 @@ def refined_peaks(f: np.ndarray, p: np.ndarray, band: tuple[float, float],
     >>> np.round(refined_peaks(f, p, (1, 100)), 3)
     array([10.01])
     """
-    from scipy.signal import find_peaks
+    from pfa.metrics import peak_indices
 
     p = np.asarray(p, dtype=float)
     f = np.asarray(f, dtype=float)
-    idx, _ = find_peaks(10.0 * np.log10(p), prominence=prominence_db)
+    idx = peak_indices(10.0 * np.log10(p), prominence_db)
     y = 1.0 / p
     out = []
     for i in idx:

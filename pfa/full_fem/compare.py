@@ -54,10 +54,10 @@ def _peaks(f: np.ndarray, p: np.ndarray, prominence_db: float = 3.0):
     """Peaks of a spectrum (prominence in dB), each refined by the parabola
     through its grid maximum and the two neighbours in (log f, dB): frequency
     [Hz] and level [dB] between grid points."""
-    from scipy.signal import find_peaks
+    from ..metrics import peak_indices
 
     db = 10 * np.log10(np.maximum(p, 1e-300))
-    idx, _ = find_peaks(db, prominence=prominence_db)
+    idx = peak_indices(db, prominence_db)
     lf = np.log(f)
     ym, y0, yp = db[idx - 1], db[idx], db[idx + 1]
     curv = ym - 2 * y0 + yp
