@@ -10,6 +10,8 @@ import sys
 from importlib import metadata
 from pathlib import Path
 
+from sandwich.fpenv import describe
+
 __all__ = ["collect"]
 
 PACKAGES = ("sandwich-vv", "numpy", "scipy", "scikit-fem", "meshio", "pandas", "matplotlib")
@@ -44,6 +46,9 @@ def collect(argv: list[str] | None = None) -> dict:
             "processor": platform.machine(),
             "cpus": os.cpu_count(),
             "node": platform.node(),
+            # the BLAS kernels and SIMD loops: on another CPU the same code gives
+            # results that differ in round-off (sandwich.fpenv)
+            "floating_point": describe(),
         },
         "command": " ".join(["sandwich-vv", *(argv or [])]),
     }

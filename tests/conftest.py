@@ -3,6 +3,12 @@ the Hypothesis profiles (``HYPOTHESIS_PROFILE=nightly`` for many more examples).
 
 import os
 
+from sandwich.fpenv import pin  # numpy not loaded yet: nothing above imports it
+
+# One BLAS thread, OpenBLAS's Haswell kernels and numpy's AVX2 loops (where the CPU
+# runs them): the environment the reproduction tests' references were computed in,
+# so that they reproduce to 1e-10 on any such CPU, Intel's or AMD's (sandwich.fpenv).
+pin()
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 # The processes the tests start (``python -m cases.cli`` in a temporary folder, dask

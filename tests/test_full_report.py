@@ -29,6 +29,8 @@ from pathlib import Path
 
 import pytest
 
+from sandwich.fpenv import mismatch
+
 ROOT = Path(__file__).resolve().parents[1]
 COMMITTED = ROOT / "reports" / "latest" / "summary.json"
 REL = 1e-10
@@ -95,6 +97,9 @@ def full_report(tmp_path_factory) -> dict:
 @pytest.mark.slow
 def test_the_full_report_reproduces_the_committed_one(full_report):
     committed = json.loads(COMMITTED.read_text())
+    why = mismatch(committed["provenance"]["machine"].get("floating_point"))
+    if why:
+        pytest.skip(why)
     assert full_report["quick"] is False
     found = differences(full_report, committed)
     assert not found, f"{len(found)} differences from {COMMITTED}:\n" + "\n".join(found[:40])

@@ -34,7 +34,11 @@ to 1e-3 relative (the frequencies and MACs by less than 1e-6).
 
 from __future__ import annotations
 
-import os
+from sandwich.fpenv import pin
+
+pin()  # as conftest.py (for --write): the environment the reference was computed in
+
+import os  # noqa: E402
 
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")  # as conftest.py: threaded BLAS moves round-off
 
@@ -44,6 +48,7 @@ from pathlib import Path
 
 import pytest
 
+from sandwich.fpenv import describe, mismatch
 from cases.checks import GoldFile, evaluate
 from cases.compute import STUDY_TYPES
 from cases.loader import CASES_DIR, load_case
@@ -68,7 +73,11 @@ def study_rows(case_name: str, study: str, figure_dir: str) -> dict[str, dict]:
 
 @pytest.fixture(scope="module")
 def committed():
-    return json.loads(REFERENCE.read_text())
+    data = json.loads(REFERENCE.read_text())
+    why = mismatch(data.get("floating_point"))
+    if why:
+        pytest.skip(why)
+    return data
 
 
 def _same(a, b) -> bool:
@@ -103,5 +112,6 @@ if __name__ == "__main__":  # python tests/test_report_values.py --write
         sys.exit("usage: python tests/test_report_values.py --write")
     with tempfile.TemporaryDirectory() as tmp:
         out = {f"{c}.{s}": study_rows(c, s, tmp) for c, s in SUBSET}
+    out["floating_point"] = describe()
     REFERENCE.parent.mkdir(exist_ok=True)
     REFERENCE.write_text(json.dumps(out, indent=1, sort_keys=True) + "\n")
