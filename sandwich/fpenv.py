@@ -7,9 +7,12 @@ move by a few ulps. A few are far more sensitive: an FE eigenvalue carries the
 round-off of ``X^T K X`` magnified by ``lambda_max / lambda`` (to about 1e-10
 relative for the low modes of the report's meshes), and the report's grid
 convergence indices and observed orders divide differences of such eigenvalues
-(so 1e3-1e5 times more). Measured between an Intel Xeon (AVX-512) and an AMD
-EPYC (AVX2), on the committed full report: FE loss factors 5e-10 relative apart,
-the asymmetric beam's GCI rows up to 2.5e-6.
+(so 1e3-1e5 times more). Measured on the full report, an Intel Xeon's AVX-512
+kernels against an AMD EPYC's AVX2 ones: FE frequencies 7e-10 relative apart, FE
+loss factors 1.7e-9, grid convergence indices 2.4e-3, residual-sized numbers
+(about 1e-14) up to 64 %; on the AMD alone, OpenBLAS's Haswell kernels against its
+Sandybridge ones, the same sizes (README, "Reproducible to 1e-10 in one
+floating-point environment").
 
 A reproduction to 1e-10 (``tests/test_full_report.py``,
 ``tests/test_report_values.py``) therefore needs the same environment as the run

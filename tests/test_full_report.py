@@ -7,6 +7,11 @@ statuses and counts, and every computed value, reference and error identical
 or within 1e-10 relative. This is what "every solver result unchanged" means
 for a refactoring or a speed-up (issues 11 and 15); regenerate the committed
 report only for a deliberate change of the numbers, and say so in the commit.
+It holds in one floating-point environment (:mod:`sandwich.fpenv`): the
+committed report was written in the pinned one (the README's command), and
+``conftest.py`` pins this process and so the run it starts; where the report's
+``provenance.machine.floating_point`` is not this process's, the test skips,
+saying why.
 
 It takes minutes (about 2.5 min with ``--jobs 2`` on the 2-core reference
 machine), so it is deselected by default: ``python -m pytest -q -m slow`` runs

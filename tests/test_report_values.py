@@ -8,10 +8,14 @@ value, reference and error, identical or within 1e-10 relative, as
 code before the layers redesign (issue 11, commit f63041a) computed them,
 rewritten on purpose after the finer HSAPT default meshes (the asymmetric beam's
 HSAPT refinement difference from 3.0e-7 to 7.5e-10) and the eigensolver changes
-of the same session; rewrite it only for a deliberate change of the numbers, with
-``python tests/test_report_values.py --write`` (single-threaded BLAS, as the
-tests run: with threaded BLAS the FE loss factors move by about 5e-10
-relative and the grid convergence indices by up to 1e-5).
+of the same session, and again, unchanged code, in the pinned floating-point
+environment of :mod:`sandwich.fpenv` (2026-12-22: the earlier file came from an
+Intel Xeon's AVX-512 kernels, 5e-10 from an AMD EPYC's FE loss factors); rewrite
+it only for a deliberate change of the numbers, with
+``python tests/test_report_values.py --write`` (which pins the environment, as the
+tests run: with threaded BLAS or other kernels the FE loss factors move by about
+5e-10 relative and the grid convergence indices by up to 3e-3). The file records
+the environment; in another the test skips, saying why.
 
 The subset, chosen to cost a few seconds and to cover the modal code paths
 that are cheap at full size:
