@@ -144,6 +144,38 @@ def _m_orthonormal(V: np.ndarray, X: np.ndarray, M, drop: float = 1e-10) -> np.n
     return Q
 
 
+def _backward_errors(lam: np.ndarray, X: np.ndarray, phi: np.ndarray, w2: np.ndarray,
+                     T: np.ndarray, Tv: np.ndarray, normK: float, normM: float,
+                     Bn: float) -> np.ndarray:
+    """:func:`reduce_beam`'s backward error of the reduced solution at each ``w2 = omega^2``:
+    ``||rho|| / ((||K|| + omega^2 ||M||) ||x_r|| + ||R^T||)``, with ``rho = Q T [I; -Y;
+    omega^2 Y]`` and ``x_r = V Y`` (``V = Q_v Tv``), ``Y`` from the reduced eigenpairs
+    ``lam, X`` (``X^T Mr X = I``) and the modes at the ports ``phi = R V X`` (P, k).
+
+    An elastic reduced model's own natural frequencies are among the candidates. Near one
+    its response is that mode's, and the backward error tends to that of the mode as an
+    eigenpair of the full model: large while the reduced model misplaces the resonance
+    (the next expansion point goes there), small once it is right. Exactly at it
+    (``lam - w2 = 0`` where the round trip ``lam -> f -> w2`` is exact, as often as not,
+    depending on lam's last bits) the limit is taken a rounding away: ``1 / 0`` gave an
+    infinite error that no expansion point could lower, and an elastic beam's FE system
+    failed on one CPU and not on another. A non-finite error (a NaN from inf / inf) is
+    read as infinite, never as none.
+    """
+    P = phi.shape[0]
+    d = lam[None, :] - w2[:, None]
+    d = np.where(d == 0.0, np.finfo(float).eps * np.abs(lam)[None, :], d)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        rr = 1.0 / d
+        Y = np.einsum("kn,fn,pn->fkp", X, rr, phi)
+        C = np.concatenate([np.broadcast_to(np.eye(P), (w2.size, P, P)), -Y,
+                            w2[:, None, None] * Y], axis=1)
+        rho = np.linalg.norm(T @ C, axis=(1, 2))
+        x = np.linalg.norm(Tv @ Y, axis=(1, 2))
+        res = rho / ((normK + w2 * normM) * x + Bn)
+    return np.where(np.isfinite(res), res, np.inf)
+
+
 def reduce_beam(fb: FeBeam, fmin: float, fmax: float, *, tol: float = 1e-12,
                 max_points: int = 60, candidates: int = 400) -> ReducedBeam:
     """Multi-point rational Krylov reduction of the port dynamics of a beam.
@@ -234,19 +266,7 @@ def reduce_beam(fb: FeBeam, fmin: float, fmax: float, *, tol: float = 1e-12,
         w2 = (2 * np.pi * cand) ** 2
         T = np.linalg.qr(np.hstack([B, KV, MV]), mode="r").astype(complex)
         Tv = np.linalg.qr(V, mode="r").astype(complex)
-        P = B.shape[1]
-        # an elastic reduced model's own natural frequencies are candidates: there its
-        # response is infinite (1 / 0), a residual of inf, so that the next expansion
-        # point goes there (numpy's nan from inf / inf would be read as no residual)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            rr = 1.0 / (lam[None, :] - w2[:, None])
-            Y = np.einsum("kn,fn,pn->fkp", X, rr, phi.T)
-            C = np.concatenate([np.broadcast_to(np.eye(P), (cand.size, P, P)), -Y,
-                                w2[:, None, None] * Y], axis=1)
-            rho = np.linalg.norm(T @ C, axis=(1, 2))
-            x = np.linalg.norm(Tv @ Y, axis=(1, 2))
-            res = rho / ((normK + w2 * normM) * x + Bn)
-        return cand, np.where(np.isfinite(res), res, np.inf)
+        return cand, _backward_errors(lam, X, phi.T, w2, T, Tv, normK, normM, Bn)
 
     for f0 in (fmin, math.sqrt(fmin * fmax), fmax):
         add(f0)

@@ -344,3 +344,30 @@ def test_any_system_asymmetric_raft_and_clipped_patch(system):
         assert np.max(np.abs(saddle.power_w[k] / direct.power_w[k] - 1)) < 1e-6, k
     assert full_fem.power_balance(fast) < 1e-10
     assert full_fem.power_balance(saddle) < 1e-8
+
+
+def test_the_backward_error_at_an_elastic_models_own_resonance_is_its_limit():
+    """An undamped reduced model's natural frequencies are candidates of the greedy
+    search; where ``lam - omega^2`` rounds to exactly 0 the error must be its limit there
+    (the mode's backward error as an eigenpair), not inf: inf made an elastic beam's FE
+    system fail on one CPU and pass on another, by lam's last bits. An exact model (V the
+    whole space) has a round-off error at, beside and away from its resonance."""
+    from fem.reduction import _backward_errors
+
+    rng = np.random.default_rng(7)
+    k = np.array([0.0, 3.7e4, 2.9e6, 6.1e7])       # a rigid mode, three elastic ones
+    K, M, B = np.diag(k), np.eye(4), rng.standard_normal((4, 2))
+    X = np.eye(4, dtype=complex)                     # the exact model's modes, X^T M X = I
+    phi = (B.T @ X)                                  # (P, k): the modes at the ports
+    T = np.linalg.qr(np.hstack([B, K, M]), mode="r").astype(complex)
+    Tv = np.eye(4, dtype=complex)
+    w2 = np.array([k[2], k[2] * (1 + 1e-9), 0.5 * k[2], k[3]])
+    assert np.any(k[None, :] - w2[:, None] == 0.0)   # the exact resonance is hit
+    res = _backward_errors(k.astype(complex), X, phi, w2, T, Tv, float(k.max()), 1.0,
+                           float(np.linalg.norm(B)))
+    assert np.all(np.isfinite(res)) and res.max() < 1e-14, res
+    # a model missing a mode: the error at the resonance it misplaces is large, not none
+    res_poor = _backward_errors(np.array([0.0, 3.7e4, 2.5e6, 6.1e7], complex), X, phi,
+                                np.array([2.5e6]), T, Tv, float(k.max()), 1.0,
+                                float(np.linalg.norm(B)))
+    assert res_poor[0] > 1e-3
