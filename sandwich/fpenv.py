@@ -29,7 +29,11 @@ import os
 import platform
 import sys
 
-__all__ = ["PINNED", "pinnable", "pin", "describe", "mismatch"]
+__all__ = ["PINNED", "pinnable", "pin", "describe", "mismatch", "REQUIRE_VARIABLE"]
+
+#: Set to 1 (``.ci/run`` does), a reproduction test in another environment fails
+#: instead of skipping: in CI the references must be the environment's own.
+REQUIRE_VARIABLE = "SANDWICH_VV_REQUIRE_REPRODUCTION"
 
 #: The pinned environment: the variables, as OpenBLAS and numpy read them at load.
 PINNED = {

@@ -11,7 +11,7 @@ It holds in one floating-point environment (:mod:`sandwich.fpenv`): the
 committed report was written in the pinned one (the README's command), and
 ``conftest.py`` pins this process and so the run it starts; where the report's
 ``provenance.machine.floating_point`` is not this process's, the test skips,
-saying why.
+saying why (fails, with ``SANDWICH_VV_REQUIRE_REPRODUCTION=1``, as in CI).
 
 It takes minutes (about 2.5 min with ``--jobs 2`` on the 2-core reference
 machine), so it is deselected by default: ``python -m pytest -q -m slow`` runs
@@ -34,7 +34,7 @@ from pathlib import Path
 
 import pytest
 
-from sandwich.fpenv import mismatch
+from sandwich.fpenv import REQUIRE_VARIABLE, mismatch
 
 ROOT = Path(__file__).resolve().parents[1]
 COMMITTED = ROOT / "reports" / "latest" / "summary.json"
@@ -104,6 +104,8 @@ def test_the_full_report_reproduces_the_committed_one(full_report):
     committed = json.loads(COMMITTED.read_text())
     why = mismatch(committed["provenance"]["machine"].get("floating_point"))
     if why:
+        if os.environ.get(REQUIRE_VARIABLE) == "1":
+            pytest.fail(f"{REQUIRE_VARIABLE}=1 and {why}")
         pytest.skip(why)
     assert full_report["quick"] is False
     found = differences(full_report, committed)

@@ -15,7 +15,8 @@ it only for a deliberate change of the numbers, with
 ``python tests/test_report_values.py --write`` (which pins the environment, as the
 tests run: with threaded BLAS or other kernels the FE loss factors move by about
 5e-10 relative and the grid convergence indices by up to 3e-3). The file records
-the environment; in another the test skips, saying why.
+the environment; in another the test skips, saying why (fails, with
+``SANDWICH_VV_REQUIRE_REPRODUCTION=1``, as in CI).
 
 The subset, chosen to cost a few seconds and to cover the modal code paths
 that are cheap at full size:
@@ -52,7 +53,7 @@ from pathlib import Path
 
 import pytest
 
-from sandwich.fpenv import describe, mismatch
+from sandwich.fpenv import REQUIRE_VARIABLE, describe, mismatch
 from cases.checks import GoldFile, evaluate
 from cases.compute import STUDY_TYPES
 from cases.loader import CASES_DIR, load_case
@@ -80,6 +81,8 @@ def committed():
     data = json.loads(REFERENCE.read_text())
     why = mismatch(data.get("floating_point"))
     if why:
+        if os.environ.get(REQUIRE_VARIABLE) == "1":
+            pytest.fail(f"{REQUIRE_VARIABLE}=1 and {why}")
         pytest.skip(why)
     return data
 
