@@ -24,7 +24,37 @@ from sandwich.model import Beam
 
 from .section import Section
 
-__all__ = ["navier_matrices", "navier_modes", "navier_lowest"]
+__all__ = ["navier_matrices", "navier_modes", "navier_lowest", "eigvals"]
+
+
+def eigvals(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """``scipy.linalg.eigvals(a, b)``, the same LAPACK ``ggev`` call with the same
+    workspace and the same ``alpha / beta``, without scipy's checks and wrappers:
+    32 against 113 us for the 4 x 4 pencils here, of which a default HSAPT mesh asks
+    about 70 for a beam (``navier_lowest``, uncached for each new beam: a Monte Carlo
+    sample's raft). Bit for bit scipy's (``tests/test_hsapt_navier.py``).
+
+    Examples
+    --------
+    >>> eigvals(np.diag([2.0, 6.0]), np.diag([1.0, 2.0])).real.tolist()
+    [2.0, 3.0]
+    """
+    ggev, = sla.get_lapack_funcs(("ggev",), (a, b))
+    lwork = ggev(a, b, lwork=-1)[-2][0].real.astype(np.int_)
+    if ggev.typecode in "cz":
+        alpha, beta, _, _, _, info = ggev(a, b, 0, 0, lwork, 0, 0)
+    else:
+        alphar, alphai, beta, _, _, _, info = ggev(a, b, 0, 0, lwork, 0, 0)
+        alpha = alphar + 1j * alphai
+    if info != 0:
+        raise np.linalg.LinAlgError(f"generalized eig algorithm (ggev) failed: info {info}")
+    w = np.empty_like(alpha)
+    finite = beta != 0
+    w[finite] = alpha[finite] / beta[finite]
+    zero = alpha == 0
+    w[~zero & ~finite] = np.inf
+    w[zero & ~finite] = np.nan if np.all(alpha.imag == 0) else complex(np.nan, np.nan)
+    return w
 
 
 def navier_matrices(s: Section, n: int) -> tuple[np.ndarray, np.ndarray]:
@@ -85,8 +115,8 @@ def _family(s: Section, n: int) -> np.ndarray:
     # from the pencil in which it is the larger (the flexural one of a 2 m beam, 1e7
     # below the core's thickness mode, was 1.3e-9 off directly; the nightly Hypothesis
     # profile found it against HSAPT, which agreed with the inverse to 3e-11)
-    direct = sla.eigvals(Kc, Md)
-    inverse = 1.0 / sla.eigvals(Md, Kc)
+    direct = eigvals(Kc, Md)
+    inverse = 1.0 / eigvals(Md, Kc)
     direct, inverse = direct[np.argsort(direct.real)], inverse[np.argsort(inverse.real)]
     middle = np.sqrt(abs(direct[0]) * abs(direct[-1]))
     return np.where(np.abs(direct) < middle, inverse, direct)

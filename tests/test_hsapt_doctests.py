@@ -5,7 +5,8 @@ import importlib
 
 import pytest
 
-MODULES = ["hsapt", "hsapt.basis", "hsapt.solver", "sandwich.errors", "cases.loader", "sandwich.model",
+MODULES = ["hsapt", "hsapt.basis", "hsapt.navier", "hsapt.solver", "sandwich.errors",
+           "cases.loader", "sandwich.model",
            "sandwich.arpack", "sandwich.modal_tail",
            "cases.schema", "sandwich.systems"]
 

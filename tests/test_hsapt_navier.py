@@ -4,7 +4,10 @@ printed Appendix A."""
 
 import numpy as np
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 
+from strategies import beams
 from hsapt import navier_modes, solve
 from hsapt.navier import navier_matrices
 from hsapt.section import Section
@@ -73,3 +76,32 @@ def test_navier_matrices_against_appendix_a_with_its_misprints_corrected(beam_b)
     # and the printed ones are not symmetric: they could not be a Rayleigh quotient
     assert not np.allclose(M_printed, M_printed.T)
     assert not np.allclose(K_printed, K_printed.T)
+
+
+@given(beam=beams(), n=st.integers(0, 12))
+def test_the_navier_eigenvalues_are_scipys_bit_for_bit(beam, n):
+    """hsapt.navier.eigvals (LAPACK's ggev called directly, for speed) gives exactly
+    scipy.linalg.eigvals's values on the condensed Navier pencils of generated beams,
+    both ways round (the direct and the inverse pencil of ``_family``)."""
+    import scipy.linalg as sla
+
+    from hsapt.navier import eigvals
+
+    K, M = navier_matrices(Section.of(beam), n)
+    keep = [0, 1, 2, 3, 4] if n else [2, 3, 4]
+    K, M = K[np.ix_(keep, keep)], M[np.ix_(keep, keep)]
+    Kc = K[:-1, :-1] - np.outer(K[:-1, -1], K[:-1, -1]) / K[-1, -1]
+    Md = M[:-1, :-1]
+    for a, b in ((Kc, Md), (Md, Kc)):
+        assert np.array_equal(eigvals(a, b), sla.eigvals(a, b), equal_nan=True)
+
+
+def test_eigvals_at_infinite_and_undetermined_eigenvalues_are_scipys():
+    import scipy.linalg as sla
+
+    from hsapt.navier import eigvals
+
+    a = np.diag([1.0, 2.0, 0.0]).astype(complex) + 1e-3j
+    for b in (np.diag([1.0, 0.0, 0.0]), np.diag([1.0, 0.0, 1.0]), np.eye(3)):
+        assert np.array_equal(eigvals(a, b), sla.eigvals(a, b), equal_nan=True)
+        assert np.array_equal(eigvals(a.real, b), sla.eigvals(a.real, b), equal_nan=True)
