@@ -259,6 +259,14 @@ def _compare(c: float, r: float | None, tol) -> tuple[float, bool]:
 
 def _offence(c, r, err, check) -> str:
     tol = check.tolerance
+    if not math.isfinite(c):
+        # "computed nan not >= 1 (by +nan)" said nothing; an undefined quantity (the
+        # level in dB of a power that is zero to round-off: an elastic beam absorbs none)
+        # is named as such
+        want = (tol.describe() if tol.is_bounds or r is None
+                else f"within {tol.describe()} of the reference {r:.6g}")
+        return (f"computed {c} (no finite value: the quantity is undefined for this case), "
+                f"not {want}")
     if tol.is_bounds:
         return f"computed {c:.6g} not {tol.describe()} (by {err:+.3g})"
     if tol.rel is not None:

@@ -206,3 +206,23 @@ def test_a_study_is_held_to_the_quantities_it_declares(tmp_path, monkeypatch):
     monkeypatch.setattr(type(table2), "quantities", lambda self, p: declared - {"hsapt.f"})
     res = _run_study(str(case), "table2_clamped", True, str(tmp_path))
     assert "undeclared quantities hsapt.f" in res.error
+
+
+def test_a_check_that_computed_no_finite_value_says_so():
+    """A quantity undefined for a user's case (the level in dB of a power that is zero to
+    round-off, as an elastic base absorbs none) fails its check with that said, not as
+    'computed nan not >= 1 (by +nan)'."""
+    import math
+    from types import SimpleNamespace
+
+    from cases.checks import _compare, _offence
+    from cases.studies import Tolerance
+
+    for tol, ref, want in ((Tolerance(min=1.0), 1.0, "not >= 1"),
+                           (Tolerance(rel=0.01), 420.5, "not within rel 0.01 of the reference 420.5"),
+                           (Tolerance(abs=1e-9), 0.0, "not within abs 1e-09 of the reference 0")):
+        err, ok = _compare(math.nan, ref, tol)
+        assert not ok
+        text = _offence(math.nan, ref, err, SimpleNamespace(tolerance=tol))
+        assert text.startswith("computed nan (no finite value: the quantity is undefined")
+        assert text.endswith(want), text
