@@ -222,12 +222,30 @@ def test_the_fe_lossy_count_is_dense_eigs(beam, edges, n):
                    Layer(Material("glass_ceramic", 36e9, 0.3, 4400.0, G=13846153846.153845),
                          0.0002)),
          edges=("clamped-skins", "free"), n=13)  # ARPACK's vectors: 4.0e-9
+@example(beam=Beam("generated", 2.0, 0.0625,
+                   Layer(Material("aluminium", 70e9, 0.33, 2700.0, G=26315789473.684208,
+                                  eta=0.01), 0.00390625),
+                   Layer(Material("core", 5e6, 0.0, 30.0, G=2.5e6, eta=0.01), 0.03125),
+                   Layer(Material("cfrp", 120e9, 0.3, 1600.0, G=46153846153.84615, eta=0.01),
+                         0.00390625)),
+         edges=("free", "free"), n=1)  # the loss factor 4.0e-9 above eta_max: round-off
 def test_every_fe_modal_list_is_ordered_complete_and_orthonormal(beam, edges, n):
     """The plane FE model (q4 on a coarse mesh the test can afford, 60 x (1, 3, 1)):
     the rigid modes first, then n elastic ones in ascending frequency, shown
     complete, unconjugated ``X^T M X = I`` to 1e-10 and loss factors in ``[0, max
-    layer eta]``. (A lossy beam's ARPACK vectors were M-orthonormal only to
-    4.0e-9 before the Rayleigh-Ritz step: the example.)"""
+    layer eta]`` to the eigenvalues' round-off. (A lossy beam's ARPACK vectors were
+    M-orthonormal only to 4.0e-9 before the Rayleigh-Ritz step: the first example.)
+
+    The round-off: a computed eigenvalue carries that of its Rayleigh quotient
+    ``x^T K x``, whose terms sum to ``|x|^T |K| |x|``: ``eps |x|^T |K| |x| / |x^T M x|``
+    (|K| the storage and loss stiffness's magnitudes), and the loss factor ``Im lambda
+    / Re lambda`` that over ``Re lambda``. On a coarse mesh of stiff thin skins on a soft
+    core it is large: 3.2e-8 of ``Re lambda`` for the first mode of the second example
+    (2 m, aluminium and CFRP skins 3.9 mm on a 5 MPa core, every layer's eta 0.01, so
+    the exact loss factors are all 0.01), whose loss factor came out 4.0e-9 (relative)
+    above 0.01 in the nightly profile; the largest deviation measured on that beam, 1-20
+    modes, was 0.7 % of this round-off. Elsewhere it is far below the fixed 1e-9
+    relative that the bound also allows."""
     sol = fem.solve(beam, edges, n, element="q4", nx=60, ny_skin=1, ny_core=3)
     why = describe(beam) + f" {edges} n={n}"
     r = rigid_count(edges)
@@ -239,8 +257,13 @@ def test_every_fe_modal_list_is_ordered_complete_and_orthonormal(beam, edges, n)
     X, M = sol.vectors, sol.matrices.mass
     assert np.max(np.abs(X.T @ (M @ X) - np.eye(sol.n_modes))) < 1e-10, why
     eta_max = max(l.material.eta for l in beam.layers)
-    assert np.all(sol.loss_factor[r:] >= -1e-12), why
-    assert np.all(sol.loss_factor[r:] <= eta_max * (1 + 1e-9) + 1e-12), why
+    mats = sol.matrices
+    K_abs = abs(mats.storage) + (abs(mats.loss) if mats.loss is not None else 0)
+    A = np.abs(X[:, r:])
+    rounding = (np.finfo(float).eps * np.einsum("ij,ij->j", A, K_abs @ A)
+                / np.abs(np.einsum("ij,ij->j", X[:, r:], M @ X[:, r:])) / lam.real)
+    assert np.all(sol.loss_factor[r:] >= -1e-12 - rounding), why
+    assert np.all(sol.loss_factor[r:] <= eta_max * (1 + 1e-9) + 1e-12 + rounding), why
 
 
 @settings(deadline=None, max_examples=budget(4))
