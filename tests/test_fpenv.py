@@ -20,7 +20,8 @@ import sandwich.fpenv as fpenv
 
 def test_the_tests_run_in_the_pinned_environment():
     if not fpenv.pinnable():
-        pytest.skip("this CPU cannot run OpenBLAS's Haswell kernels (no AVX2 or FMA, or not x86-64)")
+        pytest.skip("this CPU cannot run OpenBLAS's Haswell kernels "
+                    "(no AVX2 or FMA, or not x86-64)")
     env = fpenv.describe()
     assert env["blas"] and all(" Haswell (1 thread)" in b for b in env["blas"]), env
     assert not {"X86_V4", "AVX512_ICL", "AVX512_SPR"} & set(env["numpy_simd"]), env
