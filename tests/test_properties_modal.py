@@ -22,7 +22,7 @@ import fem.solver
 import hsapt
 import hsapt.eigen
 import hsapt.fields
-from hsapt.navier import navier_modes
+from hsapt.navier import navier_matrices, navier_modes
 from hsapt.section import Section
 from hsapt.solver import _elastic_twin, _first_bending_estimate, _rigid_modes
 from sandwich.modal import mac_matrix, pair_modes
@@ -379,18 +379,50 @@ def test_the_default_mesh_is_within_1e_6_of_its_refinement(beam, edges, n):
                    Layer(Material("aluminium", 70e9, 0.33, 2700.0, G=26315789473.684208), 0.00390625)),
          n=1)  # nightly: 1.3e-9 off, the Navier reference's round-off (its flexural eigenvalue
 # 1e7 below the thickness mode's; fixed: each taken from the pencil where it is the larger)
+@example(beam=Beam("generated", 2.0, 0.0625,
+                   Layer(Material("aluminium", 70e9, 0.33, 2700.0, G=26315789473.684208),
+                         0.001953125),
+                   Layer(Material("core", 195246011.0, 0.0, 30.0, G=97623005.5), 0.00390625),
+                   Layer(Material("aluminium", 70e9, 0.33, 2700.0, G=26315789473.684208),
+                         0.001953125)),
+         n=1)  # nightly: 1.7e-9 apart, within the mode's rounding 3.0e-9 (below)
 def test_simply_supported_equals_navier(beam, n):
     """Both ends simply supported: the discretized HSAPT pencil against the
-    Navier solution of the same functional, every eigenvalue to 1e-9."""
+    Navier solution of the same functional, every eigenvalue to 1e-9, or to the
+    mode's own rounding where that is larger.
+
+    The rounding: the Navier pencil's entries, rounded, move an eigenvalue by
+    ``eps |x|^T |K| |x| / |x^T K x|`` (x its five amplitudes, the core's shear
+    stress's included), the cancellation in the flexural stiffness of a thin stiff
+    core between stiff skins. For the last example (2 m, 1.95 mm aluminium skins on a
+    3.9 mm, 195 MPa core) it is 3.0e-9 for the first mode: against the eigenvalue of
+    the rounded entries, computed to 50 digits, the double-precision Navier solution
+    was 1.8e-9 off and HSAPT 1.1e-10, 1.7e-9 apart (the nightly profile's
+    counterexample). Both computations carry up to about that rounding, so twice it
+    is allowed besides the 1e-9."""
     sol = hsapt.solve(beam, SS, n)
     every = navier_modes(beam, 4 * n + 8)
     zero = min((t for t in every if t[2] == 0), key=lambda t: abs(t[1]))  # the rigid axial
-    exact = np.array([v for t in every if t is not zero for v in [t[1]]])
-    exact = exact[np.argsort(exact.real)][:n]
+    modes = sorted((t for t in every if t is not zero), key=lambda t: t[0])[:n]
+    exact = np.array([t[1] for t in modes])
     lam = sol.eigenvalues[1:]
     assert sol.labels[0] == "rigid-axial"
     rel = np.abs(lam - exact) / np.abs(exact)
-    assert rel.max() < 1e-9, (describe(beam), rel.max())
+    allowed = np.array([1e-9 + 2.0 * navier_rounding(beam, t[1], t[2]) for t in modes])
+    assert np.all(rel < allowed), (describe(beam), rel.max(), allowed[np.argmax(rel)])
+
+
+def navier_rounding(beam, lam: complex, m: int) -> float:
+    """``eps |x|^T |K| |x| / |x^T K x|`` of the Navier mode ``lam`` of ``m`` half-waves:
+    the relative rounding its eigenvalue carries from the pencil's entries."""
+    K, M = navier_matrices(Section.of(beam), m)
+    keep = [0, 1, 2, 3, 4] if m else [2, 3, 4]
+    K, M = K[np.ix_(keep, keep)], M[np.ix_(keep, keep)]
+    Kd, kdt, ktt = K[:-1, :-1], K[:-1, -1], K[-1, -1]
+    w, V = sla.eig(Kd - np.outer(kdt, kdt) / ktt, M[:-1, :-1])
+    x = V[:, int(np.argmin(np.abs(w - lam)))]
+    x = np.append(x, -(kdt @ x) / ktt)             # the condensed shear stress
+    return float(np.finfo(float).eps * (np.abs(x) @ np.abs(K) @ np.abs(x)) / abs(x @ K @ x))
 
 
 @settings(deadline=None, max_examples=budget(3))
