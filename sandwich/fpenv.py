@@ -124,10 +124,11 @@ def _cpu_name() -> str:
     return platform.processor() or platform.machine()
 
 
-def mismatch(recorded: dict | None) -> str | None:
-    """None if this process runs the environment ``recorded`` (a :func:`describe` of
-    the run a reference came from: its BLAS kernels and threads, numpy's loops; the
-    CPU's name aside), else why not, in words.
+def mismatch(recorded: dict | None, here: dict | None = None) -> str | None:
+    """None if ``here`` (default: this process's :func:`describe`; or another run's
+    record) is the environment ``recorded`` (a :func:`describe` of the run a reference
+    came from: its BLAS kernels and threads, numpy's loops; the CPU's name aside), else
+    why not, in words.
 
     Examples
     --------
@@ -139,11 +140,13 @@ def mismatch(recorded: dict | None) -> str | None:
     """
     if recorded is None:
         return "the reference records no floating-point environment"
-    here = describe()
+    if here is None:
+        here = describe()
     for key, name in (("blas", "BLAS"), ("numpy_simd", "numpy's SIMD loops")):
-        if recorded.get(key) != here[key]:
-            return (f"the reference was computed with {name} {', '.join(recorded.get(key) or [])}; "
-                    f"this process runs {', '.join(here[key]) or 'none'}: the results differ in "
-                    f"round-off, by more than 1e-10 in the FE loss factors and the grid "
-                    f"convergence indices (sandwich.fpenv)")
+        if recorded.get(key) != here.get(key):
+            then = ", ".join(recorded.get(key) or []) or "none recorded"
+            now = ", ".join(here.get(key) or []) or "none recorded"
+            return (f"the reference was computed with {name} {then}; this run has {now}: the "
+                    f"results differ in round-off, by more than 1e-10 in the FE loss factors "
+                    f"and the grid convergence indices (sandwich.fpenv)")
     return None

@@ -52,6 +52,8 @@ def test_another_environment_is_named_in_words():
     assert "records no floating-point environment" in fpenv.mismatch(None)
     why = fpenv.mismatch({**here, "numpy_simd": ["X86_V3", "X86_V4"]})
     assert "numpy's SIMD loops X86_V3, X86_V4" in why and "round-off" in why
+    assert fpenv.mismatch(here, here) is None                  # two runs' records
+    assert "this run has none recorded" in fpenv.mismatch(here, {})   # an older report
     assert fpenv.pinnable("processor : 0\nflags : fpu avx2 fma\n") is True
     assert fpenv.pinnable("no flags line") is False
 

@@ -9,8 +9,8 @@ for a refactoring or a speed-up (issues 11 and 15); regenerate the committed
 report only for a deliberate change of the numbers, and say so in the commit.
 It holds in one floating-point environment (:mod:`sandwich.fpenv`): the
 committed report was written in the pinned one (the README's command), and
-``conftest.py`` pins this process and so the run it starts; where the report's
-``provenance.machine.floating_point`` is not this process's, the test skips,
+``conftest.py`` pins this process and so the run it starts; where the committed
+report's ``provenance.machine.floating_point`` is not the new run's, the test skips,
 saying why (fails, with ``SANDWICH_VV_REQUIRE_REPRODUCTION=1``, as in CI).
 
 It takes minutes (about 2.5 min with ``--jobs 2`` on the 2-core reference
@@ -102,7 +102,9 @@ def full_report(tmp_path_factory) -> dict:
 @pytest.mark.slow
 def test_the_full_report_reproduces_the_committed_one(full_report):
     committed = json.loads(COMMITTED.read_text())
-    why = mismatch(committed["provenance"]["machine"].get("floating_point"))
+    # the run's own record (its process, or a nightly job's given by SANDWICH_VV_FULL_REPORT)
+    why = mismatch(committed["provenance"]["machine"].get("floating_point"),
+                   full_report["provenance"]["machine"].get("floating_point") or {})
     if why:
         if os.environ.get(REQUIRE_VARIABLE) == "1":
             pytest.fail(f"{REQUIRE_VARIABLE}=1 and {why}")
