@@ -51,14 +51,34 @@ def _example_chain():
     return System("found", stages, Excitation((1.0,)), FrequencyGrid(1.0, 2000.0, 40), n_modes=6)
 
 
+def _reactive_chain():
+    """Found by the nightly profile: an elastic beam under a 12.75 kg machine on a soft
+    isolator. Above the isolation frequency the power in is 1.5e7 times below the
+    apparent power at the machine (1.35 kHz); P_2 came out 1.3e-9 of P_1 above P_1
+    (8.8e-17 of the apparent power: round-off), where the passivity check allowed
+    1e-9 of P_1."""
+    al = Material("aluminium", 70e9, 0.33, 2700.0, G=26315789473.684208)
+    core = Material("core", 5e6, 0.125, 30.0, G=694444.4444444444)
+    beam = Beam("generated", 0.203125, 0.03125, Layer(al, 0.00390625), Layer(core, 0.003),
+                Layer(al, 0.00390625))
+    stages = (MachineSet("machines", (12.75,), (0.19921875,), ((0.0,),), (0.0,)),
+              IsolatorSet("upper", 1, 1000.0, 0.125, 0.03125),
+              BeamStage("raft", beam, ("free", "free"), Ports("top", (0.0,))))
+    return System("generated", stages, Excitation((1 + 1j,)), FrequencyGrid(1.0, 2000.0, 40),
+                  n_modes=6)
+
+
 @settings(deadline=None, max_examples=budget(6))
 @given(chain=chains(isolator_eta_min=0.01))
 @example(chain=(_example_chain(), "beam"))
+@example(chain=(_reactive_chain(), "beam"))
 def test_generated_chains_are_consistent_reciprocal_balanced_and_passive(chain):
-    """Progressive == direct (1e-9 of the input power, every port force and
-    velocity); every stage's mobility and the chain's input mobility
+    """Progressive == direct (every power to 1e-9 of the apparent power
+    ``|F| |V| / 2`` at its ports, a power's round-off scale; every port force and
+    velocity to 1e-9); every stage's mobility and the chain's input mobility
     symmetric; ``P_i = P_(i+1) + D_i`` for machines and isolators; and
-    ``P_i >= P_(i+1) >= 0`` up to half the highest retained mode of every
+    ``P_i >= P_(i+1) >= 0`` (to 1e-9 of the same apparent powers:
+    ``_reactive_chain``) up to half the highest retained mode of every
     beam. Above that the truncated modal mobility of a lossy beam need not be
     passive (complex modes: each term's real part is indefinite, and the
     omitted modes no longer make up for it): the property found P_3 < 0 at
@@ -110,9 +130,11 @@ def test_generated_chains_are_consistent_reciprocal_balanced_and_passive(chain):
     f_top = min(float(beam_modes(s.beam, s.edges, system.n_modes).frequency_hz[-1])
                 for s in system.stages if isinstance(s, BeamStage))
     band = F <= 0.5 * f_top
+    # on the scale of the apparent powers too: far above an isolator's resonance the power
+    # in is decades below them, and so is its round-off (_reactive_chain: 1.5e7)
     for i in range(n):
-        assert np.all(P[i + 1][band] <= P[i][band] + 1e-9 * P1[band]), (why, i + 1)
-        assert np.all(P[i + 1][band] >= -1e-9 * P1[band]), (why, i + 1)
+        assert np.all(P[i + 1][band] <= P[i][band] + 1e-9 * (S[i] + S[i + 1])[band]), (why, i + 1)
+        assert np.all(P[i + 1][band] >= -1e-9 * S[i + 1][band]), (why, i + 1)
 
 
 def test_truncated_lossy_mobility_is_passive_only_below_its_modes():
