@@ -30,14 +30,16 @@ def lighten_log_ticks(fig) -> None:
     the report's figures of many log-scale panels that was most of the drawing
     time (a 15-panel log-log figure of two decades: 1.75 s, 1.0 s with these
     ticks). An axis of less than a decade keeps matplotlib's own minor ticks:
-    they carry its only labels.
+    they carry its only labels. An axis whose figure turned its minor ticks off
+    (``NullLocator``) keeps them off.
     """
-    from matplotlib.ticker import LogLocator
+    from matplotlib.ticker import LogLocator, NullLocator
 
     for ax in fig.axes:
         for axis, lim in ((ax.xaxis, ax.get_xlim()), (ax.yaxis, ax.get_ylim())):
             lo, hi = sorted(abs(v) for v in lim)
-            if axis.get_scale() == "log" and lo > 0 and hi / lo >= 10.0:
+            if (axis.get_scale() == "log" and lo > 0 and hi / lo >= 10.0
+                    and not isinstance(axis.get_minor_locator(), NullLocator)):
                 axis.set_minor_locator(LogLocator(subs=(2.0, 5.0)))
 
 

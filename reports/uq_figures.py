@@ -14,7 +14,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
-from matplotlib.ticker import MaxNLocator  # noqa: E402
+from matplotlib.ticker import MaxNLocator, NullLocator  # noqa: E402
 import numpy as np  # noqa: E402
 
 from .figures import save  # noqa: E402
@@ -52,6 +52,13 @@ def _convergence(ax, d: dict) -> None:
     s = np.nan_to_num(np.asarray(d["sem"], float))
     ax.semilogx(n, m, "o-", ms=3, lw=1.0)
     ax.fill_between(n, m - 2 * s, m + 2 * s, alpha=0.25, lw=0)
+    # the sample sizes themselves as the ticks (at most eight of them), in plain numbers:
+    # a log axis of the doublings 8, 16, ..., 512 labels only its decades, and one of
+    # less than a decade (a quick run's 8 and 16) only its minor ticks
+    if n.size:
+        ticks = n[::int(math.ceil(n.size / 8))]
+        ax.set_xticks(ticks, [f"{v:g}" for v in ticks])
+        ax.xaxis.set_minor_locator(NullLocator())
     ax.set_xlabel("samples N", fontsize=7)
     ax.set_ylabel(f"mean ± 2 sem, {_label(d)}", fontsize=6)
 
@@ -111,7 +118,12 @@ def panels_plot(path, figures: list[dict], *, title: str, ncols: int = 3) -> Non
     for ax, d in zip(axes.flat, figures):
         draw(ax, d)
         ax.set_title(d["output"], fontsize=8)
-        ax.tick_params(labelsize=6)
+        # minor ticks too: a log axis of less than a decade labels only those (a quick
+        # run's 8 and 16 samples), at 10 points they ran into one another; and the
+        # offset ("1e-5") at the size of the labels it scales, clear of the title
+        ax.tick_params(which="both", labelsize=6)
+        ax.xaxis.get_offset_text().set_fontsize(6)
+        ax.yaxis.get_offset_text().set_fontsize(6)
         ax.grid(alpha=0.3)
     for ax in list(axes.flat)[n:]:
         ax.axis("off")
