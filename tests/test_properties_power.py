@@ -68,10 +68,29 @@ def _reactive_chain():
                   n_modes=6)
 
 
+def _clamped_port_chain():
+    """Found by the nightly profile: every port of the raft at its clamped end, so that
+    no power passes into it, and the apparent power there, by which the checks divided,
+    is 0 too (0 / 0); and a force of 1.8e-132 N."""
+    al = Material("aluminium", 70e9, 0.33, 2700.0, G=26315789473.684208)
+    core = Material("core", 5e6, 0.0, 30.0, G=2.5e6)
+    beam = Beam("generated", 1.0, 0.0625, Layer(al, 0.00390625), Layer(core, 0.03125),
+                Layer(al, 0.00390625))
+    stages = (MachineSet("machines", (1.0,), (0.015625,), ((0.0, 0.0),), (0.0,)),
+              IsolatorSet("upper", 2, 1000.0, 1.0, 0.25),
+              BeamStage("raft", beam, ("clamped", "free"), Ports("top", (0.0, 0.0)),
+                        Ports("top", (0.0,))),
+              IsolatorSet("lower", 1, 1000.0, 1.0, 0.25),
+              BeamStage("base", beam, ("free", "free"), Ports("top", (0.0,))))
+    return System("generated", stages, Excitation((1.8338362625599033e-132j,)),
+                  FrequencyGrid(1.0, 2000.0, 40), n_modes=6)
+
+
 @settings(deadline=None, max_examples=budget(6))
 @given(chain=chains(isolator_eta_min=0.01))
 @example(chain=(_example_chain(), "beam"))
 @example(chain=(_reactive_chain(), "beam"))
+@example(chain=(_clamped_port_chain(), "beam-beam"))
 def test_generated_chains_are_consistent_reciprocal_balanced_and_passive(chain):
     """Progressive == direct (every power to 1e-9 of the apparent power
     ``|F| |V| / 2`` at its ports, a power's round-off scale; every port force and
@@ -98,12 +117,14 @@ def test_generated_chains_are_consistent_reciprocal_balanced_and_passive(chain):
     # sum |F| |V| / 2 at the same ports, not to the power itself: above the
     # resonances the reactive part dominates by decades (a generated chain had
     # P1 / apparent = 1e-7 at its tail, where the two methods' P1 differ by 1e-9 of
-    # P1 and 1e-16 of the apparent power).
+    # P1 and 1e-16 of the apparent power). Without dividing by it: a port at a clamped
+    # end does not move, and there both powers and the apparent power are 0
+    # (_clamped_port_chain).
     S = [0.5 * np.sum(np.abs(f) * np.abs(v), axis=1)
          for f, v in zip(p.response.f_in, p.response.v_in)] + [np.zeros(F.size)]
     for i in range(n):
         k = f"P{i + 1}"
-        assert np.max(np.abs(p.power_w[k] - d.power_w[k]) / S[i]) < 1e-9, (why, k)
+        assert np.all(np.abs(p.power_w[k] - d.power_w[k]) <= 1e-9 * S[i]), (why, k)
     for a, b in zip(p.response.f_in + p.response.v_in, d.response.f_in + d.response.v_in):
         if a.size:
             assert rel(a, b) < 1e-9, why
@@ -122,7 +143,7 @@ def test_generated_chains_are_consistent_reciprocal_balanced_and_passive(chain):
         if isinstance(s, (MachineSet, IsolatorSet)):
             D = p.dissipated(f"S{i + 1}")
             # on the scale of the apparent powers in and out (as above)
-            assert np.max(np.abs(P[i] - P[i + 1] - D) / (S[i] + S[i + 1])) <= 1e-9, (why, i)
+            assert np.all(np.abs(P[i] - P[i + 1] - D) <= 1e-9 * (S[i] + S[i + 1])), (why, i)
             assert np.all(D >= -1e-12 * P1), (why, i)
         if isinstance(s, MachineSet):
             assert np.all(p.dissipated(f"S{i + 1}") == 0.0)
