@@ -286,7 +286,7 @@ def lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int, *, sigma: float,
 
     @functools.cache
     def banded_pencil():  # the pencil's block form, laid out once for every count
-        return BandedPencil(K_elastic, M, order)
+        return BandedPencil(K_elastic, M, order, full=False)
 
     def count_below(mu):
         if counter is not None:

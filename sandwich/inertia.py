@@ -67,12 +67,15 @@ def _entries(A, inv):
     return rows, cols, C.data
 
 
-def _places(rows, cols, values, b):
+def _places(rows, cols, values, b, full: bool = True):
     """Flat places in the (nb, b, b) diagonal and super-diagonal blocks, and the values
-    that go there (entries below the block diagonal are left out: symmetric)."""
+    that go there (entries below the block diagonal are left out: symmetric; without
+    ``full``, those above the diagonal in the diagonal blocks too)."""
     (bi, ri), (bj, ci) = np.divmod(rows, b), np.divmod(cols, b)
     where = (bi * b + ri) * b + ci
     d, u = bi == bj, bj == bi + 1
+    if not full:
+        d &= ri >= ci
     return where[d], values[d], where[u], values[u]
 
 
@@ -85,9 +88,14 @@ class BandedPencil:
     the Appendix B beam (28,310 unknowns, b = 81) forming the sparse
     ``K - mu M`` and its blocks took 80 of a count's 130 ms; the layout takes
     41 ms once, the blocks 8 ms a count, the factorization 45 ms.
+
+    The count reads only the lower triangles of the diagonal blocks (Cholesky and
+    Bunch-Kaufman of the lower triangle); with ``full=False`` their strictly upper
+    entries, a quarter of the matrix's, are left out of the layout (0 in the blocks:
+    the counts are the same to the bit). :func:`band_blocks` lays out every entry.
     """
 
-    def __init__(self, K, M=None, order: np.ndarray | None = None):
+    def __init__(self, K, M=None, order: np.ndarray | None = None, *, full: bool = True):
         n = K.shape[0]
         inv = None
         if order is not None:
@@ -100,8 +108,8 @@ class BandedPencil:
         b = self.b = max(kd, 1)
         self.nb = -(-n // b)
         self.pad = self.nb * b - n
-        self._k = _places(*K_rc, b)
-        self._m = None if M_rc is None else _places(*M_rc, b)
+        self._k = _places(*K_rc, b, full)
+        self._m = None if M_rc is None else _places(*M_rc, b, full)
 
     def blocks(self, mu: float):
         """``(D, U, b)`` of ``K - mu M`` (:func:`band_blocks`)."""

@@ -128,3 +128,24 @@ def test_banded_pencil_blocks_are_those_of_k_minus_mu_m():
         for got, want in zip(pencil.blocks(mu), expected):
             np.testing.assert_array_equal(got, want)
         assert pencil.negative_count(mu) == int(np.sum(lam < mu))
+
+
+def test_the_lower_layout_counts_as_the_full_one():
+    """``full=False`` (as fem.eigen counts) leaves the strictly upper triangles of the
+    diagonal blocks at 0 and every entry the count reads as it was: the same lower
+    triangles and super-diagonal blocks to the bit, the same counts; on a q4 Appendix B
+    mesh, at cuts between its eigenvalues and at a dense cluster's edge."""
+    beam = load_case(CASES_DIR / "appendix_b.toml").beams["appendix_b"]
+    lm = assemble(SandwichMesh.of(beam, 30, 1, 4), "q4")
+    K, M = lm.storage.tocsr(), lm.mass.tocsr()
+    loc = lm.basis.doflocs
+    order = np.lexsort((loc[1], loc[0]))
+    lam = sla.eigh(K.toarray(), M.toarray(), eigvals_only=True)
+    full, lower = BandedPencil(K, M, order), BandedPencil(K, M, order, full=False)
+    for j in (3, 4, 17, 60, 200):
+        mu = 0.5 * (lam[j - 1] + lam[j])
+        (D, U, b), (Dl, Ul, bl) = full.blocks(mu), lower.blocks(mu)
+        tri = np.tril(np.ones((b, b), dtype=bool))
+        assert b == bl and np.array_equal(D[:, tri], Dl[:, tri]) and np.array_equal(U, Ul)
+        assert not np.any(Dl[:, ~tri]) and np.any(D[:, ~tri])
+        assert lower.negative_count(mu) == full.negative_count(mu) == j
