@@ -16,9 +16,11 @@ and, with the beams made rigid, the closed form of rigid machines on
 isolators on a rigid body (a lumped mass-spring system solved directly).
 """
 
+import dataclasses
 import math
 
 import numpy as np
+import pytest
 from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
@@ -86,23 +88,53 @@ def _clamped_port_chain():
                   FrequencyGrid(1.0, 2000.0, 40), n_modes=6)
 
 
+def _real_modes(beam: Beam) -> bool:
+    """Every layer of the beam has the same loss factor (or none): ``K = (1 + i eta)
+    K_R``, so its modes are the elastic ones and its eigenvalues ``(1 + i eta)
+    lambda``."""
+    return len({layer.material.eta for layer in beam.layers}) == 1
+
+
+def _complex_mode_raft(eta_skin: float = 0.002) -> Beam:
+    al = Material("aluminium", 70e9, 0.33, 2700.0, G=26315789473.684208)
+    core = Material("core", 5e6, 0.0, 30.0, G=2.5e6)
+    return Beam("generated", 0.25, 0.0625, Layer(al, 0.00390625), Layer(core, 0.03125),
+                Layer(dataclasses.replace(al, eta=eta_skin), 0.00390625))
+
+
+def _complex_mode_chain(n_modes: int = 6):
+    """Found by the nightly profile: a 0.25 m free-free raft, its bottom skin lossy (eta
+    0.002) on an elastic core, at the end of a machine on a lossy isolator. Its 6-mode
+    modal mobility took in negative power below its first mode: P_3 = -2.5e-13 W at
+    1 Hz, where 60 modes give +3.29e-12 W and the full model +3.36e-12 W."""
+    stages = (MachineSet("machines", (1.0,), (0.015625,), ((0.0,),), (0.0,)),
+              IsolatorSet("upper", 1, 1000.0, 1.0, 0.25),
+              BeamStage("raft", _complex_mode_raft(), ("free", "free"), Ports("top", (0.0,))))
+    return System("generated", stages, Excitation((1.0,)), FrequencyGrid(1.0, 2000.0, 40),
+                  n_modes=n_modes)
+
+
 @settings(deadline=None, max_examples=budget(6))
 @given(chain=chains(isolator_eta_min=0.01))
 @example(chain=(_example_chain(), "beam"))
 @example(chain=(_reactive_chain(), "beam"))
 @example(chain=(_clamped_port_chain(), "beam-beam"))
+@example(chain=(_complex_mode_chain(), "beam"))
 def test_generated_chains_are_consistent_reciprocal_balanced_and_passive(chain):
     """Progressive == direct (every power to 1e-9 of the apparent power
     ``|F| |V| / 2`` at its ports, a power's round-off scale; every port force and
     velocity to 1e-9); every stage's mobility and the chain's input mobility
     symmetric; ``P_i = P_(i+1) + D_i`` for machines and isolators; and
     ``P_i >= P_(i+1) >= 0`` (to 1e-9 of the same apparent powers:
-    ``_reactive_chain``) up to half the highest retained mode of every
-    beam. Above that the truncated modal mobility of a lossy beam need not be
-    passive (complex modes: each term's real part is indefinite, and the
-    omitted modes no longer make up for it): the property found P_3 < 0 at
-    196 Hz on a beam whose 6th mode is at 151 Hz (``_example_chain``; and see
-    ``test_truncated_lossy_mobility_is_passive_only_below_its_modes``).
+    ``_reactive_chain``) at every frequency for the full model, and for the modal
+    model where every beam has real modes (its layers share one loss factor).
+    With complex modes the truncated modal mobility need not be passive (each
+    term's real part is indefinite, and the omitted modes make up for it only
+    when there are enough of them): the property found P_3 < 0 at 196 Hz on a
+    beam whose 6th mode is at 151 Hz (``_example_chain``; and see
+    ``test_truncated_lossy_mobility_is_passive_only_below_its_modes``), and at
+    1 Hz on a raft of a lossy skin on an elastic core (``_complex_mode_chain``,
+    ``test_complex_modes_converge_slowly_in_the_dissipated_power``).
     The isolators are lossy (eta >= 0.01) so that there is power to compare."""
     system, shape = chain
     why = f"{shape}: " + "; ".join(describe(s.beam) for s in system.stages
@@ -147,15 +179,27 @@ def test_generated_chains_are_consistent_reciprocal_balanced_and_passive(chain):
             assert np.all(D >= -1e-12 * P1), (why, i)
         if isinstance(s, MachineSet):
             assert np.all(p.dissipated(f"S{i + 1}") == 0.0)
-    # passivity, below half the highest retained mode of every beam
-    f_top = min(float(beam_modes(s.beam, s.edges, system.n_modes).frequency_hz[-1])
-                for s in system.stages if isinstance(s, BeamStage))
-    band = F <= 0.5 * f_top
-    # on the scale of the apparent powers too: far above an isolator's resonance the power
-    # in is decades below them, and so is its round-off (_reactive_chain: 1.5e7)
-    for i in range(n):
-        assert np.all(P[i + 1][band] <= P[i][band] + 1e-9 * (S[i] + S[i + 1])[band]), (why, i + 1)
-        assert np.all(P[i + 1][band] >= -1e-9 * S[i + 1][band]), (why, i + 1)
+    # passivity, to 1e-9 of the apparent powers (far above an isolator's resonance the
+    # power in is decades below them, and so is its round-off: _reactive_chain, 1.5e7).
+    # The full model (no modal truncation: K_R + i K_I with K_I >= 0) at every frequency.
+    # The modal model at every frequency where every beam's layers share one loss factor:
+    # real modes, each term of the modal sum positive real. With complex modes (the
+    # layers' loss factors differ) only to the modal sum's truncation error, which
+    # nothing here bounds: with 6 modes a raft of a lossy skin on an elastic core took in
+    # negative power at 1 Hz (_complex_mode_chain), and a lossy core's raft above its
+    # retained modes (_example_chain)
+    def passive(P, S, what):
+        for i in range(n):
+            assert np.all(P[i + 1] <= P[i] + 1e-9 * (S[i] + S[i + 1])), (why, what, i + 1)
+            assert np.all(P[i + 1] >= -1e-9 * S[i + 1]), (why, what, i + 1)
+
+    if all(_real_modes(s.beam) for s in system.stages if isinstance(s, BeamStage)):
+        passive(P, S, "modal")
+    full = power_flow(system, F, method="full")
+    passive([full.P(i) for i in range(1, n + 1)] + [np.zeros(F.size)],
+            [0.5 * np.sum(np.abs(f) * np.abs(v), axis=1)
+             for f, v in zip(full.response.f_in, full.response.v_in)] + [np.zeros(F.size)],
+            "full")
 
 
 def test_truncated_lossy_mobility_is_passive_only_below_its_modes():
@@ -173,6 +217,32 @@ def test_truncated_lossy_mobility_is_passive_only_below_its_modes():
         f_top = float(beam_modes(beam, ("free", "free"), n).frequency_hz[-1])
         assert bool(np.any(ev < -1e-3)) == active, n
         assert np.all(ev[f <= 0.5 * f_top] > -1e-12), n
+
+
+def test_complex_modes_converge_slowly_in_the_dissipated_power():
+    """The raft of ``_complex_mode_chain`` (a lossy skin on an elastic core: complex
+    modes), alone at the end of the chain: the power it takes in at 1 Hz, far below its
+    first mode, is what it dissipates. The full model gives 3.36e-12 W; 6 and 12 modes
+    get its sign wrong, 24 modes come within 20 %, 60 within 3 %. The same raft with
+    one loss factor in every layer (real modes) is passive with 6 modes at every
+    frequency."""
+    f = np.geomspace(1.0, 2000.0, 40)
+    full = power_flow(_complex_mode_chain(), f, method="full").P(3)
+    assert full[0] == pytest.approx(3.36e-12, rel=0.01) and np.all(full > 0)
+    for n, low, high in ((6, -np.inf, 0.0), (12, -np.inf, 0.0), (24, 0.8, 1.2),
+                         (60, 0.97, 1.03)):
+        P3 = power_flow(_complex_mode_chain(n), f, method="progressive").P(3)
+        assert low < P3[0] / full[0] < high, n
+    proportional = _complex_mode_chain()
+    raft = proportional.stages[2]
+    beam = raft.beam
+    same = beam.with_layer("top", material=dataclasses.replace(beam.top.material, eta=0.002))
+    same = same.with_layer("core", material=dataclasses.replace(beam.core.material, eta=0.002))
+    assert _real_modes(same) and not _real_modes(beam)
+    chain = dataclasses.replace(proportional, stages=proportional.stages[:2] + (raft.with_beam(same),))
+    p = power_flow(chain, f, method="progressive")
+    S3 = 0.5 * np.sum(np.abs(p.response.f_in[2]) * np.abs(p.response.v_in[2]), axis=1)
+    assert np.all(p.P(3) >= -1e-9 * S3) and np.all(p.P(3) > 0)
 
 
 # --------------------------------------------------------------- rigid beams
