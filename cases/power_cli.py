@@ -4,8 +4,10 @@ Registered by :mod:`cases.cli` (``add_power_parser``); kept here so that the
 power flow's options live with the power flow.
 
 ``--json`` prints one object, ``{"frequency_hz": [...], "power_w": {"P1": [...],
-...}, "dissipated_w": {"S1": [...], ...}, "stages": [...], ...}``, P<i> the
-time-averaged power into substructure i [W], frequencies log-spaced [Hz].
+...}, "dissipated_w": {"S1": [...], ...}, "stages": [...], "warnings": [...], ...}``,
+P<i> the time-averaged power into substructure i [W], frequencies log-spaced [Hz];
+``warnings`` (also on stderr) names a beam that gives out more power than it takes in
+(:meth:`pfa.power.PowerResult.passivity_warnings`).
 With ``--method full-fem`` (every beam a plane FE model, :mod:`pfa.full_fem`)
 the object also has ``"mesh"``: each beam's FE discretization.
 """
@@ -179,6 +181,8 @@ def cmd_power(args) -> int:
             result = power_flow(system, f, method=args.method, n_modes=args.modes, **options)
     except ValueError as exc:   # e.g. more modes than a beam's mesh has
         raise option_error("--modes" if args.modes else "--method", str(exc)) from None
+    for w in result.passivity_warnings():
+        print(f"sandwich-vv: warning: {w}", file=sys.stderr)
     if args.csv:
         write_csv(result, args.csv)
     if args.plot:

@@ -31,10 +31,14 @@ from .progressive import progressive
 from .response import ChainResponse
 from .twoport import TwoPort
 
-__all__ = ["METHODS", "PowerResult", "power_flow", "chain_mobilities", "stage_mobility"]
+__all__ = ["METHODS", "PASSIVITY_RTOL", "PowerResult", "power_flow", "chain_mobilities", "stage_mobility"]
 
 #: The solution methods of :func:`power_flow`.
 METHODS = ("progressive", "direct", "full")
+
+#: Negative dissipation a beam may show, relative to the apparent power at its ports
+#: (:meth:`PowerResult.passivity_warnings`): round-off.
+PASSIVITY_RTOL = 1e-9
 
 
 @dataclass(frozen=True)
@@ -83,6 +87,56 @@ class PowerResult:
             return self.dissipated_w[name]
         return self.dissipated_w[f"S{self.stage_names.index(name) + 1}"]
 
+    def passivity_warnings(self, rtol: float = PASSIVITY_RTOL) -> list[str]:
+        """Where a beam gives out more power than it takes in, in words (none: ``[]``).
+
+        Every stage of a chain is passive: its dissipated power ``D_i = P_i - P_(i+1)``
+        is at least 0. Machines (0) and isolators (``eta >= 0``) are so by
+        construction; a beam's modal mobility only when its modes are real (one loss
+        factor in all its layers: each term of the modal sum is positive real). With
+        complex modes the truncated sum may not be, below the first mode too: with 6
+        modes a 0.25 m free-free raft of a lossy skin (eta 0.002) on an elastic core
+        takes in -2.5e-13 W at 1 Hz, where the full model gives +3.36e-12 W
+        (``tests/test_properties_power.py``). A beam's ``D_i`` counts as negative
+        where it is below ``-rtol`` times the apparent power ``|F| |V| / 2`` at its
+        ports, the round-off of a power. The full model is passive by construction
+        (``K_I >= 0``), and so is the plane FE one: a warning from them is a solver
+        error.
+        """
+        resp = self.response
+        if resp is None:
+            return []
+        out = []
+        f = self.frequency_hz
+        for i, kind in enumerate(self.stage_kinds):
+            if kind != "beam":
+                continue
+            # from the port powers in every method (the full model's own dissipation,
+            # Im(x^H K x) over the beam's dofs, carries the round-off of its stored
+            # energy, which at a resonance of an elastic beam is decades above the ports')
+            D = self.power_w[f"P{i + 1}"] - self.power_w.get(f"P{i + 2}", 0.0)
+            scale = 0.5 * (np.sum(np.abs(resp.f_in[i]) * np.abs(resp.v_in[i]), axis=1)
+                           + np.sum(np.abs(resp.f_out[i]) * np.abs(resp.v_out[i]), axis=1))
+            bad = np.flatnonzero(D < -rtol * scale)
+            if not bad.size:
+                continue
+            w = bad[np.argmin(D[bad])]
+            label, name = f"S{i + 1}", self.stage_names[i]
+            where = (f"{f[bad].min():.4g}-{f[bad].max():.4g} Hz" if bad.size > 1
+                     else f"{f[bad[0]]:.4g} Hz")
+            text = (f"{label} ({name}) gives out more power than it takes in at {where} "
+                    f"({bad.size} of {f.size} frequencies; at worst {-D[w]:.3g} W more, "
+                    f"at {f[w]:.4g} Hz, where P{i + 1} = {self.power_w[f'P{i + 1}'][w]:.3g} W)")
+            if self.method in ("progressive", "direct"):
+                text += (f": its modal mobility, truncated at {self.n_modes.get(name)} modes, "
+                         "is not passive there (complex modes: its layers' loss factors "
+                         "differ); more modes (--modes) or --method full")
+            else:
+                text += (f": the {self.method} model is passive by construction; this is a "
+                         "solver error")
+            out.append(text)
+        return out
+
     def to_dict(self) -> dict:
         """JSON-ready: the ``power`` CLI contract (SI units, frequencies in Hz)."""
         return {
@@ -95,6 +149,7 @@ class PowerResult:
                        for i, (n, k) in enumerate(zip(self.stage_names, self.stage_kinds))],
             "n_modes": self.n_modes,
             "discretization": self.discretization,
+            "warnings": self.passivity_warnings(),
         }
 
 

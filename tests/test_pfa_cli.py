@@ -31,6 +31,72 @@ def test_power_json_contract(cli):
     assert np.all(P5 < P1) and np.all(P5 > 0)
 
 
+COMPLEX_MODE_RAFT = """
+[case]
+title = "A raft of a lossy skin on an elastic core"
+[materials.aluminium]
+E = 70e9
+nu = 0.33
+rho = 2700.0
+[materials.aluminium_lossy]
+E = 70e9
+nu = 0.33
+rho = 2700.0
+eta = 0.002
+[materials.core]
+E = 5e6
+G = 2.5e6
+nu = 0.0
+rho = 30.0
+[beams.raft]
+length = 0.25
+width = 0.0625
+top = { material = "aluminium", thickness = 0.00390625 }
+core = { material = "core", thickness = 0.03125 }
+bottom = { material = "aluminium_lossy", thickness = 0.00390625 }
+[systems.chain]
+n_modes = 6
+frequency_hz = { min = 1.0, max = 2000.0, points = 40 }
+excitation = { forces = [1.0] }
+[[systems.chain.stages]]
+kind = "machines"
+name = "machines"
+masses = [1.0]
+inertias = [0.015625]
+mount_offsets = [[0.0]]
+centres = [0.0]
+[[systems.chain.stages]]
+kind = "isolators"
+name = "upper"
+count = 1
+stiffness = 1000.0
+mass = 1.0
+loss_factor = 0.25
+[[systems.chain.stages]]
+kind = "beam"
+name = "raft"
+beam = "raft"
+edges = "free"
+inputs = { skin = "top", x = [0.0] }
+"""
+
+
+def test_a_beam_that_gives_out_power_is_warned_about(tmp_path, cli):
+    """A raft whose 6-mode modal mobility is not passive (complex modes: a lossy skin on
+    an elastic core; tests/test_properties_power.py): a warning on stderr and in the
+    JSON, exit 0; with 60 modes, and by the full model, none."""
+    case = tmp_path / "raft.toml"
+    case.write_text(COMPLEX_MODE_RAFT)
+    code, out, err = cli("power", case, "--json")
+    assert code == 0, err
+    warnings = json.loads(out)["warnings"]
+    assert len(warnings) == 1 and warnings[0].startswith("S3 (raft) gives out more power")
+    assert f"sandwich-vv: warning: {warnings[0]}" in err
+    for argv in (("--modes", "60"), ("--method", "full")):
+        code, out, err = cli("power", case, "--json", *argv)
+        assert code == 0 and json.loads(out)["warnings"] == [] and "warning" not in err, argv
+
+
 def test_power_methods_agree_through_the_cli(cli):
     out = {}
     for method in ("progressive", "direct"):

@@ -195,7 +195,9 @@ def test_generated_chains_are_consistent_reciprocal_balanced_and_passive(chain):
 
     if all(_real_modes(s.beam) for s in system.stages if isinstance(s, BeamStage)):
         passive(P, S, "modal")
+        assert p.passivity_warnings() == d.passivity_warnings() == [], why
     full = power_flow(system, F, method="full")
+    assert full.passivity_warnings() == [], why
     passive([full.P(i) for i in range(1, n + 1)] + [np.zeros(F.size)],
             [0.5 * np.sum(np.abs(f) * np.abs(v), axis=1)
              for f, v in zip(full.response.f_in, full.response.v_in)] + [np.zeros(F.size)],
@@ -233,6 +235,12 @@ def test_complex_modes_converge_slowly_in_the_dissipated_power():
                          (60, 0.97, 1.03)):
         P3 = power_flow(_complex_mode_chain(n), f, method="progressive").P(3)
         assert low < P3[0] / full[0] < high, n
+    # and the result says so, in words, where it is not passive (pfa.power.PowerResult)
+    warned = power_flow(_complex_mode_chain(6), f, method="progressive").passivity_warnings()
+    assert len(warned) == 1 and warned[0].startswith("S3 (raft) gives out more power")
+    assert "truncated at 6 modes" in warned[0] and "--method full" in warned[0]
+    assert power_flow(_complex_mode_chain(60), f, method="progressive").passivity_warnings() == []
+    assert power_flow(_complex_mode_chain(), f, method="full").passivity_warnings() == []
     proportional = _complex_mode_chain()
     raft = proportional.stages[2]
     beam = raft.beam
@@ -243,6 +251,7 @@ def test_complex_modes_converge_slowly_in_the_dissipated_power():
     p = power_flow(chain, f, method="progressive")
     S3 = 0.5 * np.sum(np.abs(p.response.f_in[2]) * np.abs(p.response.v_in[2]), axis=1)
     assert np.all(p.P(3) >= -1e-9 * S3) and np.all(p.P(3) > 0)
+    assert p.passivity_warnings() == []
 
 
 # --------------------------------------------------------------- rigid beams
