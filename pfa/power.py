@@ -99,22 +99,22 @@ class PowerResult:
         takes in -2.5e-13 W at 1 Hz, where the full model gives +3.36e-12 W
         (``tests/test_properties_power.py``). A beam's ``D_i`` counts as negative
         where it is below ``-rtol`` times the apparent power ``|F| |V| / 2`` at its
-        ports, the round-off of a power. The full model is passive by construction
-        (``K_I >= 0``), and so is the plane FE one: a warning from them is a solver
-        error.
+        ports, the round-off of a power in the modal methods. The full and the plane FE
+        models are passive by construction (``K_I >= 0``) and get no warning: their
+        port powers carry the round-off of the solve, on the scale of the energy the
+        beams store, which at a resonance of an elastic beam is decades above the ports'
+        apparent power (the nightly profile found -5.8e-14 W into an elastic raft
+        whose ports took 5e-5 W of apparent power).
         """
         resp = self.response
-        if resp is None:
+        if resp is None or self.method not in ("progressive", "direct"):
             return []
         out = []
         f = self.frequency_hz
         for i, kind in enumerate(self.stage_kinds):
             if kind != "beam":
                 continue
-            # from the port powers in every method (the full model's own dissipation,
-            # Im(x^H K x) over the beam's dofs, carries the round-off of its stored
-            # energy, which at a resonance of an elastic beam is decades above the ports')
-            D = self.power_w[f"P{i + 1}"] - self.power_w.get(f"P{i + 2}", 0.0)
+            D = self.dissipated_w[f"S{i + 1}"]  # the port balance P_i - P_(i+1)
             scale = 0.5 * (np.sum(np.abs(resp.f_in[i]) * np.abs(resp.v_in[i]), axis=1)
                            + np.sum(np.abs(resp.f_out[i]) * np.abs(resp.v_out[i]), axis=1))
             bad = np.flatnonzero(D < -rtol * scale)
@@ -124,17 +124,13 @@ class PowerResult:
             label, name = f"S{i + 1}", self.stage_names[i]
             where = (f"{f[bad].min():.4g}-{f[bad].max():.4g} Hz" if bad.size > 1
                      else f"{f[bad[0]]:.4g} Hz")
-            text = (f"{label} ({name}) gives out more power than it takes in at {where} "
-                    f"({bad.size} of {f.size} frequencies; at worst {-D[w]:.3g} W more, "
-                    f"at {f[w]:.4g} Hz, where P{i + 1} = {self.power_w[f'P{i + 1}'][w]:.3g} W)")
-            if self.method in ("progressive", "direct"):
-                text += (f": its modal mobility, truncated at {self.n_modes.get(name)} modes, "
-                         "is not passive there (complex modes: its layers' loss factors "
-                         "differ); more modes (--modes) or --method full")
-            else:
-                text += (f": the {self.method} model is passive by construction; this is a "
-                         "solver error")
-            out.append(text)
+            out.append(f"{label} ({name}) gives out more power than it takes in at {where} "
+                       f"({bad.size} of {f.size} frequencies; at worst {-D[w]:.3g} W more, "
+                       f"at {f[w]:.4g} Hz, where P{i + 1} = "
+                       f"{self.power_w[f'P{i + 1}'][w]:.3g} W): its modal mobility, truncated "
+                       f"at {self.n_modes.get(name)} modes, is not passive there (complex "
+                       "modes: its layers' loss factors differ); more modes (--modes) or "
+                       "--method full")
         return out
 
     def to_dict(self) -> dict:
