@@ -101,10 +101,10 @@ class PowerResult:
         where it is below ``-rtol`` times the apparent power ``|F| |V| / 2`` at its
         ports, the round-off of a power in the modal methods. The full and the plane FE
         models are passive by construction (``K_I >= 0``) and get no warning: their
-        port powers carry the round-off of the solve, on the scale of the energy the
-        beams store, which at a resonance of an elastic beam is decades above the ports'
-        apparent power (the nightly profile found -5.8e-14 W into an elastic raft
-        whose ports took 5e-5 W of apparent power).
+        port powers carry the round-off of a solve with ``K - omega^2 M``, amplified by
+        its condition, which the ports' apparent power does not bound (the nightly
+        profile found -5.75e-14 W into an elastic free-free raft of 0.2 mm skins at
+        1.48 Hz, 2.0e-9 of its ports' apparent power).
         """
         resp = self.response
         if resp is None or self.method not in ("progressive", "direct"):

@@ -187,9 +187,10 @@ def test_generated_chains_are_consistent_reciprocal_balanced_and_passive(chain):
     # nothing here bounds: with 6 modes a raft of a lossy skin on an elastic core took in
     # negative power at 1 Hz (_complex_mode_chain), and a lossy core's raft above its
     # retained modes (_example_chain). (The full model, passive by construction, is not
-    # asked here: its port powers carry the round-off of its solve, on the scale of the
-    # energy its beams store, which at an elastic beam's resonance is decades above the
-    # ports' apparent power: -5.8e-14 W into an elastic raft whose ports took 5e-5 W.)
+    # asked here: its port powers carry the round-off of a solve with K - omega^2 M,
+    # amplified by its condition, which the ports' apparent power does not bound:
+    # -5.75e-14 W into an elastic free-free raft of 0.2 mm skins at 1.48 Hz, 2.0e-9 of
+    # its ports' apparent power.)
     if all(_real_modes(s.beam) for s in system.stages if isinstance(s, BeamStage)):
         for i in range(n):
             assert np.all(P[i + 1] <= P[i] + 1e-9 * (S[i] + S[i + 1])), (why, i + 1)
