@@ -31,7 +31,8 @@ from .progressive import progressive
 from .response import ChainResponse
 from .twoport import TwoPort
 
-__all__ = ["METHODS", "PASSIVITY_RTOL", "PowerResult", "power_flow", "chain_mobilities", "stage_mobility"]
+__all__ = ["METHODS", "PASSIVITY_RTOL", "PowerResult", "power_flow", "chain_mobilities",
+           "stage_mobility"]
 
 #: The solution methods of :func:`power_flow`.
 METHODS = ("progressive", "direct", "full")

@@ -240,7 +240,8 @@ def test_complex_modes_converge_slowly_in_the_dissipated_power():
     same = beam.with_layer("top", material=dataclasses.replace(beam.top.material, eta=0.002))
     same = same.with_layer("core", material=dataclasses.replace(beam.core.material, eta=0.002))
     assert _real_modes(same) and not _real_modes(beam)
-    chain = dataclasses.replace(proportional, stages=proportional.stages[:2] + (raft.with_beam(same),))
+    chain = dataclasses.replace(proportional,
+                                stages=proportional.stages[:2] + (raft.with_beam(same),))
     p = power_flow(chain, f, method="progressive")
     S3 = 0.5 * np.sum(np.abs(p.response.f_in[2]) * np.abs(p.response.v_in[2]), axis=1)
     assert np.all(p.P(3) >= -1e-9 * S3) and np.all(p.P(3) > 0)
