@@ -9,6 +9,8 @@ divide n, 2 x 2 pivots), against SuperLU's count and a dense solve on an FE
 pencil, and it refuses a singular matrix.
 """
 
+import functools
+
 import numpy as np
 import pytest
 import scipy.sparse as sp
@@ -89,16 +91,22 @@ def test_singular_is_refused():
         block_negative_count(A)
 
 
-def test_fe_pencil_counts():
-    """q4 on a small Appendix B mesh, free-free (3 rigid modes): the counts at cuts between
-    the eigenvalues, by the block L D L^T, by SuperLU in the band order (the former code)
-    and by a dense solve."""
+@functools.cache
+def _appendix_b_q4_pencil():
+    """(K, M, band order, every eigenvalue) of a small q4 Appendix B mesh, free-free."""
     beam = load_case(CASES_DIR / "appendix_b.toml").beams["appendix_b"]
     lm = assemble(SandwichMesh.of(beam, 30, 1, 4), "q4")
     K, M = lm.storage.tocsr(), lm.mass.tocsr()
     loc = lm.basis.doflocs
     order = np.lexsort((loc[1], loc[0]))
-    lam = sla.eigh(K.toarray(), M.toarray(), eigvals_only=True)
+    return K, M, order, sla.eigh(K.toarray(), M.toarray(), eigvals_only=True)
+
+
+def test_fe_pencil_counts():
+    """q4 on a small Appendix B mesh, free-free (3 rigid modes): the counts at cuts between
+    the eigenvalues, by the block L D L^T, by SuperLU in the band order (the former code)
+    and by a dense solve."""
+    K, M, order, lam = _appendix_b_q4_pencil()
     pencil = BandedPencil(K, M, order)  # as fem.eigen counts: the layout once
     for j in (3, 4, 10, 25, 60):
         mu = 0.5 * (lam[j - 1] + lam[j])
@@ -134,13 +142,8 @@ def test_the_lower_layout_counts_as_the_full_one():
     """``full=False`` (as fem.eigen counts) leaves the strictly upper triangles of the
     diagonal blocks at 0 and every entry the count reads as it was: the same lower
     triangles and super-diagonal blocks to the bit, the same counts; on a q4 Appendix B
-    mesh, at cuts between its eigenvalues and at a dense cluster's edge."""
-    beam = load_case(CASES_DIR / "appendix_b.toml").beams["appendix_b"]
-    lm = assemble(SandwichMesh.of(beam, 30, 1, 4), "q4")
-    K, M = lm.storage.tocsr(), lm.mass.tocsr()
-    loc = lm.basis.doflocs
-    order = np.lexsort((loc[1], loc[0]))
-    lam = sla.eigh(K.toarray(), M.toarray(), eigvals_only=True)
+    mesh, at cuts between its eigenvalues."""
+    K, M, order, lam = _appendix_b_q4_pencil()
     full, lower = BandedPencil(K, M, order), BandedPencil(K, M, order, full=False)
     for j in (3, 4, 17, 60, 200):
         mu = 0.5 * (lam[j - 1] + lam[j])
