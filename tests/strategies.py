@@ -162,7 +162,7 @@ def chains(draw, beam_strategy=None, shapes=("beam", "beam-beam", "beam-ground")
                                     draw(ports(q, base.length))))
     # each part 0 or 1e-3 to 2 N: powers go as |F|^2, and a force of 2.5e-166 N (drawn
     # once) gave an input power of 0, below the smallest double
-    part = _unit(-2.0, 2.0).filter(lambda v: v == 0.0 or abs(v) >= 1e-3)
+    part = st.one_of(st.just(0.0), _unit(1e-3, 2.0), _unit(-2.0, -1e-3))
     forces = tuple(complex(draw(part), draw(part)) or 1.0 for _ in range(ms.n_machines))
     n = draw(st.integers(*n_modes))
     system = System("generated", tuple(stages), Excitation(forces), FrequencyGrid(1.0, 2000.0, 40),
