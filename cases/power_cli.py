@@ -6,8 +6,9 @@ power flow's options live with the power flow.
 ``--json`` prints one object, ``{"frequency_hz": [...], "power_w": {"P1": [...],
 ...}, "dissipated_w": {"S1": [...], ...}, "stages": [...], "warnings": [...], ...}``,
 P<i> the time-averaged power into substructure i [W], frequencies log-spaced [Hz];
-``warnings`` (also on stderr) names a beam that gives out more power than it takes in
-(:meth:`pfa.power.PowerResult.passivity_warnings`).
+``warnings`` (also on stderr) names a beam port that does not move
+(:func:`pfa.power.held_port_warnings`) and a beam that gives out more power than it
+takes in (:meth:`pfa.power.PowerResult.passivity_warnings`).
 With ``--method full-fem`` (every beam a plane FE model, :mod:`pfa.full_fem`)
 the object also has ``"mesh"``: each beam's FE discretization.
 """
@@ -181,7 +182,10 @@ def cmd_power(args) -> int:
             result = power_flow(system, f, method=args.method, n_modes=args.modes, **options)
     except ValueError as exc:   # e.g. more modes than a beam's mesh has
         raise option_error("--modes" if args.modes else "--method", str(exc)) from None
-    for w in result.passivity_warnings():
+    from pfa.power import held_port_warnings
+
+    warnings = held_port_warnings(system, result) + result.passivity_warnings()
+    for w in warnings:
         print(f"sandwich-vv: warning: {w}", file=sys.stderr)
     if args.csv:
         write_csv(result, args.csv)
@@ -192,7 +196,7 @@ def cmd_power(args) -> int:
             plot_power({args.method: result}, tmp,
                        title=f"{system.title or system.name} ({args.method})")
     if args.json:
-        out = {"case": str(args.case), **result.to_dict()}
+        out = {"case": str(args.case), **result.to_dict(), "warnings": warnings}
         if fem is not None:
             out["mesh"] = result.discretization["beams"]
         # json.dumps, not json.dump: only the one-shot call uses the C encoder

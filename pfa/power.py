@@ -32,7 +32,7 @@ from .response import ChainResponse
 from .twoport import TwoPort
 
 __all__ = ["METHODS", "PASSIVITY_RTOL", "PowerResult", "power_flow", "chain_mobilities",
-           "stage_mobility"]
+           "stage_mobility", "held_port_warnings"]
 
 #: The solution methods of :func:`power_flow`.
 METHODS = ("progressive", "direct", "full")
@@ -148,6 +148,45 @@ class PowerResult:
             "discretization": self.discretization,
             "warnings": self.passivity_warnings(),
         }
+
+
+def held_port_warnings(system: System, result: PowerResult, rtol: float = 1e-9) -> list[str]:
+    """Beam ports that do not move at any frequency of ``result``, in words (none: ``[]``).
+
+    A port where the beam's edge holds the skin's deflection (at a clamped end, say)
+    passes no power: the isolators there carry their force straight into the support.
+    That is a valid chain, but rarely the one meant. A port counts as held where, at
+    every frequency, its velocity is below ``rtol`` times that of the beam's whole mass
+    under the port's force, ``|v| omega m <= rtol |f|`` (the mode shapes of a clamped
+    end are not exactly 0 there: 6e-38 m/s under 1 N on the Section 4 base).
+    """
+    resp = result.response
+    if resp is None:
+        return []
+    out = []
+    omega = 2.0 * np.pi * np.asarray(result.frequency_hz, float)[:, None]
+    for i, s in enumerate(system.stages):
+        if not isinstance(s, BeamStage):
+            continue
+        for side, ports, v, f in (("input", s.inputs, resp.v_in[i], resp.f_in[i]),
+                                  ("output", s.outputs, resp.v_out[i], resp.f_out[i])):
+            if ports is None or not len(ports) or v.shape[1] != len(ports):
+                continue
+            loaded = np.abs(f) > 0.0
+            held = np.all(~loaded | (np.abs(v) * omega * s.beam.mass <= rtol * np.abs(f)),
+                          axis=0) & np.any(loaded, axis=0)
+            still = [x for j, x in enumerate(ports.x) if held[j]]
+            if not still:
+                continue
+            where = sorted({f"{s.edges[0]} left" if x == 0.0 else
+                            f"{s.edges[1]} right" if x == s.beam.length else "" for x in still})
+            ends = [f"its {w} end" for w in where if w]
+            at = " and ".join(ends) + (" hold" if len(ends) > 1 else " holds") if ends else \
+                "its edges hold"
+            out.append(f"S{i + 1} ({s.name}): the {side} port(s) at x = "
+                       f"{', '.join(f'{x:g}' for x in still)} m on the {ports.skin} skin do not "
+                       f"move at any frequency ({at} them): no power passes through them")
+    return out
 
 
 def stage_mobility(stage, omega: np.ndarray, n_modes: int) -> TwoPort:

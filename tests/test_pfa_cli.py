@@ -29,6 +29,7 @@ def test_power_json_contract(cli):
     assert data["n_modes"] == {"raft": 20, "base": 20}
     P1, P5 = np.array(data["power_w"]["P1"]), np.array(data["power_w"]["P5"])
     assert np.all(P5 < P1) and np.all(P5 > 0)
+    assert data["warnings"] == [] and "warning" not in err
 
 
 COMPLEX_MODE_RAFT = """
@@ -95,6 +96,24 @@ def test_a_beam_that_gives_out_power_is_warned_about(tmp_path, cli):
     for argv in (("--modes", "60"), ("--method", "full")):
         code, out, err = cli("power", case, "--json", *argv)
         assert code == 0 and json.loads(out)["warnings"] == [] and "warning" not in err, argv
+
+
+def test_a_port_at_a_clamped_end_is_warned_about(tmp_path, cli):
+    """The Section 4 base's isolators moved to its clamped ends and its middle: the two at
+    the ends do not move and pass nothing (a warning naming them, in every method), the
+    middle one still does."""
+    case = edit(tmp_path, 'inputs = { skin = "top", x = [0.075, 0.150, 0.225] }',
+                'inputs = { skin = "top", x = [0.0, 0.150, 0.300] }')
+    for method in ("progressive", "full"):
+        code, out, err = cli("power", case, "--method", method, "--points", "12", "--json")
+        assert code == 0, err
+        data = json.loads(out)
+        assert data["warnings"] == [
+            "S5 (base): the input port(s) at x = 0, 0.3 m on the top skin do not move at any "
+            "frequency (its clamped left end and its clamped right end hold them): no power "
+            "passes through them"], method
+        assert f"sandwich-vv: warning: {data['warnings'][0]}" in err
+        assert np.all(np.array(data["power_w"]["P5"]) > 0)
 
 
 def test_power_methods_agree_through_the_cli(cli):
