@@ -618,7 +618,7 @@ def test_hsapt_against_the_plane_model_with_the_antiplane_core(beam, edges, n):
     unknowns and a few seconds a beam)."""
     assume(fem.meshrule.dofs("q9", *fem.solver.default_mesh("q9", n, beam, edges, "stress"))
            < 12000)
-    against_the_antiplane_model(beam, edges, n, record=event)
+    assume(against_the_antiplane_model(beam, edges, n, record=event))
 
 
 def spurious_onset(h, f) -> float:
@@ -638,8 +638,10 @@ def spurious_onset(h, f) -> float:
     return min(lone, default=math.inf)
 
 
-def against_the_antiplane_model(beam, edges, n, record):
-    """The body of the property above (``record``: where its events go)."""
+def against_the_antiplane_model(beam, edges, n, record) -> bool:
+    """The body of the property above (``record``: where its events go); False where
+    the beam has nothing to compare (the spurious core modes reach the flexural modes
+    asked), True where it compared at least one mode (or has no flexural mode)."""
     h = hsapt.solve(beam, edges, n + 4)
     nx, ns, nc = fem.solver.default_mesh("q9", n, beam, edges, "stress")
     f1, f2 = (fem.solve(beam, edges, n + 4, plane="stress", core="antiplane", nx=m * nx,
@@ -655,6 +657,7 @@ def against_the_antiplane_model(beam, edges, n, record):
     r = rigid_count(edges)
     compared = 0
     flex = 0
+    above_onset = 0
     for p in pair_modes(h, f2):
         if h.kinds[p.i] != "flexural":
             continue
@@ -668,6 +671,7 @@ def against_the_antiplane_model(beam, edges, n, record):
         fh, fa, fb = h.frequency_hz[p.i], f1.frequency_hz[j1], f2.frequency_hz[p.j]
         if fh > 0.9 * onset:
             record("a mode at or above the spurious core modes' onset, not compared")
+            above_onset += 1
             continue
         omega = 2 * math.pi * fh
         k = (flex + 1) * math.pi / beam.length      # at most (j + 1) half waves
@@ -685,7 +689,33 @@ def against_the_antiplane_model(beam, edges, n, record):
         assert dev < upper, where
         record(f"worst share of the bound used: {abs(dev) / upper:.1f}")
     record(f"flexural modes compared: {compared}")
+    if compared == 0 and above_onset:
+        # the refined mesh's spurious core modes (falling like 1/nx) reach down to the
+        # flexural modes asked: the antiplane model has nothing to compare on this beam
+        # (the nightly profile's 27 mm, 5 MPa core of 193 kg/m^3: its first flexural
+        # mode, 176 Hz, pairs on the default mesh, whose spurious modes begin at 352 Hz,
+        # and the refinement brings them down to it)
+        record("the spurious core modes reach the flexural modes asked: nothing to compare")
+        return False
     assert compared >= 1 or flex == 0, (describe(beam), edges)
+    return True
+
+
+def test_the_antiplane_comparison_stands_aside_below_the_spurious_modes():
+    """The nightly profile's beam with nothing to compare: a free-free 0.30 m beam of
+    1.95 mm aluminium skins on a 27.3 mm, 5 MPa core of 193 kg/m^3. Its first flexural
+    mode (HSAPT 176.3 Hz) pairs with the default mesh's (176.6 Hz, MAC 0.99999994),
+    whose spurious core modes begin at 352 Hz; doubling the span's columns, for the
+    mesh's error, brings them down to it. The property counts the beam out (an
+    assumption that fails) instead of failing on "0 modes compared"."""
+    al = Material("aluminium", 70e9, 0.33, 2700.0, G=26315789473.684208)
+    core = Material("core", 5e6, 0.0, 193.0, G=937500.0)
+    beam = Beam("generated", 0.3046875, 0.0625, Layer(al, 0.001953125),
+                Layer(core, 0.02734375), Layer(al, 0.001953125))
+    events = []
+    assert against_the_antiplane_model(beam, ("free", "free"), 4, record=events.append) is False
+    assert events[-2:] == ["flexural modes compared: 0", "the spurious core modes reach the "
+                           "flexural modes asked: nothing to compare"]
 
 
 def test_the_antiplane_bound_on_a_thin_skinned_free_beam():
