@@ -135,7 +135,9 @@ class PowerResult:
         return out
 
     def to_dict(self) -> dict:
-        """JSON-ready: the ``power`` CLI contract (SI units, frequencies in Hz)."""
+        """JSON-ready: the ``power`` CLI contract (SI units, frequencies in Hz), but for
+        its ``warnings``, which the CLI adds (:func:`held_port_warnings` needs the
+        system, and :meth:`passivity_warnings`)."""
         return {
             "system": self.system,
             "method": self.method,
@@ -146,7 +148,6 @@ class PowerResult:
                        for i, (n, k) in enumerate(zip(self.stage_names, self.stage_kinds))],
             "n_modes": self.n_modes,
             "discretization": self.discretization,
-            "warnings": self.passivity_warnings(),
         }
 
 
