@@ -179,11 +179,11 @@ def held_port_warnings(system: System, result: PowerResult, rtol: float = 1e-9) 
             still = [x for j, x in enumerate(ports.x) if held[j]]
             if not still:
                 continue
-            where = sorted({f"{s.edges[0]} left" if x == 0.0 else
-                            f"{s.edges[1]} right" if x == s.beam.length else "" for x in still})
-            ends = [f"its {w} end" for w in where if w]
-            at = " and ".join(ends) + (" hold" if len(ends) > 1 else " holds") if ends else \
-                "its edges hold"
+            ends = [f"its {edge} {side_name} end" for end, edge, side_name in
+                    ((0.0, s.edges[0], "left"), (s.beam.length, s.edges[1], "right"))
+                    if end in still]
+            at = (" and ".join(ends) + (" hold" if len(ends) > 1 else " holds") if ends
+                  else "its edges hold")
             out.append(f"S{i + 1} ({s.name}): the {side} port(s) at x = "
                        f"{', '.join(f'{x:g}' for x in still)} m on the {ports.skin} skin do not "
                        f"move at any frequency ({at} them): no power passes through them")
