@@ -37,7 +37,8 @@ from sandwich.ritz import rayleigh_ritz
 from sandwich.spectrum import (Completeness, IncompleteSpectrum, KeptModes, check_eigenpairs,
                                coupling_matrix, lowest_complete, negative_count,
                                projection_count)
-from sandwich.window import modal_coupling, window_count, window_edges, window_modes
+from sandwich.window import (tightened_couplings, window_count, window_coupling, window_edges,
+                             window_modes, window_residual)
 
 __all__ = ["lowest_modes", "factorize", "BandedCholesky", "BandedLU", "bandwidth"]
 
@@ -320,13 +321,17 @@ def lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int, *, sigma: float,
     def window(mu):
         """The window count at mu (:func:`sandwich.window.window_count`): the elastic modes
         of the window by shift-invert at mu (``K_R - mu M`` is indefinite: a banded LU, or
-        SuperLU with threshold pivoting), Sturm-counted at its edges."""
+        SuperLU with threshold pivoting), Sturm-counted at its edges; where its bound fails,
+        again with the tightened couplings (the elastic factorization at sigma, which the
+        projection shares)."""
         a, b = window_edges(mu, eta_max)
         n_a = count_below(a)
         factor = factorize((K_elastic - mu * M).tocsc(), order, indefinite=True)
         _, Phi = window_modes(K_elastic, M, mu, a, b, count_below(b) - n_a, factor)
-        gamma = modal_coupling(Phi, K.imag @ Phi, M @ Phi, M, factor.solve, mu)
-        return window_count(Phi.T @ (K @ Phi), mu, eta_max, n_a, gamma)
+        R, FR, MFR = window_residual(Phi, K.imag @ Phi, M @ Phi, M, factor.solve)
+        return window_count(Phi.T @ (K @ Phi), mu, eta_max, n_a, window_coupling(R, FR, MFR, mu),
+                            tighter=lambda: tightened_couplings(R, FR, MFR, mu, a, sigma,
+                                                                elastic_factor().solve(R)))
 
     fallback = projection if is_complex else None
     try:

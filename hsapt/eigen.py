@@ -52,7 +52,8 @@ from sandwich.ritz import rayleigh_ritz
 from sandwich.spectrum import (Completeness, IncompleteSpectrum, KeptModes, check_eigenpairs,
                                coupling_matrix, lowest_complete, negative_count,
                                projection_count)
-from sandwich.window import modal_coupling, window_count, window_edges, window_modes
+from sandwich.window import (tightened_couplings, window_count, window_coupling, window_edges,
+                             window_modes, window_residual)
 
 __all__ = ["lowest_modes", "DENSE_LIMIT"]
 
@@ -215,16 +216,20 @@ def lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int, massless: np.ndarray, *
         def window(mu):
             """The window count at mu (:func:`sandwich.window.window_count`): the elastic
             modes of the window by shift-invert at mu, Sturm-counted at its edges, the
-            shear stress condensed as in the projection."""
+            shear stress condensed as in the projection; where its bound fails, again with
+            the tightened couplings (the elastic solver's factorization at sigma)."""
             a, b = window_edges(mu, eta_max)
             n_a = count_below(a)
             factor = spla.splu((Ke - mu * Ms).tocsc())
             _, Phi = window_modes(Ke, Ms, mu, a, b, count_below(b) - n_a, factor)
             Y, KY = condensed_lossy(Phi)
             Mdd = Ms[dd][:, dd]
-            gamma = modal_coupling(Phi[dd], KY[dd].imag, Mdd @ Phi[dd], Mdd, condensed(factor),
-                                   mu)
-            return window_count(Y.T @ KY, mu, eta_max, n_a, gamma)
+            R, FR, MFR = window_residual(Phi[dd], KY[dd].imag, Mdd @ Phi[dd], Mdd,
+                                         condensed(factor))
+            return window_count(
+                Y.T @ KY, mu, eta_max, n_a, window_coupling(R, FR, MFR, mu),
+                tighter=lambda: tightened_couplings(
+                    R, FR, MFR, mu, a, sigma, condensed(elastic_solver().factor)(R)))
 
         fallback = projection if is_complex else None
         try:

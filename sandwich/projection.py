@@ -36,7 +36,7 @@ import scipy.linalg as sla
 from .inertia import IncompleteSpectrum
 
 __all__ = ["PROJECTION_LIMIT", "projection_count", "projection_cuts", "coupling_matrix",
-           "KeptModes", "frobenius_norms", "sampled_bound",
+           "KeptModes", "frobenius_norms", "sampled_bound", "BoundNotMet",
            "psd_sqrt"]
 
 #: The sampled projection bound must stay below this (:func:`projection_count`).
@@ -183,6 +183,12 @@ def projection_count(P11: np.ndarray, lam_elastic: np.ndarray, mu: float, eta_ma
     return count, detail
 
 
+class BoundNotMet(IncompleteSpectrum):
+    """:func:`sampled_bound` not below :data:`PROJECTION_LIMIT` at a point of the segment
+    (a tighter coupling may still close the count; a cut too close to the spectrum to
+    sample, the other refusal, is a plain :class:`IncompleteSpectrum`)."""
+
+
 def psd_sqrt(G: np.ndarray) -> np.ndarray:
     """The symmetric square root of a symmetric positive semi-definite matrix (its negative
     round-off eigenvalues taken as zero)."""
@@ -205,8 +211,8 @@ def sampled_bound(d: np.ndarray, sides: list, mu: float, eta_max: float, ratio: 
     Raises
     ------
     IncompleteSpectrum
-        The cut too close to ``d`` to sample, or the bound not below
-        :data:`PROJECTION_LIMIT` at a point (``what`` names the count in the message).
+        The cut too close to ``d`` to sample; :class:`BoundNotMet` when the bound is not
+        below :data:`PROJECTION_LIMIT` at a point (``what`` names the count in the message).
     """
     top = eta_max * mu
     s_grid = [0.0]
@@ -244,7 +250,7 @@ def sampled_bound(d: np.ndarray, sides: list, mu: float, eta_max: float, ratio: 
             if here[p] < PROJECTION_LIMIT:
                 break
         else:
-            raise IncompleteSpectrum(f"the {what} bound is {here[p]:.3g} "
+            raise BoundNotMet(f"the {what} bound is {here[p]:.3g} "
                                      f"(>= {PROJECTION_LIMIT}) at the cut")
     return float(np.max(here)) if here.size else 0.0
 

@@ -58,14 +58,36 @@ M Phi_O C_OW`` and one block solve ``F R = (K_R - mu M)^-1 R`` give
 for ``0 < lambda < mu`` (rigid-body modes carry no loss, ``C = 0`` there),
 ``B <= mu Y``, so ``Gamma = X + 2 mu Y >= A + B = E E^T``.
 
+**A tighter coupling, where that bound fails.** ``2 mu Y`` over-counts the modes
+near the window's edges: a mode just below ``a`` enters ``Gamma`` with the weight
+``2 mu / (mu - a)^2 - 1 / (mu - a)``, about ``2 / h`` times its ``1 / (mu - a)``, and
+one just above ``b`` likewise. A second block solve, with the elastic factorization
+at a shift ``sigma < 0`` below the spectrum, gives
+
+    Z = R^T (K_R - sigma M)^-1 R = sum_O C_Ok^2 / (lambda_k - sigma),
+
+whose weight varies slowly across the window. For any ``alpha >= 0``
+
+    Gamma_alpha = X + alpha mu Y + beta Z >= E E^T
+
+when ``alpha mu / t^2 + beta / (lambda - sigma) >= 2 / t`` for every ``0 <= lambda <=
+a``, ``t = mu - lambda`` (above ``b`` every term of ``Gamma_alpha`` adds to ``A``); the
+least such ``beta`` is the maximum of a concave quadratic in ``1 / t``
+(:func:`below_weight`), and ``alpha = 2`` gives ``beta = 0``, ``Gamma`` itself. When the
+bound with ``Gamma`` fails, :func:`window_count` takes at every point of the segment
+the least bound over ``Gamma`` and the ``Gamma_alpha`` of :data:`TIGHTER_ALPHAS`
+(:func:`tightened_couplings`; each is an upper bound, so the least is one).
+
 It rests, as the projection count does, on the window modes being eigenvectors
 (checked residuals) and M-orthonormal; the cost is two Sturm counts, one
-factorization at ``mu`` and a shift-invert solve for the few modes near it.
+factorization at ``mu`` and a shift-invert solve for the few modes near it (and, for
+the tighter coupling, the elastic factorization at ``sigma`` and one block solve).
 """
 
 from __future__ import annotations
 
 import math
+from typing import Callable
 
 import numpy as np
 import scipy.sparse.linalg as spla
@@ -73,14 +95,22 @@ import scipy.sparse.linalg as spla
 from .arpack import ShiftInvert
 from .inertia import IncompleteSpectrum
 from .pairs import check_eigenpairs
-from .projection import psd_sqrt, sampled_bound
+from .projection import BoundNotMet, psd_sqrt, sampled_bound
 from .ritz import rayleigh_ritz
 
-__all__ = ["WINDOW_Q", "window_edges", "window_modes", "modal_coupling", "window_coupling",
+__all__ = ["WINDOW_Q", "TIGHTER_ALPHAS", "window_edges", "window_modes", "window_residual",
+           "modal_coupling", "window_coupling", "below_weight", "tightened_couplings",
            "window_count"]
 
 #: The rest's bound ``q`` the window is made for: ``1 / (1 - q) = 2``.
 WINDOW_Q = 0.5
+
+#: The weights ``alpha`` of ``mu Y`` in the tightened couplings (:func:`tightened_couplings`).
+#: On dense checks against the exact ``E E^T`` (the FE q9 lossy Appendix B beam on coarse
+#: meshes, 20 and 30 modes) the window bound with ``Gamma`` was 8-10 times the exact one,
+#: and with ``alpha`` = 1, 0.5, 0.25, 0.1: 1.8 / 1.1 / 1.0 / 1.7 times less than with
+#: ``Gamma`` (``alpha = 0.25`` best on both); each point of the segment takes the least.
+TIGHTER_ALPHAS = (1.0, 0.5, 0.25, 0.1)
 
 
 def window_edges(mu: float, eta_max: float, q: float = WINDOW_Q) -> tuple[float, float]:
@@ -164,10 +194,10 @@ def window_modes(K, M, mu: float, a: float, b: float, count: int, factor, tries:
     raise IncompleteSpectrum(f"fewer than the {count} eigenvalues of the window found")
 
 
-def modal_coupling(Phi: np.ndarray, KI_Phi: np.ndarray, M_Phi: np.ndarray, M, solve, mu: float
-                   ) -> np.ndarray:
-    """:func:`window_coupling` from the window modes: ``C_WW = Phi^T K_I Phi``, the residual
-    ``R = K_I Phi - M Phi C_WW`` and ``solve(R) = (K_R - mu M)^-1 R``.
+def window_residual(Phi: np.ndarray, KI_Phi: np.ndarray, M_Phi: np.ndarray, M, solve
+                    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``(R, F R, M F R)`` of the window modes: ``C_WW = Phi^T K_I Phi``, the residual
+    ``R = K_I Phi - M Phi C_WW`` and ``F R = solve(R) = (K_R - mu M)^-1 R``.
 
     Parameters
     ----------
@@ -177,12 +207,18 @@ def modal_coupling(Phi: np.ndarray, KI_Phi: np.ndarray, M_Phi: np.ndarray, M, so
         The loss stiffness and the mass applied to them.
     M : sparse (n, n)
     solve : callable
-    mu : float
     """
     C = Phi.T @ KI_Phi
     R = KI_Phi - M_Phi @ (0.5 * (C + C.T))
     FR = np.asarray(solve(R))
-    return window_coupling(R, FR, M @ FR, mu)
+    return R, FR, M @ FR
+
+
+def modal_coupling(Phi: np.ndarray, KI_Phi: np.ndarray, M_Phi: np.ndarray, M, solve, mu: float
+                   ) -> np.ndarray:
+    """:func:`window_coupling` from the window modes (:func:`window_residual`, the same
+    parameters)."""
+    return window_coupling(*window_residual(Phi, KI_Phi, M_Phi, M, solve), mu)
 
 
 def window_coupling(R: np.ndarray, FR: np.ndarray, M_FR: np.ndarray, mu: float) -> np.ndarray:
@@ -212,8 +248,72 @@ def window_coupling(R: np.ndarray, FR: np.ndarray, M_FR: np.ndarray, mu: float) 
     return 0.5 * (G + G.T)
 
 
+def below_weight(mu: float, a: float, sigma: float, alpha: float) -> float:
+    """The least ``beta >= 0`` with ``alpha mu / t^2 + beta / (lambda - sigma) >= 2 / t`` for
+    every ``0 <= lambda <= a``, ``t = mu - lambda`` (module docstring).
+
+    With ``v = 1 / t`` in ``[1 / mu, 1 / (mu - a)]`` and ``L = mu - sigma``, ``beta`` is the
+    maximum of ``(2 v - alpha mu v^2)(L - 1 / v) = -2 + (2 L + alpha mu) v - alpha mu L v^2``,
+    a concave quadratic: its vertex, or the end of the interval nearer it.
+
+    Examples
+    --------
+    >>> below_weight(1.0, 0.9, -0.01, 2.0)  # Gamma itself
+    0.0
+    >>> round(below_weight(1.0, 0.9, -0.01, 0.0), 6)  # Z alone: 2 (a - sigma) / (mu - a)
+    18.2
+    """
+    if not (sigma < 0.0 <= a < mu and alpha >= 0.0):
+        raise ValueError("below_weight needs sigma < 0 <= a < mu and alpha >= 0")
+    L = mu - sigma
+    lo, hi = 1.0 / mu, 1.0 / (mu - a)
+    den = 2.0 * alpha * mu * L  # 0 for alpha = 0 (and a subnormal one): the line's end
+    v = hi if den == 0.0 else min(max((2.0 * L + alpha * mu) / den, lo), hi)
+    return max(0.0, -2.0 + (2.0 * L + alpha * mu) * v - alpha * mu * L * v * v)
+
+
+def tightened_couplings(R: np.ndarray, FR: np.ndarray, M_FR: np.ndarray, mu: float, a: float,
+                        sigma: float, GR: np.ndarray, alphas=TIGHTER_ALPHAS) -> list[np.ndarray]:
+    """``Gamma_alpha = X + alpha mu Y + beta Z >= C_WO |Lambda_O - mu|^-1 C_OW`` for each
+    ``alpha`` (module docstring; ``beta`` by :func:`below_weight`).
+
+    Parameters
+    ----------
+    R, FR, M_FR : ndarray (n, w)
+        As :func:`window_coupling` (:func:`window_residual`).
+    mu, a : float
+        The cut and the window's lower edge.
+    sigma : float
+        A shift below every elastic eigenvalue (negative).
+    GR : ndarray (n, w)
+        ``(K_R - sigma M)^-1 R``.
+
+    Examples
+    --------
+    The window mode at 1 of :func:`window_coupling`'s example, with a mode at 0.95 just
+    below the window ``[a, b) = (0.96, 1.2)``, cut at 1.1:
+
+    >>> lam_o = np.array([0.5, 0.95, 2.0]); c = np.array([0.1, 0.1, 0.2]); mu = 1.1
+    >>> R = c[:, None]; FR = R / (lam_o - mu)[:, None]; GR = R / (lam_o + 0.01)[:, None]
+    >>> exact = float(np.sum(c ** 2 / np.abs(lam_o - mu)))
+    >>> old = float(window_coupling(R, FR, FR, mu)[0, 0])
+    >>> new = [float(G[0, 0]) for G in tightened_couplings(R, FR, FR, mu, 0.96, -0.01, GR)]
+    >>> round(exact, 4), round(old, 4), round(min(new), 4), all(exact <= g < old for g in new)
+    (0.1278, 1.1086, 0.2592, True)
+    """
+    X = np.asarray(R).T @ np.asarray(FR)
+    Y = np.asarray(FR).T @ np.asarray(M_FR)
+    Z = np.asarray(R).T @ np.asarray(GR)
+    out = []
+    for alpha in alphas:
+        G = X + alpha * mu * Y + below_weight(mu, a, sigma, alpha) * Z
+        out.append(0.5 * (G + G.T))
+    return out
+
+
 def window_count(P: np.ndarray, mu: float, eta_max: float, n_below: int, coupling: np.ndarray,
-                 q: float = WINDOW_Q) -> tuple[int, dict]:
+                 q: float = WINDOW_Q, tighter: Callable[[], list] | None = None
+                 ) -> tuple[int, dict]:
     """Eigenvalues of the lossy pencil below ``mu``, from its elastic modes near ``mu``.
 
     Parameters
@@ -229,6 +329,10 @@ def window_count(P: np.ndarray, mu: float, eta_max: float, n_below: int, couplin
         ``Gamma`` of :func:`window_coupling`.
     q : float
         The rest's bound the window was made for.
+    tighter : callable, optional
+        ``tighter()``: further couplings, each ``>= C_WO |Lambda_O - mu|^-1 C_OW``
+        (:func:`tightened_couplings`), asked for only when the bound with ``coupling``
+        fails; each point of the segment then takes the least bound over all of them.
 
     Returns
     -------
@@ -252,12 +356,23 @@ def window_count(P: np.ndarray, mu: float, eta_max: float, n_below: int, couplin
     d, V = np.linalg.eig(P)
     count = int(np.count_nonzero(d.real < mu)) + int(n_below)
     a, b = window_edges(mu, eta_max, q)
-    bound = 0.0
+    bound, tightened = 0.0, False
     if d.size:
-        half = psd_sqrt(coupling)
-        bound = sampled_bound(d, [(half @ V, np.linalg.inv(V) @ half, 1.0)], mu, eta_max,
-                              1.0 / (1.0 - q), "window")
+        Vinv = np.linalg.inv(V)
+
+        def sides(couplings):
+            return [(h @ V, Vinv @ h, 1.0) for h in map(psd_sqrt, couplings)]
+
+        try:
+            bound = sampled_bound(d, sides([coupling]), mu, eta_max, 1.0 / (1.0 - q), "window")
+        except BoundNotMet:
+            if tighter is None:
+                raise
+            bound = sampled_bound(d, sides([coupling, *tighter()]), mu, eta_max,
+                                  1.0 / (1.0 - q), "window (tightened coupling)")
+            tightened = True
     detail = {"window_modes": int(d.size),
               "window_hz": [math.sqrt(a) / (2 * math.pi), math.sqrt(b) / (2 * math.pi)],
-              "window_bound": float(bound), "eta_max": eta_max, "coupling": "computed"}
+              "window_bound": float(bound), "eta_max": eta_max,
+              "coupling": "computed, tightened" if tightened else "computed"}
     return count, detail

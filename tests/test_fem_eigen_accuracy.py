@@ -96,6 +96,29 @@ def test_a_very_lossy_core_is_proven_complete_by_the_computed_coupling(eta, meth
     assert worst.completeness.method == "none" and any("completeness" in w for w in worst.warnings)
 
 
+def test_the_tightened_coupling_closes_the_window_that_gamma_leaves_open(monkeypatch):
+    """The lossy Appendix B beam, q9 on 60 x (1+4+1), 30 modes free-free: no gap past the
+    30th is wide enough for the continuation, and at the widest the window's bound with
+    ``Gamma = X + 2 mu Y`` fails. With the tightened couplings
+    (:func:`sandwich.window.tightened_couplings`) it is 0.34 and the list closes by that
+    window; without them the projection count closes it, over 37 modes. The 30 are the
+    first 30 of a 40-mode list that closes by the continuation."""
+    import fem.eigen
+
+    beam = CASE.beams["appendix_b_lossy"]
+    mesh = dict(element="q9", nx=60, ny_skin=1, ny_core=4)
+    sol = fem.solve(beam, ("free", "free"), 30, **mesh)
+    c = sol.completeness
+    assert c.method == "window" and c.detail["coupling"] == "computed, tightened" and c.complete
+    assert c.detail["window_bound"] == pytest.approx(0.34, abs=0.01)
+    more = fem.solve(beam, ("free", "free"), 40, **mesh)
+    assert more.completeness.method == "continuation" and more.completeness.complete
+    np.testing.assert_allclose(sol.eigenvalues[3:], more.eigenvalues[3:33], rtol=1e-9)
+    monkeypatch.setattr(fem.eigen, "tightened_couplings", lambda *a, **k: [])
+    plain = fem.solve(beam, ("free", "free"), 30, **mesh).completeness
+    assert plain.method == "projection" and plain.detail["projected_modes"] == 37
+
+
 _GRID_NX = 25
 
 

@@ -27,7 +27,8 @@ from cases.cli import main
 from cases.loader import CASES_DIR
 from strategies import budget
 from sandwich.projection import frobenius_norms
-from sandwich.window import modal_coupling, window_count, window_edges, window_modes
+from sandwich.window import (below_weight, modal_coupling, tightened_couplings, window_count,
+                             window_edges, window_modes, window_residual)
 from sandwich.spectrum import (IncompleteSpectrum, check_eigenpairs, coupling_matrix, crossing_bound,
                                lowest_complete, negative_count, projection_count)
 
@@ -286,6 +287,13 @@ def test_window_coupling_bounds_the_coupling_to_the_modes_outside(seed, n, layer
     exact = (CWO / np.abs(lam[~inside] - mu)[None, :]) @ CWO.T
     gap = np.linalg.eigvalsh(gamma - exact)
     assert gap[0] >= -1e-9 * max(1.0, np.abs(gamma).max()), gap
+    # the tightened couplings too, with a solve at a shift below the spectrum
+    R, FR, MFR = window_residual(W, KI @ W, M @ W, M, lambda B: np.linalg.solve(KR - mu * M, B))
+    sigma = -0.01 * float(lam.max())
+    GR = np.linalg.solve(KR - sigma * M, R)
+    for G in tightened_couplings(R, FR, MFR, mu, window_edges(mu, eta)[0], sigma, GR):
+        gap = np.linalg.eigvalsh(G - exact)
+        assert gap[0] >= -1e-9 * max(1.0, np.abs(G).max()), gap
     D = np.sqrt(np.abs(lam[~inside] - mu))
     COO = C[np.ix_(~inside, ~inside)]
     for s in np.linspace(0.0, eta * mu, 7):
@@ -305,16 +313,55 @@ def test_window_count_equals_the_dense_count(seed, n, layers, eta, j, where):
     scale = lam.max()
     assume(np.min(np.abs(z.real - mu)) > 1e-9 * scale)
     W = Phi[:, inside]
+    a = window_edges(mu, eta)[0]
+    R, FR, MFR = window_residual(W, KI @ W, M @ W, M, lambda B: np.linalg.solve(KR - mu * M, B))
     gamma = modal_coupling(W, KI @ W, M @ W, M, lambda B: np.linalg.solve(KR - mu * M, B), mu)
-    n_below = int(np.count_nonzero(lam < window_edges(mu, eta)[0]))
-    try:
-        count, detail = window_count(W.T @ (KR + 1j * KI) @ W, mu, eta, n_below, gamma)
-    except IncompleteSpectrum:
-        event("window refused")
-        return
-    event("window counted")
-    assert count == int(np.count_nonzero(z.real < mu)), detail
-    assert detail["window_bound"] < 0.8 and detail["window_modes"] == int(inside.sum())
+    sigma = -0.01 * float(lam.max())
+    n_below = int(np.count_nonzero(lam < a))
+    P = W.T @ (KR + 1j * KI) @ W
+
+    def tighter():
+        return tightened_couplings(R, FR, MFR, mu, a, sigma, np.linalg.solve(KR - sigma * M, R))
+
+    counted = []
+    for more in (None, tighter):
+        try:
+            count, detail = window_count(P, mu, eta, n_below, gamma, tighter=more)
+        except IncompleteSpectrum:
+            continue
+        counted.append(detail["coupling"])
+        assert count == int(np.count_nonzero(z.real < mu)), detail
+        assert detail["window_bound"] < 0.8 and detail["window_modes"] == int(inside.sum())
+    # what Gamma counts, the tightened count counts the same way (it is only asked for then)
+    assert counted in ([], ["computed", "computed"], ["computed, tightened"]), counted
+    event({0: "window refused", 2: "window counted"}.get(len(counted),
+                                                       "counted only with the tightened coupling"))
+
+
+@settings(deadline=None, max_examples=budget(100))
+@given(mu=st.floats(1e-3, 1e6), h=st.floats(1e-3, 0.99), below=st.floats(1e-4, 10.0),
+       alpha=st.floats(0.0, 4.0))
+def test_below_weight_is_the_least_that_covers_every_mode_below_the_window(mu, h, below, alpha):
+    """:func:`sandwich.window.below_weight`: ``alpha mu / t^2 + beta / (lambda - sigma) >=
+    2 / t`` at every ``0 <= lambda <= a`` (``t = mu - lambda``; sampled densely, uniformly
+    in ``1 / t``, the ends included), and no smaller ``beta`` would do: the largest need,
+    found by a bounded scalar search, comes within 1e-6 of it."""
+    from scipy.optimize import minimize_scalar
+
+    a, sigma = mu / (1.0 + h), -below * mu
+    beta = below_weight(mu, a, sigma, alpha)
+
+    def need(v):  # what beta must reach at lambda = mu - 1 / v
+        t = 1.0 / v
+        return (2.0 / t - alpha * mu / t ** 2) * (mu - t - sigma)
+
+    v = np.linspace(1.0 / mu, 1.0 / (mu - a), 20001)
+    assert beta >= 0.0
+    assert np.all(beta >= need(v) - 1e-12 * 2.0 * v * (mu - 1.0 / v - sigma)), beta
+    best = minimize_scalar(lambda x: -need(x), bounds=(v[0], v[-1]), method="bounded",
+                           options={"xatol": 1e-10 * v[-1]})
+    worst = max(0.0, float(need(v).max()), -float(best.fun))
+    assert beta <= worst * (1 + 1e-6) + 1e-300, (beta, worst)
 
 
 def test_window_modes_are_every_pair_in_the_window_and_refuse_a_wrong_count():
@@ -588,6 +635,36 @@ def test_a_window_closed_list_by_the_cli_is_the_dense_solves(capsys, monkeypatch
     assert dense.completeness.method == "dense-all"
     got = np.array([m["frequency_hz"] for m in data["modes"]])
     np.testing.assert_allclose(got, dense.frequency_hz, rtol=1e-9, atol=1e-6)
+
+
+def test_the_tightened_window_list_by_the_cli_is_the_dense_solves(capsys, monkeypatch):
+    """The lossy Appendix B beam clamped-free, 46 HSAPT modes (the shear stress condensed):
+    the window at the widest gap closes only with the tightened coupling
+    (:func:`sandwich.window.tightened_couplings`; bound 0.26, the JSON says which coupling),
+    where the projection count closed it before, over 52 modes; the modes are those of a
+    dense solve of every eigenvalue of the same pencil. Without the tightened couplings the
+    projection count closes it again."""
+    from cases.loader import load_case
+
+    argv = ["modes", str(CASE), "--beam", "appendix_b_lossy", "--bc", "clamped,free",
+            "--model", "hsapt", "--modes", "46", "--json"]
+    code = main(argv)
+    out, err = capsys.readouterr()
+    assert code == 0, err
+    data = json.loads(out)
+    c = data["completeness"]
+    assert c["method"] == "window" and c["coupling"] == "computed, tightened" and c["complete"]
+    assert c["window_bound"] == pytest.approx(0.26, abs=0.01)
+    with monkeypatch.context() as m:
+        m.setattr(hsapt.eigen, "DENSE_LIMIT", (10 ** 6, 10 ** 6))
+        dense = hsapt.solve(load_case(CASE).beams["appendix_b_lossy"], ("clamped", "free"), 46)
+    assert dense.completeness.method == "dense-all"
+    got = np.array([m["frequency_hz"] for m in data["modes"]])
+    np.testing.assert_allclose(got, dense.frequency_hz, rtol=1e-9, atol=1e-6)
+    monkeypatch.setattr(hsapt.eigen, "tightened_couplings", lambda *a, **k: [])
+    assert main(argv) == 0
+    plain = json.loads(capsys.readouterr()[0])["completeness"]
+    assert plain["method"] == "projection" and plain["projected_modes"] == 52
 
 
 def test_kept_modes_solve_only_for_a_higher_cut():
