@@ -35,16 +35,18 @@ more modes is not the same in its last bits, so it is not reused.
 
 from __future__ import annotations
 
+import contextlib
+import contextvars
 import dataclasses
 import threading
 import time
 from collections import OrderedDict
-from typing import Any, Callable
+from typing import Any, Callable, Iterable
 
 import numpy as np
 
 __all__ = ["canonical", "SolveCache", "CACHE", "hsapt_solve", "fem_solve", "convergence_study",
-           "beam_modes"]
+           "beam_modes", "collected_warnings", "note_warnings"]
 
 
 def canonical(obj: Any) -> tuple:
@@ -195,6 +197,56 @@ class SolveCache:
 #: The process's cache (one per worker process with ``--jobs``).
 CACHE = SolveCache()
 
+#: Where the solvers' warnings of the running study go (:func:`collected_warnings`).
+_SINK: contextvars.ContextVar[list | None] = contextvars.ContextVar("solver_warnings",
+                                                                    default=None)
+
+
+@contextlib.contextmanager
+def collected_warnings():
+    """Collect the warnings of every solution the study asks for, cached or not.
+
+    The runner wraps each study in it: a solution's ``warnings`` (a mesh that cannot
+    resolve the modes asked, a negative loss factor, a list whose completeness was not
+    established) reach the report as they reach the ``modes`` command's stderr and JSON,
+    once each, named by what was solved (:func:`note_warnings`), whichever study solved
+    it first.
+
+    Examples
+    --------
+    >>> with collected_warnings() as found:
+    ...     note_warnings("HSAPT b free", ["w1", "w1", "w2"])
+    >>> found
+    ['HSAPT b free: w1', 'HSAPT b free: w2']
+    """
+    sink: list = []
+    token = _SINK.set(sink)
+    try:
+        yield sink
+    finally:
+        _SINK.reset(token)
+
+
+def note_warnings(label: str, warnings: Iterable[str]) -> None:
+    """Add ``warnings`` to the running study's (``"label: warning"``, each once); no-op
+    outside :func:`collected_warnings`."""
+    sink = _SINK.get()
+    if sink is None:
+        return
+    for w in warnings:
+        item = f"{label}: {w}"
+        if item not in sink:
+            sink.append(item)
+
+
+def _edges_text(edges) -> str:
+    return edges[0] if edges[0] == edges[1] else f"{edges[0]},{edges[1]}"
+
+
+def _noted(label: str, sol):
+    note_warnings(label, getattr(sol, "warnings", None) or ())
+    return sol
+
 
 def hsapt_solve(beam, edges, n_modes: int, *, elements: int | None = None,
                 degree: int | None = None, nodes=None):
@@ -203,8 +255,9 @@ def hsapt_solve(beam, edges, n_modes: int, *, elements: int | None = None,
 
     if nodes is not None:
         nodes = np.asarray(nodes, dtype=float)
-    return CACHE.get("hsapt.solve", hsapt.solve, beam, tuple(edges), int(n_modes),
-                     elements=elements, degree=degree, nodes=nodes)
+    sol = CACHE.get("hsapt.solve", hsapt.solve, beam, tuple(edges), int(n_modes),
+                    elements=elements, degree=degree, nodes=nodes)
+    return _noted(f"HSAPT, {beam.name} {_edges_text(edges)}, {int(n_modes)} modes", sol)
 
 
 def fem_solve(beam, edges, n_modes: int, **options):
@@ -212,7 +265,12 @@ def fem_solve(beam, edges, n_modes: int, **options):
     core, tol, all part of the key)."""
     import fem
 
-    return CACHE.get("fem.solve", fem.solve, beam, tuple(edges), int(n_modes), **options)
+    sol = CACHE.get("fem.solve", fem.solve, beam, tuple(edges), int(n_modes), **options)
+    mesh = (f"{options['nx']}x({options.get('ny_skin')}+{options.get('ny_core')}+"
+            f"{options.get('ny_skin')})" if options.get("nx") else "default mesh")
+    core = ", antiplane core" if options.get("core") == "antiplane" else ""
+    return _noted(f"FE {options.get('element', 'q9')} plane {options.get('plane', 'strain')} "
+                  f"{mesh}{core}, {beam.name} {_edges_text(edges)}, {int(n_modes)} modes", sol)
 
 
 def convergence_study(beam, edges, n_modes: int, element: str, meshes, **options):
@@ -230,4 +288,5 @@ def beam_modes(beam, edges, n_modes: int, elements: int | None = None,
     that its hits count."""
     from pfa.beams import beam_modes as bm
 
-    return CACHE.get("pfa.beam_modes", bm, beam, tuple(edges), int(n_modes), elements, degree)
+    sol = CACHE.get("pfa.beam_modes", bm, beam, tuple(edges), int(n_modes), elements, degree)
+    return _noted(f"HSAPT, {beam.name} {_edges_text(edges)}, {int(n_modes)} modes", sol)

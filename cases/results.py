@@ -63,6 +63,8 @@ class StudyResult:
     notes: list[str] = field(default_factory=list)
     seconds: float = 0.0
     error: str | None = None
+    #: what the solvers warned about while the study ran (:func:`cases.cache.collected_warnings`)
+    warnings: list[str] = field(default_factory=list)
 
     def add(self, name: str, values, labels, unit: str = "") -> None:
         self.quantities[name] = Quantity(np.asarray(values, dtype=float), list(labels), unit)

@@ -45,6 +45,7 @@ import traceback
 from dataclasses import dataclass
 from pathlib import Path
 
+from .cache import collected_warnings
 from .checks import CheckRow, GoldFile, evaluate, summarize
 from sandwich.errors import option_error
 from .limits import admit_studies, default_max_memory
@@ -105,16 +106,18 @@ def _run_study(case_path: str, study_name: str, quick: bool, figure_dir: str, en
     spec = case.sections["studies"][study_name]
     ctx = RunContext(quick=quick, figure_dir=figure_dir, engine=engine, samples=samples,
                      progress=progress)
-    try:
-        res = STUDY_TYPES[spec.type].run(case, spec, ctx)
-        extra = set(res.quantities) - STUDY_TYPES[spec.type].quantities(spec.params)
-        if extra:  # the load-time check of the case's quantity names would be wrong
-            raise RuntimeError(f"the {spec.type} study produced undeclared quantities "
-                               f"{', '.join(sorted(extra))} (StudyType.quantities)")
-    except Exception as exc:  # a failing study is a failed check, not a crash of the run
-        res = StudyResult(spec.id, spec.title, spec.description,
-                          error=f"{type(exc).__name__}: {exc}")
-        res.notes.append("Traceback:\n\n```\n" + traceback.format_exc() + "```")
+    with collected_warnings() as warned:
+        try:
+            res = STUDY_TYPES[spec.type].run(case, spec, ctx)
+            extra = set(res.quantities) - STUDY_TYPES[spec.type].quantities(spec.params)
+            if extra:  # the load-time check of the case's quantity names would be wrong
+                raise RuntimeError(f"the {spec.type} study produced undeclared quantities "
+                                   f"{', '.join(sorted(extra))} (StudyType.quantities)")
+        except Exception as exc:  # a failing study is a failed check, not a crash of the run
+            res = StudyResult(spec.id, spec.title, spec.description,
+                              error=f"{type(exc).__name__}: {exc}")
+            res.notes.append("Traceback:\n\n```\n" + traceback.format_exc() + "```")
+    res.warnings = list(warned)
     res.seconds = time.perf_counter() - t0
     return res
 

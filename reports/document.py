@@ -119,6 +119,7 @@ class StudySection:
     check_notes: dict[str, str]
     counts: dict
     seconds: float
+    warnings: list[str] = field(default_factory=list)
 
     @property
     def passing(self) -> list[CheckView]:
@@ -165,6 +166,15 @@ class Document:
     provenance_json: str
     since: dict | None = None
     trend: dict | None = None
+
+    @property
+    def warned_studies(self) -> list[StudySection]:
+        """The studies whose solvers warned (:attr:`StudySection.warnings`)."""
+        return [s for c in self.cases for s in c.studies if s.warnings]
+
+    @property
+    def warning_count(self) -> int:
+        return sum(len(s.warnings) for s in self.warned_studies)
 
     @property
     def toc(self) -> list[dict]:
@@ -273,7 +283,8 @@ def _study(res, rows) -> StudySection:
                  for f in res.figures],
         notes=list(res.notes), checks=[_view(r) for r in rows],
         check_notes={r.check: r.note for r in rows if r.note}, counts=_counts(rows),
-        seconds=float(res.seconds or 0.0))
+        seconds=float(res.seconds or 0.0),
+        warnings=[fmt.prose(w) for w in getattr(res, "warnings", None) or ()])
 
 
 def _range(rows) -> str:

@@ -57,6 +57,9 @@ def summary_dict(outcome) -> dict:
         "seconds": round(outcome.seconds, 3),
         "cases": [c.__dict__ if hasattr(c, "__dict__") else c for c in outcome.case_infos],
         "checks": [_clean(r.to_dict()) for r in outcome.rows],
+        # what the solvers warned about, by study (only the studies with any)
+        "solver_warnings": {res.study_id: list(res.warnings) for res in outcome.results
+                            if getattr(res, "warnings", None)},
         "provenance": outcome.provenance,
     }
 

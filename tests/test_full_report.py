@@ -3,8 +3,8 @@
 ``sandwich-vv run`` over every shipped case, in full mode (not ``--quick``),
 run as a user runs it (the console script, a process of its own, ``--jobs 2``),
 must give ``reports/latest/summary.json`` again: the same check ids, the same
-statuses and counts, and every computed value, reference and error identical
-or within 1e-10 relative. This is what "every solver result unchanged" means
+statuses and counts, every computed value, reference and error identical
+or within 1e-10 relative, and the same solver warnings by study. This is what "every solver result unchanged" means
 for a refactoring or a speed-up (issues 11 and 15); regenerate the committed
 report only for a deliberate change of the numbers, and say so in the commit.
 It holds in one floating-point environment (:mod:`sandwich.fpenv`): the
@@ -67,11 +67,17 @@ def differences(new: dict, old: dict) -> list[str]:
                 out.append(f"{k}: {f} {a[k].get(f)!r} (committed {b[k].get(f)!r})")
     if new["summary"] != old["summary"]:
         out.append(f"counts {new['summary']} (committed {old['summary']})")
+    warned_new, warned_old = new.get("solver_warnings", {}), old.get("solver_warnings", {})
+    for k in sorted(set(warned_new) | set(warned_old)):
+        if warned_new.get(k) != warned_old.get(k):
+            out.append(f"{k}: solver warnings {warned_new.get(k)!r} "
+                       f"(committed {warned_old.get(k)!r})")
     return out
 
 
 def test_the_comparison_finds_a_moved_value():
-    """The comparison itself: a value moved by 1e-9 relative, a status, a missing row."""
+    """The comparison itself: a value moved by 1e-9 relative, a status, a missing row, a
+    study's solver warnings."""
     old = json.loads(COMMITTED.read_text())
     new = json.loads(COMMITTED.read_text())
     row = next(c for c in new["checks"] if isinstance(c.get("computed"), float))
@@ -80,7 +86,9 @@ def test_the_comparison_finds_a_moved_value():
     row2 = new["checks"][1]
     row2["status"] = "FAIL" if row2["status"] != "FAIL" else "PASS"
     del new["checks"][2]
+    new.setdefault("solver_warnings", {})["appendix_b.fig13"] = ["FE q9 ...: a new warning"]
     found = differences(new, old)
+    assert any("appendix_b.fig13: solver warnings" in d for d in found)
     assert any(row["id"] in d and "computed" in d for d in found)
     assert any(row2["id"] in d and "status" in d for d in found)
     assert any("only in the committed report" in d for d in found)

@@ -99,6 +99,12 @@ class PowerSpectra(StudyType):
         f = p.grid.values(system, ctx.quick)
         prog = pfa.power_flow(system, f, method="progressive")
         dire = pfa.power_flow(system, f, method="direct")
+        from pfa.power import held_port_warnings
+
+        from ..cache import note_warnings
+
+        note_warnings(f"power flow of {p.system}, progressive, {f.size} frequencies",
+                      held_port_warnings(system, prog) + prog.passivity_warnings())
         keys = sorted(prog.power_w, key=lambda k: int(k[1:]))
         rel = max(float(np.max(np.abs(prog.power_w[k] - dire.power_w[k]) / np.abs(dire.power_w[k])))
                   for k in keys)

@@ -1,0 +1,74 @@
+"""The solvers' warnings reach the report: what `modes` prints on stderr for a solve, the
+report lists under the study that asked for it (summary.json's ``solver_warnings``,
+report.md, index.html), once each, whether the solve was computed or came from the
+run's cache, and a study whose solves are clean lists none."""
+
+import json
+
+from cases.cache import CACHE, collected_warnings, note_warnings
+
+from _cli_common import STIFF, one_study_case
+
+
+def shapes_study(name: str, mesh: str, modes: int = 6) -> str:
+    return f"""
+[studies.{name}]
+type = "mode_shapes"
+beam = "appendix_b"
+bc = "free"
+modes = {modes}
+fem = {{ element = "q9", plane = "strain", mesh = {mesh}, quick_mesh = {mesh} }}
+
+[[studies.{name}.checks]]
+id = "mac_flexural"
+quantity = "mac.w_flexural"
+reference = 1.0
+reference_kind = "cross-model"
+tolerance = {{ min = 0.5 }}
+"""
+
+
+def test_a_coarse_mesh_is_named_in_the_report_of_each_study_that_solved_it(tmp_path, cli,
+                                                                          monkeypatch):
+    """Two studies on the same deliberately coarse mesh (30 x (1+2+1) for 6 modes: too few
+    elements per half-wavelength and through the core), the second served by the cache,
+    and an HSAPT study: the first two list the mesh's warnings, each once and named by
+    the mesh, beam and edges; the third lists none. (The shapes figures, three quarters of
+    the run's time and drawn by the report tests, are left empty here.)"""
+    import reports.modal_figures
+
+    monkeypatch.setattr(reports.modal_figures, "render",
+                        lambda kind, path, data: open(path, "wb").close())
+    CACHE.clear()
+    case = one_study_case(tmp_path, STIFF + shapes_study("coarse", "[30, 1, 2]")
+                          + shapes_study("again", "[30, 1, 2]"), name="warned")
+    out = tmp_path / "rep"
+    code, stdout, err = cli("run", case, "--quick", "--out", out, "--no-progress", "--no-db")
+    assert code == 0, stdout + err
+    warned = json.loads((out / "summary.json").read_text())["solver_warnings"]
+    assert sorted(warned) == ["warned.again", "warned.coarse"]
+    assert warned["warned.again"] == warned["warned.coarse"]
+    label = "FE q9 plane strain 30x(1+2+1), appendix_b free, 12 modes: "
+    assert all(w.startswith(label) for w in warned["warned.coarse"]), warned
+    text = [w[len(label):] for w in warned["warned.coarse"]]
+    assert len(set(text)) == len(text)
+    assert any("elements per half-wavelength" in w and "--nx" in w for w in text), text
+    assert any("through the core" in w and "--ny-core" in w for w in text), text
+    md = (out / "report.md").read_text()
+    n = len(text)
+    assert f"{2 * n} solver warnings in 2 studies" in md
+    assert md.count(f"Solver warnings ({n};") == 2
+    assert all(f"- {w}" in md for w in warned["warned.coarse"])
+    html = (out / "index.html").read_text()
+    assert html.count(f"<summary>Solver warnings: {n}</summary>") == 2
+
+
+def test_collected_warnings_are_the_running_studys_only():
+    """Outside a collection a note goes nowhere; nested collections keep their own."""
+    note_warnings("HSAPT x free", ["dropped"])
+    with collected_warnings() as outer:
+        note_warnings("a", ["w"])
+        with collected_warnings() as inner:
+            note_warnings("b", ["v", "v"])
+        note_warnings("a", ["w", "u"])
+    assert outer == ["a: w", "a: u"] and inner == ["b: v"]
