@@ -8,6 +8,39 @@ import json
 from cases.cache import CACHE, collected_warnings, note_warnings
 
 from _cli_common import STIFF, one_study_case
+from test_pfa_cli import COMPLEX_MODE_RAFT
+
+#: COMPLEX_MODE_RAFT's raft on an isolator on a second such beam, and a Fig. 5 study of it.
+CHAIN = COMPLEX_MODE_RAFT.replace(
+    'inputs = { skin = "top", x = [0.0] }\n',
+    'inputs = { skin = "top", x = [0.0] }\noutputs = { skin = "bottom", x = [0.125] }\n', 1) + """
+[[systems.chain.stages]]
+kind = "isolators"
+name = "lower"
+count = 1
+stiffness = 1000.0
+mass = 1.0
+loss_factor = 0.25
+[[systems.chain.stages]]
+kind = "beam"
+name = "base"
+beam = "raft"
+edges = "free"
+inputs = { skin = "top", x = [0.125] }
+
+[studies.spectra]
+type = "power_spectra"
+system = "chain"
+frequencies = { points = 40, quick_points = 40 }
+full_model_frequencies = { points = 20, quick_points = 20 }
+
+[[studies.spectra.checks]]
+id = "progressive_vs_direct"
+quantity = "progressive_vs_direct.max_rel"
+reference = 0.0
+reference_kind = "cross-model"
+tolerance = { abs = 1e-9 }
+"""
 
 
 def shapes_study(name: str, mesh: str, modes: int = 6) -> str:
@@ -72,3 +105,20 @@ def test_collected_warnings_are_the_running_studys_only():
             note_warnings("b", ["v", "v"])
         note_warnings("a", ["w", "u"])
     assert outer == ["a: w", "a: u"] and inner == ["b: v"]
+
+
+def test_a_beam_that_gives_out_power_is_named_in_the_power_studys_report(tmp_path, cli):
+    """The raft of tests/test_pfa_cli.py whose 6-mode mobility is not passive (complex
+    modes), in a Fig. 5 study: the report lists the warning ``sandwich-vv power`` prints."""
+    case = tmp_path / "chain.toml"
+    case.write_text(CHAIN)
+    code, stdout, err = cli("power", case, "--json")
+    assert code == 0, err
+    printed = json.loads(stdout)["warnings"]
+    assert printed and printed[0].startswith("S3 (raft) gives out more power")
+    out = tmp_path / "rep"
+    code, stdout, err = cli("run", case, "--out", out, "--no-progress", "--no-db")
+    assert code == 0, stdout + err
+    warned = json.loads((out / "summary.json").read_text())["solver_warnings"]
+    assert warned == {"chain.spectra": [f"power flow of chain, progressive, 40 frequencies: {w}"
+                                        for w in printed]}

@@ -255,8 +255,18 @@ class PowerClaims(StudyType):
                                       note="Each claim's pass/fail is the check below with the same "
                                            "name; the thresholds are declared in the case file."))
         f = studies.frequencies_hz
+        from pfa.power import held_port_warnings
+
+        from ..cache import note_warnings
+
+        note_warnings(f"power flow of {p.system}, {studies.method}, {f.size} frequencies",
+                      held_port_warnings(system, studies.reference)
+                      + studies.reference.passivity_warnings())
         for sname, sspec in STUDIES.items():
             s = studies[sname]
+            for label, r in zip(s.labels, s.results):
+                note_warnings(f"power flow of {p.system}, {s.title}: {label}",
+                              r.passivity_warnings())
             path, relp = ctx.figure_path(f"{spec.name}_{sname}.png")
             spectra_plot(path, f, s.spectra("P5"), title=f"{s.title}: P5")
             res.figures.append(ResultFigure(s.title, relp, f"Power into the base, P5. Varied: "
