@@ -45,6 +45,8 @@ from typing import Any, Callable, Iterable
 
 import numpy as np
 
+from sandwich.model import edges_text
+
 __all__ = ["canonical", "SolveCache", "CACHE", "hsapt_solve", "fem_solve", "convergence_study",
            "beam_modes", "collected_warnings", "note_warnings"]
 
@@ -239,10 +241,6 @@ def note_warnings(label: str, warnings: Iterable[str]) -> None:
             sink.append(item)
 
 
-def _edges_text(edges) -> str:
-    return edges[0] if edges[0] == edges[1] else f"{edges[0]},{edges[1]}"
-
-
 def _noted(label: str, sol):
     note_warnings(label, getattr(sol, "warnings", None) or ())
     return sol
@@ -257,7 +255,7 @@ def hsapt_solve(beam, edges, n_modes: int, *, elements: int | None = None,
         nodes = np.asarray(nodes, dtype=float)
     sol = CACHE.get("hsapt.solve", hsapt.solve, beam, tuple(edges), int(n_modes),
                     elements=elements, degree=degree, nodes=nodes)
-    return _noted(f"HSAPT, {beam.name} {_edges_text(edges)}, {int(n_modes)} modes", sol)
+    return _noted(f"HSAPT, {beam.name} {edges_text(edges)}, {int(n_modes)} modes", sol)
 
 
 def fem_solve(beam, edges, n_modes: int, **options):
@@ -270,7 +268,7 @@ def fem_solve(beam, edges, n_modes: int, **options):
             f"{options.get('ny_skin')})" if options.get("nx") else "default mesh")
     core = ", antiplane core" if options.get("core") == "antiplane" else ""
     return _noted(f"FE {options.get('element', 'q9')} plane {options.get('plane', 'strain')} "
-                  f"{mesh}{core}, {beam.name} {_edges_text(edges)}, {int(n_modes)} modes", sol)
+                  f"{mesh}{core}, {beam.name} {edges_text(edges)}, {int(n_modes)} modes", sol)
 
 
 def convergence_study(beam, edges, n_modes: int, element: str, meshes, **options):
@@ -289,4 +287,4 @@ def beam_modes(beam, edges, n_modes: int, elements: int | None = None,
     from pfa.beams import beam_modes as bm
 
     sol = CACHE.get("pfa.beam_modes", bm, beam, tuple(edges), int(n_modes), elements, degree)
-    return _noted(f"HSAPT, {beam.name} {_edges_text(edges)}, {int(n_modes)} modes", sol)
+    return _noted(f"HSAPT, {beam.name} {edges_text(edges)}, {int(n_modes)} modes", sol)

@@ -17,6 +17,7 @@ __all__ = [
     "Beam",
     "EDGE_CONDITIONS",
     "parse_edges",
+    "edges_text",
 ]
 
 #: The edge conditions every beam model understands, per end.
@@ -179,3 +180,12 @@ def parse_edges(text: str) -> tuple[str, str]:
             raise ValueError(
                 f"unknown edge condition {p!r}; choose from {', '.join(EDGE_CONDITIONS)}")
     return parts[0], parts[1]
+
+
+def edges_text(edges: tuple[str, str]) -> str:
+    """The edge pair as :func:`parse_edges` reads it (and ``--bc`` takes it).
+
+    >>> edges_text(("free", "free")), edges_text(("clamped", "free"))
+    ('free', 'clamped,free')
+    """
+    return edges[0] if edges[0] == edges[1] else f"{edges[0]},{edges[1]}"

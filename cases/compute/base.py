@@ -8,7 +8,7 @@ from typing import Any
 import numpy as np
 
 from ..loader import Case
-from sandwich.model import parse_edges
+from sandwich.model import edges_text, parse_edges  # noqa: F401 (edges_text: the study types')
 from ..results import RunContext, StudyResult
 from ..schema import Table
 
@@ -66,8 +66,3 @@ def label_modes(kinds: list[str], prefix: str = "mode") -> list[str]:
 
 def nan_if_none(values) -> np.ndarray:
     return np.array([math.nan if v is None else float(v) for v in values])
-
-
-def edges_text(edges: tuple[str, str]) -> str:
-    return edges[0] if edges[0] == edges[1] else f"{edges[0]},{edges[1]}"
-
