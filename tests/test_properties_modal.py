@@ -160,7 +160,7 @@ def test_the_sparse_lossy_list_is_the_dense_solves(beam, edges, n):
     finally:
         hsapt.eigen.DENSE_LIMIT = saved
     c = sparse.completeness
-    event(c.method)
+    event(c.method + (", tightened" if "tightened" in str(c.detail.get("coupling")) else ""))
     r = rigid_count(edges)
     for more in (3, 2, 1, 0):  # past the count, as far as the mesh has modes
         try:
@@ -197,7 +197,7 @@ def test_the_fe_lossy_count_is_dense_eigs(beam, edges, n):
     finally:
         fem.eigen.DENSE_FALLBACK = saved
     c = sol.completeness
-    event(c.method)
+    event(c.method + (", tightened" if "tightened" in str(c.detail.get("coupling")) else ""))
     assume(c.method != "none")  # (completeness not shown: a warning, tested elsewhere)
     K, M = sol.matrices.total_stiffness(), sol.matrices.total_mass()
     free = np.setdiff1d(np.arange(K.shape[0]), fem.solver.held_dofs(sol.matrices, tuple(edges)))
