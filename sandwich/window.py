@@ -71,7 +71,9 @@ whose weight varies slowly across the window. For any ``alpha >= 0``
     Gamma_alpha = X + alpha mu Y + beta Z >= E E^T
 
 when ``alpha mu / t^2 + beta / (lambda - sigma) >= 2 / t`` for every ``0 <= lambda <=
-a``, ``t = mu - lambda`` (above ``b`` every term of ``Gamma_alpha`` adds to ``A``); the
+a``, ``t = mu - lambda``: a mode below ``a`` enters ``X`` with ``-1 / t`` and must enter
+``Gamma_alpha`` with at least ``1 / t``; a mode above ``b`` enters ``X`` with its own
+``1 / (lambda - mu)``, and ``Y`` and ``Z`` only add to it. The
 least such ``beta`` is the maximum of a concave quadratic in ``1 / t``
 (:func:`below_weight`), and ``alpha = 2`` gives ``beta = 0``, ``Gamma`` itself. When the
 bound with ``Gamma`` fails, :func:`window_count` takes at every point of the segment
