@@ -109,7 +109,13 @@ def test_collected_warnings_are_the_running_studys_only():
 
 def test_a_beam_that_gives_out_power_is_named_in_the_power_studys_report(tmp_path, cli):
     """The raft of tests/test_pfa_cli.py whose 6-mode mobility is not passive (complex
-    modes), in a Fig. 5 study: the report lists the warning ``sandwich-vv power`` prints."""
+    modes), in a Fig. 5 study: the report lists the warnings ``sandwich-vv power`` prints,
+    and those ``sandwich-vv modes`` prints for its beams' 6 modes (a loss factor of
+    -4.6e-18, round-off, on the raft)."""
+    from pfa.beams import beam_modes
+
+    from cases.loader import load_case
+
     case = tmp_path / "chain.toml"
     case.write_text(CHAIN)
     code, stdout, err = cli("power", case, "--json")
@@ -120,5 +126,9 @@ def test_a_beam_that_gives_out_power_is_named_in_the_power_studys_report(tmp_pat
     code, stdout, err = cli("run", case, "--out", out, "--no-progress", "--no-db")
     assert code == 0, stdout + err
     warned = json.loads((out / "summary.json").read_text())["solver_warnings"]
-    assert warned == {"chain.spectra": [f"power flow of chain, progressive, 40 frequencies: {w}"
-                                        for w in printed]}
+    raft = load_case(case).beams["raft"]
+    modal = beam_modes(raft, ("free", "free"), 6).warnings
+    assert modal and "negative loss factor" in modal[0]
+    assert warned == {"chain.spectra": [f"HSAPT, raft free, 6 modes: {w}" for w in modal]
+                      + [f"power flow of chain, progressive, 40 frequencies: {w}"
+                         for w in printed]}

@@ -52,6 +52,21 @@ def _bands(first_elastic_hz: float, f: np.ndarray) -> dict:
             "below_raft_mode": (float(f[0]), first_elastic_hz)}
 
 
+def _note_power_warnings(system, result, label: str) -> None:
+    """What ``sandwich-vv power`` warns about for ``result`` (ports that do not move, a beam
+    that gives out power), and its beams' modal solutions' own warnings, into the running
+    study's (:func:`cases.cache.note_warnings`; the modes come from the solve's cache)."""
+    from pfa.power import held_port_warnings
+
+    from ..cache import beam_modes, note_warnings
+
+    for s in system.stages:
+        n = (result.n_modes or {}).get(s.name)
+        if s.kind == "beam" and n:
+            beam_modes(s.beam, s.edges, n)  # (notes the solution's warnings)
+    note_warnings(label, held_port_warnings(system, result) + result.passivity_warnings())
+
+
 # ====================================================================== Fig 5
 @dataclass(frozen=True)
 class SpectraParams:
@@ -99,12 +114,8 @@ class PowerSpectra(StudyType):
         f = p.grid.values(system, ctx.quick)
         prog = pfa.power_flow(system, f, method="progressive")
         dire = pfa.power_flow(system, f, method="direct")
-        from pfa.power import held_port_warnings
-
-        from ..cache import note_warnings
-
-        note_warnings(f"power flow of {p.system}, progressive, {f.size} frequencies",
-                      held_port_warnings(system, prog) + prog.passivity_warnings())
+        _note_power_warnings(system, prog, f"power flow of {p.system}, progressive, "
+                                           f"{f.size} frequencies")
         keys = sorted(prog.power_w, key=lambda k: int(k[1:]))
         rel = max(float(np.max(np.abs(prog.power_w[k] - dire.power_w[k]) / np.abs(dire.power_w[k])))
                   for k in keys)
@@ -255,13 +266,10 @@ class PowerClaims(StudyType):
                                       note="Each claim's pass/fail is the check below with the same "
                                            "name; the thresholds are declared in the case file."))
         f = studies.frequencies_hz
-        from pfa.power import held_port_warnings
-
         from ..cache import note_warnings
 
-        note_warnings(f"power flow of {p.system}, {studies.method}, {f.size} frequencies",
-                      held_port_warnings(system, studies.reference)
-                      + studies.reference.passivity_warnings())
+        _note_power_warnings(system, studies.reference, f"power flow of {p.system}, "
+                                                        f"{studies.method}, {f.size} frequencies")
         for sname, sspec in STUDIES.items():
             s = studies[sname]
             for label, r in zip(s.labels, s.results):
