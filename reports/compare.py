@@ -17,6 +17,7 @@ dict, and ``cases.history.trend``'s for the sparklines).
 
 from __future__ import annotations
 
+import functools
 import json
 import math
 import os
@@ -102,7 +103,10 @@ def _last_or_none(values):
     return values[-1] if values else None
 
 
+@functools.cache
 def _env(autoescape: bool) -> Environment:
+    """The templates' environment, made once a process: it compiles each template
+    once (a fresh environment compiled it again at every page, 20-45 ms a page)."""
     env = Environment(loader=PackageLoader("reports", "templates"), autoescape=autoescape,
                       undefined=StrictUndefined, trim_blocks=True, lstrip_blocks=True,
                       keep_trailing_newline=True)

@@ -9,6 +9,7 @@ templates ``report.html.j2`` and ``report.md.j2``.
 from __future__ import annotations
 
 import base64
+import functools
 import json
 import math
 import re
@@ -124,7 +125,10 @@ def _slug(s: str) -> str:
 
 
 # ------------------------------------------------------------------ the report pages
+@functools.cache
 def _env(autoescape: bool) -> Environment:
+    """The templates' environment, made once a process: it compiles each template
+    once (a fresh environment compiled it again at every page, 20-45 ms a page)."""
     env = Environment(loader=PackageLoader("reports", "templates"), autoescape=autoescape,
                       undefined=StrictUndefined, trim_blocks=True, lstrip_blocks=True,
                       keep_trailing_newline=True)

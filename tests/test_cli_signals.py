@@ -70,9 +70,11 @@ def previous_report(tmp_path: Path) -> Path:
 
 @pytest.mark.parametrize("sig, status, jobs, group", [
     (signal.SIGTERM, 143, "1", False),
-    (signal.SIGINT, 130, "1", False),
-    (signal.SIGTERM, 143, "2", False),
-    (signal.SIGINT, 130, "2", True),   # Ctrl-C in a terminal: the whole process group
+    # the other three in the slow tier (which CI runs): 1.5-3 s each of real runs
+    pytest.param(signal.SIGINT, 130, "1", False, marks=pytest.mark.slow),
+    pytest.param(signal.SIGTERM, 143, "2", False, marks=pytest.mark.slow),
+    # Ctrl-C in a terminal: the whole process group
+    pytest.param(signal.SIGINT, 130, "2", True, marks=pytest.mark.slow),
 ])
 def test_run_interrupted_keeps_the_previous_report(tmp_path, sig, status, jobs, group):
     rep = previous_report(tmp_path)

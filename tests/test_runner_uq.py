@@ -261,6 +261,7 @@ def _session_members(sid: int) -> list[int]:
     return found
 
 
+@pytest.mark.slow   # a real run on a real local cluster, interrupted: 4-6 s each
 @pytest.mark.parametrize("sig, status, group", [("SIGTERM", 143, False), ("SIGINT", 130, True)])
 def test_an_interrupted_jobs_2_run_leaves_no_dask_worker(tmp_path, sig, status, group):
     """The engine's worker processes (dask spawns them: their command lines do not name

@@ -20,7 +20,8 @@ from cases.loader import CASES_DIR
 from cases.uq import Engine
 from cases.uq.study import run_monte_carlo, run_sweep
 
-pytestmark = pytest.mark.cluster
+# real processes (a scheduler, workers started, one killed): the slow tier, which CI runs
+pytestmark = [pytest.mark.cluster, pytest.mark.slow]
 
 _ENV = {**os.environ, "OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1",
         "MKL_NUM_THREADS": "1", "PYTHONUNBUFFERED": "1"}
