@@ -132,3 +132,82 @@ def test_a_beam_that_gives_out_power_is_named_in_the_power_studys_report(tmp_pat
     assert warned == {"chain.spectra": [f"HSAPT, raft free, 6 modes: {w}" for w in modal]
                       + [f"power flow of chain, progressive, 40 frequencies: {w}"
                          for w in printed]}
+
+
+#: COMPLEX_MODE_RAFT with a sweep of its isolator's stiffness: two points, one eigenproblem.
+SWEPT = COMPLEX_MODE_RAFT.replace(
+    'inputs = { skin = "top", x = [0.0] }\n',
+    'inputs = { skin = "top", x = [0.0] }\noutputs = { skin = "bottom", x = [0.125] }\n', 1) + """
+[studies.k]
+type = "sweep"
+combine = "product"
+[[studies.k.parameters]]
+path = "systems.chain.stages[1].stiffness"
+name = "K"
+scale = [0.5, 2.0]
+[[studies.k.quantities]]
+kind = "band_power"
+system = "chain"
+powers = ["P3"]
+bands = [[1.0, 2000.0]]
+frequencies = { points = 40, quick_points = 40 }
+[[studies.k.checks]]
+id = "passive"
+quantity = "P3_band_1_2000"
+reference = 0.0
+reference_kind = "closed-form"
+tolerance = { min = 0.0 }
+"""
+
+
+def _swept_warnings(tmp_path, cli, jobs: str) -> tuple[dict, list[str]]:
+    from pfa.beams import beam_modes
+
+    from cases.loader import load_case
+
+    case = tmp_path / "swept.toml"
+    case.write_text(SWEPT)
+    out = tmp_path / f"rep{jobs}"
+    code, stdout, err = cli("run", case, "--out", out, "--no-progress", "--no-db",
+                            "--jobs", jobs)
+    assert code == 0, stdout + err
+    modal = beam_modes(load_case(case).beams["raft"], ("free", "free"), 6).warnings
+    return json.loads((out / "summary.json").read_text())["solver_warnings"], list(modal)
+
+
+def test_a_sweeps_points_name_the_beam_that_warned(tmp_path, cli):
+    """The two points of a sweep of the isolator share the raft's eigenproblem, whose 6
+    modes carry a loss factor of -4.6e-18 (round-off): the sweep's report lists that
+    warning once, named by the beam and by the points that solved it (in the runner's
+    process, --jobs 1)."""
+    warned, modal = _swept_warnings(tmp_path, cli, "1")
+    assert modal and "negative loss factor" in modal[0]
+    label = "HSAPT, raft free, 6 modes, at point 0 of studies.k and 1 more point: "
+    assert warned == {"swept.k": [label + w for w in modal]}
+
+
+def test_the_points_warnings_come_back_from_the_cluster_too(tmp_path, cli):
+    """The same at --jobs 2, where the points run on the run's LocalCluster and only the
+    warnings' text comes back from the workers."""
+    warned, modal = _swept_warnings(tmp_path, cli, "2")
+    label = "HSAPT, raft free, 6 modes, at point 0 of studies.k and 1 more point: "
+    assert warned == {"swept.k": [label + w for w in modal]}
+
+
+def test_warned_eigenproblems_past_the_limit_are_counted_not_listed():
+    """Twelve warned eigenproblems: ten listed, each with its points; one line counts the
+    other two and their points."""
+    from types import SimpleNamespace
+
+    from cases.compute.uq import MAX_WARNED_PROBLEMS, _note_point_warnings
+
+    problems = [{"beam": f"b{i}", "edges": ["clamped", "free"], "n_modes": 4,
+                 "points": [f"sample {i} of studies.mc"] + ([f"sample {i + 20} of studies.mc"]
+                                                            if i >= 10 else []),
+                 "warnings": [f"w{i}"]} for i in range(12)]
+    with collected_warnings() as found:
+        _note_point_warnings(SimpleNamespace(provenance={"run": {"warnings": problems}}))
+    assert MAX_WARNED_PROBLEMS == 10 and len(found) == 11
+    assert found[0] == "HSAPT, b0 clamped,free, 4 modes, at sample 0 of studies.mc: w0"
+    assert found[-1] == ("HSAPT: 2 more eigenproblems of the study's points warned too "
+                         "(at 4 points), not listed here")

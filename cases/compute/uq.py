@@ -145,6 +145,7 @@ class Sweep(StudyType):
             if own:
                 eng.close()
         _add_quantities(res, out)
+        _note_point_warnings(out)
         res.tables.append(ResultTable("The sweep's points and outputs", out.points,
                                       f"{spec.name}_points",
                                       note="One row per point; units: " + _units(out) + "."))
@@ -182,6 +183,7 @@ class MonteCarlo(StudyType):
             if own:
                 eng.close()
         _add_quantities(res, out)
+        _note_point_warnings(out)
         n = out.provenance["design"]["samples"]
         res.add(SAMPLES_QUANTITY, [n], ["design"])
         res.tables.append(ResultTable("Statistics of the parameters and the outputs",
@@ -207,6 +209,33 @@ class MonteCarlo(StudyType):
                              f"values recorded at that N differ at this one.")
         res.notes.append(_engine_note(out.provenance))
         return res
+
+
+#: Warned eigenproblems of a study listed one by one in its report; the rest in one line.
+MAX_WARNED_PROBLEMS = 10
+
+
+def _note_point_warnings(out) -> None:
+    """The warnings of the eigenproblems the study's points solved (what ``sandwich-vv
+    modes`` prints for those beams), into the study's list (:func:`cases.cache.note_warnings`):
+    each warned eigenproblem named by its beam, edges and number of modes and by the
+    points that used it, up to :data:`MAX_WARNED_PROBLEMS`; the count of the others."""
+    from sandwich.model import edges_text
+
+    from ..cache import note_warnings
+
+    warned = out.provenance.get("run", {}).get("warnings") or []
+    for p in warned[:MAX_WARNED_PROBLEMS]:
+        pts = p["points"]
+        where = pts[0] + (f" and {len(pts) - 1} more point{'s' if len(pts) > 2 else ''}"
+                          if len(pts) > 1 else "")
+        note_warnings(f"HSAPT, {p['beam']} {edges_text(p['edges'])}, {p['n_modes']} modes, at "
+                      f"{where}", p["warnings"])
+    rest = warned[MAX_WARNED_PROBLEMS:]
+    if rest:
+        n_pts = len({x for p in rest for x in p["points"]})
+        note_warnings("HSAPT", [f"{len(rest)} more eigenproblems of the study's points warned "
+                                f"too (at {n_pts} points), not listed here"])
 
 
 def _units(out) -> str:

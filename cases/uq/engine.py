@@ -112,10 +112,28 @@ def _modes_task(beam, edges, n_modes: int, requests: tuple):
     return solve_modes(beam, edges, n_modes, requests)
 
 
+def _warnings_task(summary) -> tuple[str, ...]:
+    """The warnings of an eigenproblem's solution (a task on its result: only the text
+    comes back)."""
+    return tuple(summary.warnings)
+
+
 def _point_task(model, quantities, modes: dict, quick: bool) -> dict:
     """The task of one point."""
     _single_threaded_worker()
     return evaluate(model, quantities, modes, quick)
+
+
+def _warned_problems(tasks: dict, point_keys: list[dict], labels: list[str],
+                     warned: dict) -> list[dict]:
+    """The eigenproblems whose solutions warned, each with the points that used it."""
+    users: dict[str, list[str]] = {}
+    for label, keys in zip(labels, point_keys):
+        for tk in keys.values():
+            if warned.get(tk) and label not in users.get(tk, ()):
+                users.setdefault(tk, []).append(label)
+    return [{"beam": tasks[tk][0].name, "edges": list(tasks[tk][1]), "n_modes": int(tasks[tk][2]),
+             "points": pts, "warnings": list(warned[tk])} for tk, pts in users.items()]
 
 
 class Engine:
@@ -282,7 +300,10 @@ class Engine:
         """Every point's quantities (``name -> value``), in the jobs' order.
 
         Returns the results and statistics of the run: points, distinct
-        eigenproblems solved, and the seconds it took.
+        eigenproblems solved, the seconds it took, and ``warnings``: each eigenproblem
+        whose solution warned (:attr:`ModeSummary.warnings`), as ``{"beam", "edges",
+        "n_modes", "points"`` (the labels of the points that used it)``, "warnings"}``, in
+        the order of their first point.
         """
         t0 = time.perf_counter()
         n = len(jobs)
@@ -308,6 +329,7 @@ class Engine:
                     return evaluate(jobs[i].model, jobs[i].quantities, modes, jobs[i].quick)
 
                 results = _inline(one, n, labels, progress)
+            warned = {tk: ms.warnings for tk, ms in cache.items()}
         else:
             c = self.client
             mode_futs = {tk: c.submit(_modes_task, *args, key=tk, pure=False, retries=self.retries)
@@ -320,9 +342,15 @@ class Engine:
                          key=[f"uq-point-{run}-{i}" for i in range(n)], pure=False,
                          retries=self.retries)
             results = self._gather(futs, labels, progress)
-            del mode_futs
+            keys = list(mode_futs)
+            warn_futs = c.map(_warnings_task, [mode_futs[tk] for tk in keys],
+                              key=[f"uq-warnings-{run}-{i}" for i in range(len(keys))],
+                              pure=False, retries=self.retries)
+            warned = dict(zip(keys, c.gather(warn_futs)))
+            del mode_futs, warn_futs
         stats = {"points": n, "eigenproblems": len(tasks),
-                 "seconds": time.perf_counter() - t0}
+                 "seconds": time.perf_counter() - t0,
+                 "warnings": _warned_problems(tasks, point_keys, labels, warned)}
         return results, stats
 
     def _gather(self, futs: list, labels: list[str], progress: Progress | None,

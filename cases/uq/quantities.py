@@ -141,11 +141,14 @@ class MassQuantity:
 @dataclass(frozen=True)
 class ModeSummary:
     """What a point needs of a beam's modes: eigenvalues [rad^2/s^2], kinds,
-    and mode shapes at the requested ports, ``fields[(field, x)]`` (n_modes, len(x))."""
+    and mode shapes at the requested ports, ``fields[(field, x)]`` (n_modes, len(x)); and
+    the solution's warnings (what ``sandwich-vv modes`` prints on stderr for that beam:
+    a negative loss factor, completeness not established), which the study's report lists."""
 
     eigenvalues: np.ndarray
     kinds: tuple[str, ...]
     fields: dict
+    warnings: tuple[str, ...] = ()
 
 
 def mode_key(beam, edges, n_modes: int) -> str:
@@ -189,7 +192,8 @@ def solve_modes(beam, edges, n_modes: int, requests: tuple = ()) -> ModeSummary:
     sol = solve(beam, tuple(edges), int(n_modes))
     fields = {(name, tuple(x)): sol.field(name, np.asarray(x, dtype=float))
               for name, x in requests}
-    return ModeSummary(np.asarray(sol.eigenvalues), tuple(sol.kinds), fields)
+    return ModeSummary(np.asarray(sol.eigenvalues), tuple(sol.kinds), fields,
+                       tuple(sol.warnings or ()))
 
 
 # ================================================================ evaluation
