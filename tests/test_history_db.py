@@ -119,7 +119,7 @@ def test_the_schema_is_migrated_once_to_the_head_revision(dbfile):
 
     with open_history(dbfile) as h, h.engine.connect() as conn:
         ctx = MigrationContext.configure(conn)
-        assert ctx.get_current_heads() == ("0001",)
+        assert ctx.get_current_heads() == ("0002",)
         assert compare_metadata(ctx, hdb.metadata) == []  # the migration builds the schema
     record_run(summary([row("f[1]")]), db=dbfile)
     with open_history(dbfile) as h:  # opening again keeps the data

@@ -64,6 +64,7 @@ def url(server):
 def test_record_and_query_on_postgresql(url):
     run_id = record_run(LATEST, db=url, study_seconds={"appendix_b.fig13": 0.5})
     s = summary([row("f[1]", computed=[1.0, 2.0], error=None), row("g[1]", "FAIL")])
+    s["solver_warnings"] = {"beam.modes": ["mode 3 (1e+03 Hz) has a negative loss factor"]}
     record_run(s, db=url)
     with open_history(url) as h:
         assert h.engine.dialect.name == "postgresql"
@@ -75,6 +76,9 @@ def test_record_and_query_on_postgresql(url):
         rows = {r["id"]: r for r in hdb.run_checks(h, 2)}
         assert rows["beam.modes.f[1]"]["computed"] == [1.0, 2.0]
         assert hdb.resolve_run(h, "last~1", "OLD") == run_id
+        # the revision 0002 column: a report of before it (None) and one with warnings
+        assert hdb.run_info(h, run_id)["solver_warnings"] is None
+        assert hdb.run_info(h, 2)["solver_warnings"] == s["solver_warnings"]
 
 
 def test_commands_against_a_postgresql_url(url, capsys):

@@ -41,9 +41,10 @@ from . import DEFAULT_DRIFT
 from .db import (History, HistoryError, NoHistoryError, checks, load_report_dir, open_history,
                  previous_run_id, resolve_run, run_checks, run_info, runs,
                  validate_checks, check_dict)
+from .changes import provenance_changes, solver_warning_changes
 from .queries import _REF, _read
 
-__all__ = ["compare", "load_side", "since_last_run", "since_previous", "headline_check_ids",
+__all__ = ["compare", "solver_warning_changes", "load_side", "since_last_run", "since_previous", "headline_check_ids",
            "HEADLINE_CHECKS", "trend", "is_run_ref", "DEFAULT_DRIFT",
            "FORMAT", "tolerance_scale"]
 
@@ -70,7 +71,8 @@ def _side_from_dir(path: Path, key: str) -> dict:
     rows = validate_checks(summary.get("checks"), key)
     return {"label": str(path), "run_id": None, "source": str(path),
             "quick": summary.get("quick"), "seconds": summary.get("seconds"),
-            "provenance": prov, "counts": _counts_of(rows), "checks": rows}
+            "provenance": prov, "counts": _counts_of(rows), "checks": rows,
+            "solver_warnings": summary.get("solver_warnings")}
 
 
 def side_from_run(history: History, run_id: int) -> dict:
@@ -83,7 +85,7 @@ def side_from_run(history: History, run_id: int) -> dict:
     return {"label": f"run {run_id}", "run_id": run_id, "source": info["source"],
             "quick": info["quick"], "seconds": info["seconds"], "provenance": prov,
             "counts": info["counts"], "study_seconds": info["study_seconds"],
-            "checks": run_checks(history, run_id)}
+            "checks": run_checks(history, run_id), "solver_warnings": info["solver_warnings"]}
 
 
 def load_side(ref: str | os.PathLike, *, db=None, key: str = "OLD") -> dict:
@@ -270,23 +272,6 @@ def _check_changes(old_rows: list[dict], new_rows: list[dict], drift: float) -> 
     return changed, unchanged
 
 
-def _flat_provenance(side: dict) -> dict:
-    prov = side.get("provenance") or {}
-    out = {"git_commit": prov.get("git_commit"), "git_dirty": prov.get("git_dirty"),
-           "quick": side.get("quick"), "python": prov.get("python")}
-    for group in ("packages", "machine"):
-        for k, v in sorted((prov.get(group) or {}).items()):
-            out[f"{group}.{k}"] = v
-    return out
-
-
-def provenance_changes(old: dict, new: dict) -> list[dict]:
-    """The provenance fields (commit, versions, machine, quick) that differ between two sides."""
-    a, b = _flat_provenance(old), _flat_provenance(new)
-    return [{"field": k, "old": a.get(k), "new": b.get(k)}
-            for k in list(a) + [k for k in b if k not in a] if a.get(k) != b.get(k)]
-
-
 def _header(side: dict) -> dict:
     prov = side.get("provenance") or {}
     return {"label": side["label"], "run_id": side.get("run_id"), "source": side.get("source"),
@@ -316,7 +301,10 @@ def compare(old: dict, new: dict, *, drift: float = DEFAULT_DRIFT) -> dict:
         ``new_status``, ``old_computed``, ``new_computed``, ``old_error``,
         ``new_error``, ``moved`` ...), ``regressions`` (their number),
         ``counts`` (per kind, and ``unchanged``), ``provenance`` (fields that
-        differ) and ``warnings``.
+        differ), ``warnings`` (notes on the comparison itself) and
+        ``solver_warnings``: ``{"new": [...], "gone": [...]}``, each a ``{"study",
+        "text"}``, the solvers' warnings that appeared and disappeared (None when a side
+        did not record them: a run recorded before they were).
     """
     changed, unchanged = _check_changes(old["checks"], new["checks"], drift)
     counts = {k: sum(e["kind"] == k for e in changed) for k in _COUNT_KINDS}
@@ -324,9 +312,16 @@ def compare(old: dict, new: dict, *, drift: float = DEFAULT_DRIFT) -> dict:
     warnings = []
     if old.get("quick") != new.get("quick"):
         warnings.append("one run is quick, the other full: their meshes and grids differ")
+    solver = solver_warning_changes(old.get("solver_warnings"), new.get("solver_warnings"))
+    recorded = [side.get("solver_warnings") is not None for side in (old, new)]
+    if any(recorded) and not all(recorded):   # (neither: there is nothing to compare)
+        missing = (old, new)[recorded.index(False)]["label"]
+        warnings.append(f"{missing} recorded no solver warnings (recorded before reports "
+                        "listed them): they are not compared")
     return {"format": FORMAT, "old": _header(old), "new": _header(new), "drift_fraction": drift,
             "changed": changed, "regressions": sum(e["regression"] for e in changed),
-            "counts": counts, "provenance": provenance_changes(old, new), "warnings": warnings}
+            "counts": counts, "provenance": provenance_changes(old, new), "warnings": warnings,
+            "solver_warnings": solver}
 
 
 # ------------------------------------------------------------------ for the run's report
@@ -334,7 +329,7 @@ def _empty_since(current: dict, drift: float) -> dict:
     return {"format": FORMAT, "previous_run": None, "current_run": current["run_id"],
             "old": None, "new": _header(current), "drift_fraction": drift, "changed": [],
             "regressions": 0, "counts": {k: 0 for k in (*_COUNT_KINDS, "unchanged")},
-            "provenance": [], "warnings": []}
+            "provenance": [], "warnings": [], "solver_warnings": None}
 
 
 def since_last_run(db, current_run_id: int, *, drift: float = DEFAULT_DRIFT) -> dict:
@@ -445,7 +440,8 @@ def _current_side(summary) -> dict:
     rows = validate_checks(summary.get("checks"), "summary")
     return {"label": "this run", "run_id": None, "source": None, "quick": summary.get("quick"),
             "seconds": summary.get("seconds"), "provenance": summary.get("provenance") or {},
-            "counts": _counts_of(rows), "checks": rows}
+            "counts": _counts_of(rows), "checks": rows,
+            "solver_warnings": summary.get("solver_warnings")}
 
 
 def since_previous(db, summary, *, drift: float = DEFAULT_DRIFT, last: int = 20) -> tuple[dict, dict]:

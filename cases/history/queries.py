@@ -26,7 +26,8 @@ def _run_dict(row) -> dict:
             "git_commit": row.git_commit, "git_dirty": row.git_dirty, "quick": row.quick,
             "python": row.python, "packages": json.loads(row.packages_json),
             "machine": json.loads(row.machine_json), "command": row.command,
-            "seconds": row.wall_seconds, "source": row.source}
+            "seconds": row.wall_seconds, "source": row.source,
+            "solver_warnings": _decode(row.solver_warnings_json)}
 
 
 def check_dict(row) -> dict:

@@ -149,7 +149,20 @@ def _run_row(summary: Mapping, prov: Mapping, command: str | None, source: str |
         "command": command if command is not None else prov.get("command"),
         "wall_seconds": summary.get("seconds"),
         "source": source,
+        "solver_warnings_json": _warnings_json(summary.get("solver_warnings"), "record"),
     }
+
+
+def _warnings_json(warned, key: str) -> str | None:
+    """``summary.json``'s ``solver_warnings`` ({study id: [text, ...]}) as JSON text, checked;
+    None for a summary without them (written before reports listed them)."""
+    if warned is None:
+        return None
+    if not isinstance(warned, Mapping) or not all(
+            isinstance(k, str) and isinstance(v, list) and all(isinstance(w, str) for w in v)
+            for k, v in warned.items()):
+        raise HistoryError(key, "solver_warnings: not an object of study ids to lists of text")
+    return json.dumps({k: list(v) for k, v in warned.items()}, sort_keys=True)
 
 
 def _study_rows(study_seconds: Mapping | None, key: str) -> list[dict]:

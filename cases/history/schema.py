@@ -1,7 +1,8 @@
 """The tables of the history database (:mod:`cases.history.db`).
 
 The database holds three tables: ``runs`` (one row a run: date, commit, dirty
-flag, versions, machine, command, wall time), ``study_times`` (each study's
+flag, versions, machine, command, wall time, and the solvers' warnings by study:
+``summary.json``'s ``solver_warnings``, NULL for a run recorded before they were), ``study_times`` (each study's
 time in a run) and ``checks`` (every check row of a run). A check row is
 identified across runs by its ``id`` in ``summary.json``,
 ``<case>.<study>.<check>[<label>]``: case, study, check and row label, the
@@ -46,6 +47,8 @@ runs = Table(
     Column("command", Text),
     Column("wall_seconds", Float),
     Column("source", Text),
+    # summary.json's solver_warnings as JSON text; NULL: recorded before revision 0002
+    Column("solver_warnings_json", Text),
 )
 
 study_times = Table(
