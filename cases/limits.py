@@ -25,7 +25,10 @@ as many complex).
 HSAPT (:func:`hsapt_estimate`), ``n`` unknowns of a mesh of elements of
 degree p, ``n_l = 5 p + 2`` local unknowns: the condensed pencil of
 ``n_c`` unknowns solved densely when small (``6 b n_c^2``; time ``2 n_c^3``), else
-``48 ne n_l^2 + 4 b n n_l + 2 b n ncv``.
+``48 ne n_l^2 + 4 b n n_l + 2 b n ncv``; for a lossy one, at least the dense
+solve's ``6 b n_c^2`` up to ``hsapt.eigen.DENSE_FALLBACK`` unknowns (where no count
+closes, the whole condensed pencil is solved densely; its time, rare, is not
+counted).
 
 power flow (:func:`power_estimate`), ``F`` frequencies, ``m`` modes per beam
 (plus 3 rigid), ``P`` ports of a stage, ``N`` ports in all::
@@ -175,7 +178,7 @@ def _hsapt_sizes(elements: int, degree: int) -> tuple[int, int, int]:
 
 def hsapt_estimate(elements: int, degree: int, n_modes: int, lossy: bool) -> Estimate:
     """Memory and time of an HSAPT modal solve (formula in the module docstring)."""
-    from hsapt.eigen import DENSE_LIMIT
+    from hsapt.eigen import DENSE_FALLBACK, DENSE_LIMIT
 
     n, nc, nl = _hsapt_sizes(elements, degree)
     b = 16 if lossy else 8
@@ -185,6 +188,8 @@ def hsapt_estimate(elements: int, degree: int, n_modes: int, lossy: bool) -> Est
                         (elements * nl * nl * 20.0 + 2.0 * nc ** 3 * (4 if lossy else 1)) * _FLOP)
     ncv = max(2 * n_modes + 1, 20)
     memory = assembly + 4.0 * b * n * nl + 2.0 * b * n * ncv
+    if lossy and nc <= DENSE_FALLBACK:  # the dense solve where no count closes
+        memory = max(memory, assembly + 6.0 * b * nc * nc)
     flops = (elements * nl * nl * 20.0 + n * nl * nl
              + n * ncv * (12.0 * nl + 3.0 * ncv)) * (4 if lossy else 1)
     return Estimate(memory, flops * _FLOP)

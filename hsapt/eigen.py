@@ -55,7 +55,7 @@ from sandwich.spectrum import (Completeness, IncompleteSpectrum, KeptModes, chec
 from sandwich.window import (tightened_couplings, window_count, window_coupling, window_edges,
                              window_modes, window_residual)
 
-__all__ = ["lowest_modes", "DENSE_LIMIT"]
+__all__ = ["lowest_modes", "DENSE_LIMIT", "DENSE_FALLBACK"]
 
 #: Largest condensed size solved densely: (real K, complex K). Complex: the lossy
 #: Appendix B beam, 20 modes on its 6-element default mesh, took 0.22 s densely and
@@ -67,6 +67,14 @@ __all__ = ["lowest_modes", "DENSE_LIMIT"]
 #: 60 modes: 0.11 / 0.09 s; the default meshes of 100 and 150 modes (1206 and 1806):
 #: 0.38 / 0.19 s and 1.30 / 0.49 s. The crossing is between 486 and 606 (2000 before).
 DENSE_LIMIT = (550, 300)
+
+#: Largest condensed pencil solved densely when no count closes (loss factors too large
+#: for the gaps of the spectrum even for the projection count with the computed coupling):
+#: dense complex QZ of every eigenvalue took 2.8 s at 1000 unknowns and 19 s at 2000 here
+#: (about a minute and 0.6 GB at this size). A larger one returns the modes the
+#: eigensolver found with completeness 'none', which :func:`hsapt.solve` turns into a
+#: warning (as :data:`fem.eigen.DENSE_FALLBACK` does for the FE model).
+DENSE_FALLBACK = 3000
 
 
 def lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int, massless: np.ndarray, *,
@@ -249,10 +257,18 @@ def lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int, massless: np.ndarray, *
                                            window=window if is_complex else None,
                                            first_extra=2 if is_complex else 0)
             lam, X = rayleigh_ritz(Ks, Ms, X, lam)
-        except IncompleteSpectrum:
-            # loss factors too large for any gap of the spectrum (a core with eta = 0.5):
-            # the whole condensed pencil, densely, is complete by construction
-            lam, X, cert = _dense_condensed(Ks, Ms, Ke, dd, t, k, n_zero, sigma, eta_max)
+        except IncompleteSpectrum as exc:
+            if dd.size > DENSE_FALLBACK:
+                # too large to solve densely in reasonable time and memory: the k lowest
+                # found, unproven (completeness 'none', which hsapt.solve makes a warning)
+                lam, X = arpack(k)
+                lam, X = rayleigh_ritz(Ks, Ms, X[:, :k], lam[:k])
+                cert = Completeness("none", float(lam.real[-1]), 0, k + n_zero, k + n_zero, 1,
+                                    {"reason": str(exc), "unknowns": int(dd.size)})
+            else:
+                # loss factors too large for any gap of the spectrum (a core with eta = 0.5):
+                # the whole condensed pencil, densely, is complete by construction
+                lam, X, cert = _dense_condensed(Ks, Ms, Ke, dd, t, k, n_zero, sigma, eta_max)
     return lam, X * d[:, None], cert
 
 

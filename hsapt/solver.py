@@ -304,7 +304,14 @@ def solve(beam: Beam, edges: tuple[str, str] = ("free", "free"), n_modes: int = 
                         "smallest_element_m": float(mesh.lengths.min()),
                         "largest_element_m": float(mesh.lengths.max())},
         mesh=mesh, section=section, vectors=vectors)
-    return finish(sol, rigid_labels, completeness)
+    warnings = []
+    if completeness.method == "none" and "reason" in completeness.detail:
+        warnings.append(
+            "completeness not established: the loss factors are too large for the gaps of the "
+            f"spectrum and the condensed pencil ({completeness.detail.get('unknowns')} unknowns) "
+            "too large to solve densely; a mode may be missing from the list ("
+            + completeness.detail.get("reason", "") + ")")
+    return finish(sol, rigid_labels, completeness, warnings)
 
 
 # ---------------------------------------------------------------- helpers
