@@ -34,6 +34,8 @@ def test_a_runs_warnings_are_recorded_and_read_back(tmp_path):
         assert hdb.run_info(h, a)["solver_warnings"] == {"beam.modes": [COARSE],
                                                          "beam.power": []}
         assert hdb.run_info(h, b)["solver_warnings"] is None
+        # the list of runs (`history --json`) counts them
+        assert [r["solver_warning_count"] for r in hdb.list_runs(h)] == [1, None]
 
 
 @pytest.mark.parametrize("bad", [["w"], {"beam.modes": "w"}, {"beam.modes": [1.0]}])

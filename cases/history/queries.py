@@ -27,7 +27,12 @@ def _run_dict(row) -> dict:
             "python": row.python, "packages": json.loads(row.packages_json),
             "machine": json.loads(row.machine_json), "command": row.command,
             "seconds": row.wall_seconds, "source": row.source,
-            "solver_warnings": _decode(row.solver_warnings_json)}
+            "solver_warning_count": _warning_count(row.solver_warnings_json)}
+
+
+def _warning_count(text: str | None) -> int | None:
+    """The number of solver warnings of a run (None: recorded before they were)."""
+    return None if text is None else sum(len(v) for v in json.loads(text).values())
 
 
 def check_dict(row) -> dict:
@@ -114,6 +119,7 @@ def run_info(history: History, run_id: int) -> dict | None:
     if not found:
         return None
     info = _run_dict(found[0])
+    info["solver_warnings"] = _decode(found[0].solver_warnings_json)
     info["counts"] = _counts(history, [run_id], None)[run_id]
     times = _read(history, select(study_times.c.study, study_times.c.seconds)
                   .where(study_times.c.run_id == run_id).order_by(study_times.c.study))
