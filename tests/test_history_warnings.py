@@ -6,6 +6,7 @@ upgraded with its runs kept (their warnings unknown, not none)."""
 import sqlite3
 
 import pytest
+from hypothesis import given, strategies as st
 from sqlalchemy import func, select
 
 from _history_common import row, summary, write_report_dir
@@ -128,3 +129,23 @@ def test_since_the_last_run_lists_the_new_warnings(tmp_path):
     md = render_since_markdown(since, trend)
     assert f"Solver warnings: 1 new, 0 gone.\n\n- new in `beam.modes`: {UNPROVEN}\n" in md
     assert f"<li>new in <code>beam.modes</code>: {UNPROVEN}</li>" in render_since_html(since, trend)
+
+
+_SIDES = st.dictionaries(st.sampled_from(["a.s", "b.t", "c.u"]),
+                         st.lists(st.sampled_from(["w1", "w2", "w3", "w4"]), unique=True),
+                         max_size=3)
+
+
+@given(old=_SIDES, new=_SIDES)
+def test_new_and_gone_take_the_old_warnings_to_the_new(old, new):
+    """For any two runs: the old warnings less those gone plus those new are the new run's,
+    a warning is new only if the old run lacked it and gone only if the new one does."""
+    def pairs(side):
+        return {(s, t) for s, texts in side.items() for t in texts}
+
+    ch = solver_warning_changes(old, new)
+    gone = {(w["study"], w["text"]) for w in ch["gone"]}
+    came = {(w["study"], w["text"]) for w in ch["new"]}
+    assert (pairs(old) - gone) | came == pairs(new)
+    assert gone <= pairs(old) - pairs(new) and came <= pairs(new) - pairs(old)
+    assert len(gone) == len(ch["gone"]) and len(came) == len(ch["new"])
