@@ -187,6 +187,7 @@ def _need_browser():
                     "playwright install is not used")
 
 
+@pytest.mark.slow   # a real browser (process-level: the slow tier, which CI runs)
 def test_report_in_headless_chromium(report, tmp_path):
     _need_browser()
     shots = Path(os.environ.get("SANDWICH_VV_SCREENSHOTS", tmp_path))

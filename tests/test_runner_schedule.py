@@ -170,6 +170,7 @@ tolerance = { abs = 0.5 }
 """
 
 
+@pytest.mark.slow   # a real LocalCluster (process-level: the slow tier, which CI runs)
 def test_studies_and_points_together_give_the_values_of_jobs_1(tmp_path, cli):
     """With --jobs 2 the Monte Carlo points run beside the other studies (a thread of
     the runner, the studies at a higher priority): the same values bit for bit."""

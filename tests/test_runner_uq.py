@@ -219,6 +219,7 @@ def test_samples_below_two_is_a_usage_error(case_file, tmp_path, cli):
     assert code == 2 and "--samples" in err and not (tmp_path / "rep").exists()
 
 
+@pytest.mark.slow   # a real LocalCluster (process-level: the slow tier, which CI runs)
 def test_jobs_2_runs_on_a_local_cluster_with_the_same_values(case_file, tmp_path, cli,
                                                             quick_run):
     code1, out1, one = quick_run           # --jobs 1, the same case and options

@@ -5,6 +5,8 @@ run's cache, and a study whose solves are clean lists none."""
 
 import json
 
+import pytest
+
 from cases.cache import CACHE, collected_warnings, note_warnings
 
 from _cli_common import STIFF, one_study_case
@@ -186,6 +188,7 @@ def test_a_sweeps_points_name_the_beam_that_warned(tmp_path, cli):
     assert warned == {"swept.k": [label + w for w in modal]}
 
 
+@pytest.mark.slow   # a real LocalCluster (process-level: the slow tier, which CI runs)
 def test_the_points_warnings_come_back_from_the_cluster_too(tmp_path, cli):
     """The same at --jobs 2, where the points run on the run's LocalCluster and only the
     warnings' text comes back from the workers."""
