@@ -103,8 +103,26 @@ def test_the_comparison_pages_list_them(tmp_path):
     html = render_compare_html(r)
     assert '<h2 id="solver-warnings">Solver warnings</h2>' in html
     assert f"<li>new in <code>beam.power</code>: {UNPROVEN}</li>" in html
+    assert '<a href="#solver-warnings">Solver warnings</a>' in html
     same = compare(load_side(new), load_side(new))
     assert "Solver warnings" not in render_compare_markdown(same)
+    assert "solver-warnings" not in render_compare_html(same)
+
+
+def test_the_compare_command_counts_them(tmp_path, capsys):
+    """``sandwich-vv compare OLD NEW`` says how many appeared and went, and --json lists them."""
+    import json
+
+    from cases.cli import main
+
+    old = write_report_dir(tmp_path / "old", warned({"beam.modes": [COARSE]}))
+    new = write_report_dir(tmp_path / "new", warned({"beam.power": [UNPROVEN]}))
+    assert main(["compare", str(old), str(new)]) == 0
+    assert "  solver warnings: 1 new, 1 gone (listed in the comparison's report and --json)\n" \
+        in capsys.readouterr().out
+    assert main(["compare", str(old), str(new), "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["solver_warnings"]["new"] == [
+        {"study": "beam.power", "text": UNPROVEN}]
 
 
 def test_a_side_without_them_is_named_not_compared(tmp_path):

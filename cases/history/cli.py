@@ -191,6 +191,10 @@ def _summary_lines(result: dict, out: Path | None) -> list[str]:
     lines += [f"  REGRESSION {e['kind']} {e['id']}: {e['reason']}"
               for e in result["changed"] if e["regression"]]
     lines += [f"  provenance {p['field']}: {p['old']} -> {p['new']}" for p in result["provenance"]]
+    sw = result.get("solver_warnings")
+    if sw and (sw["new"] or sw["gone"]):
+        lines.append(f"  solver warnings: {len(sw['new'])} new, {len(sw['gone'])} gone "
+                     f"(listed in the comparison's report and --json)")
     lines += [f"  note: {w}" for w in result["warnings"]]
     if out is not None:
         lines.append(f"report in {out}/")
