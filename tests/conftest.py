@@ -36,17 +36,20 @@ settings.register_profile("nightly", max_examples=1000, deadline=60_000,
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "default"))
 
 #: The slowest test modules, slowest first. Default tier (seconds of one run on the 2-core
-#: AMD EPYC machine, 2026-12-22): 15, 13, 9, 7, 7, 7, 7, 6, 5, 5; the slow tier's longest,
-#: test_full_report (minutes), first of all. pytest-xdist's ``loadscope``
+#: AMD EPYC machine in a slow spell, 2026-12-22, the process-level tests already in the slow
+#: tier): 17.5, 14.9, 9.4, 8.5, 8.5, 7.1, 7.0, 6.1, 5.4, 5.3; the slow tier's longest,
+#: test_full_report (minutes), first of all, then test_properties_modal's (its double
+#: eigenvalue counterexample, about three minutes). pytest-xdist's ``loadscope``
 #: hands whole modules to the workers in collection order (``--no-loadscope-reorder`` in
 #: ``pyproject.toml``; by default it orders them by their number of tests, which put
 #: these few-test modules last, one worker finishing alone); with the longest first
 #: the workers end together (the longest-processing-time rule). A stale list costs
 #: only balance, never a test.
 SLOWEST_FIRST = ["test_full_report.py", "test_properties_modal.py", "test_fem_cross_model.py",
-                 "test_full_fem.py", "test_fem_convergence.py", "test_fem_eigen_accuracy.py",
-                 "test_runner_schedule.py", "test_runner_uq.py", "test_cli_signals.py",
-                 "test_cli_property.py", "test_report_values.py", "test_uq_cluster.py"]
+                 "test_full_fem.py", "test_cli_signals.py", "test_fem_eigen_accuracy.py",
+                 "test_fem_convergence.py", "test_cli_property.py", "test_report_values.py",
+                 "test_pfa_system.py", "test_cli_misuse.py", "test_runner_cases.py",
+                 "test_uq_cluster.py", "test_runner_uq.py", "test_runner_schedule.py"]
 
 
 def pytest_collection_modifyitems(config, items):
