@@ -12,10 +12,13 @@ from cases.cache import CACHE, collected_warnings, note_warnings
 from _cli_common import STIFF, one_study_case
 from test_pfa_cli import COMPLEX_MODE_RAFT
 
-#: COMPLEX_MODE_RAFT's raft on an isolator on a second such beam, and a Fig. 5 study of it.
-CHAIN = COMPLEX_MODE_RAFT.replace(
+#: COMPLEX_MODE_RAFT with an output port on the raft (so that a stage can follow it).
+RAFT_WITH_OUTPUT = COMPLEX_MODE_RAFT.replace(
     'inputs = { skin = "top", x = [0.0] }\n',
-    'inputs = { skin = "top", x = [0.0] }\noutputs = { skin = "bottom", x = [0.125] }\n', 1) + """
+    'inputs = { skin = "top", x = [0.0] }\noutputs = { skin = "bottom", x = [0.125] }\n', 1)
+
+#: That raft on an isolator on a second such beam, and a Fig. 5 study of it.
+CHAIN = RAFT_WITH_OUTPUT + """
 [[systems.chain.stages]]
 kind = "isolators"
 name = "lower"
@@ -137,9 +140,7 @@ def test_a_beam_that_gives_out_power_is_named_in_the_power_studys_report(tmp_pat
 
 
 #: COMPLEX_MODE_RAFT with a sweep of its isolator's stiffness: two points, one eigenproblem.
-SWEPT = COMPLEX_MODE_RAFT.replace(
-    'inputs = { skin = "top", x = [0.0] }\n',
-    'inputs = { skin = "top", x = [0.0] }\noutputs = { skin = "bottom", x = [0.125] }\n', 1) + """
+SWEPT = RAFT_WITH_OUTPUT + """
 [studies.k]
 type = "sweep"
 combine = "product"
