@@ -32,6 +32,7 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 from sandwich.arpack import ShiftInvert
+from sandwich.contour import argument_complete, sparse_log_det
 from sandwich.inertia import BandedPencil
 from sandwich.ritz import rayleigh_ritz
 from sandwich.spectrum import (Completeness, IncompleteSpectrum, KeptModes, check_eigenpairs,
@@ -44,8 +45,9 @@ __all__ = ["lowest_modes", "factorize", "BandedCholesky", "BandedLU", "bandwidth
 
 #: Largest pencil solved densely when no count closes (loss factors too large for
 #: the gaps of the spectrum even for the projection count with the computed
-#: coupling); dense QZ takes about 10 s at this size here. A larger one returns its
-#: modes with completeness 'none' and a warning.
+#: coupling); dense QZ takes about 10 s at this size here. A larger one is counted by
+#: the argument principle (:mod:`sandwich.contour`), and returns its modes with
+#: completeness 'none' and a warning only where that does not close either.
 DENSE_FALLBACK = 1500
 
 #: Largest ``n kd^2`` for a banded Cholesky (real) and a banded LU (complex, about
@@ -205,8 +207,10 @@ def lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int, *, sigma: float,
     modes left out computed from the kept ones,
     :func:`sandwich.spectrum.coupling_matrix`); if that fails too, a
     pencil of at most :data:`DENSE_FALLBACK` unknowns is solved densely (every
-    eigenvalue), and a larger one returns the modes found with completeness
-    ``none`` (not established), which :func:`fem.solve` turns into a warning.
+    eigenvalue), and a larger one is counted by the argument principle
+    (:mod:`sandwich.contour`, a sparse LU a sample); where even that does not
+    close, the modes found are returned with completeness ``none`` (not
+    established), which :func:`fem.solve` turns into a warning.
 
     Parameters
     ----------
@@ -343,9 +347,15 @@ def lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int, *, sigma: float,
         if n <= DENSE_FALLBACK:
             found = _dense_all(K, M, k, n_rigid)
         else:
-            # too large to solve densely in reasonable time: the k lowest found, marked
-            # unproven (completeness 'none', which fem.solve turns into a warning)
-            found = unproven({"reason": str(exc)})
+            # too large to solve densely in reasonable time: the argument principle
+            # (sandwich.contour); where that does not close either, the k lowest found,
+            # marked unproven (completeness 'none', which fem.solve turns into a warning)
+            try:
+                found = argument_complete(solve, k, log_det=lambda z: sparse_log_det(K - z * M),
+                                          eta_max=eta_max if is_complex else 0.0,
+                                          n_rigid=n_rigid, available=n - n_rigid - 2)
+            except IncompleteSpectrum as exc2:
+                found = unproven({"reason": f"{exc}; {exc2}"})
     return _refined(K, M, *found)
 
 

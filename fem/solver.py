@@ -151,8 +151,9 @@ def solve(beam: Beam, edges: tuple[str, str] = ("free", "free"), n_modes: int = 
     if completeness.method == "none" and core != "antiplane":
         warnings.append(
             "completeness not established: the loss factors are too large for the gaps of the "
-            f"spectrum and the pencil ({free.size} unknowns) too large to solve densely; a mode "
-            "may be missing from the list (" + completeness.detail.get("reason", "") + ")")
+            f"spectrum and the pencil ({free.size} unknowns) too large to solve densely, and the "
+            "argument-principle count did not close; a mode may be missing from the list ("
+            + completeness.detail.get("reason", "") + ")")
     if core == "antiplane":
         warnings.append("antiplane core: a diagnostic whose discrete spectrum accumulates "
                         "(spurious core modes); completeness is not established, pair its "

@@ -48,6 +48,7 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 from sandwich.arpack import ShiftInvert, arpack_ncv
+from sandwich.contour import argument_complete, sparse_log_det
 from sandwich.ritz import rayleigh_ritz
 from sandwich.spectrum import (Completeness, IncompleteSpectrum, KeptModes, check_eigenpairs,
                                coupling_matrix, lowest_complete, negative_count,
@@ -71,9 +72,13 @@ DENSE_LIMIT = (550, 300)
 #: Largest condensed pencil solved densely when no count closes (loss factors too large
 #: for the gaps of the spectrum even for the projection count with the computed coupling):
 #: dense complex QZ of every eigenvalue took 2.8 s at 1000 unknowns and 19 s at 2000 here
-#: (about a minute and 0.6 GB at this size). A larger one returns the modes the
-#: eigensolver found with completeness 'none', which :func:`hsapt.solve` turns into a
-#: warning (as :data:`fem.eigen.DENSE_FALLBACK` does for the FE model).
+#: (about a minute and 0.6 GB at this size). A larger one is counted by the argument
+#: principle (:mod:`sandwich.contour`: a sparse LU of the mixed pencil a sample, 32 of
+#: 43 ms each for a 2 m beam of 3906 condensed unknowns with a core's eta of 0.5, where
+#: the window bound was 0.916), and returns the modes the eigensolver found with
+#: completeness 'none', which :func:`hsapt.solve` turns into a warning (as
+#: :data:`fem.eigen.DENSE_FALLBACK` does for the FE model), only where that does not
+#: close either.
 DENSE_FALLBACK = 3000
 
 
@@ -259,12 +264,21 @@ def lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int, massless: np.ndarray, *
             lam, X = rayleigh_ritz(Ks, Ms, X, lam)
         except IncompleteSpectrum as exc:
             if dd.size > DENSE_FALLBACK:
-                # too large to solve densely in reasonable time and memory: the k lowest
-                # found, unproven (completeness 'none', which hsapt.solve makes a warning)
-                lam, X = arpack(k)
-                lam, X = rayleigh_ritz(Ks, Ms, X[:, :k], lam[:k])
-                cert = Completeness("none", float(lam.real[-1]), 0, k + n_zero, k + n_zero, 1,
-                                    {"reason": str(exc), "unknowns": int(dd.size)})
+                # too large to solve densely in reasonable time and memory: the argument
+                # principle on the mixed pencil (its massless block only scales the
+                # determinant); where that does not close either, the k lowest found,
+                # unproven (completeness 'none', which hsapt.solve makes a warning)
+                try:
+                    lam, X, cert = argument_complete(
+                        solve, k, log_det=lambda z: sparse_log_det(Ks - z * Ms),
+                        eta_max=eta_max, n_rigid=n_zero, available=available)
+                    lam, X = rayleigh_ritz(Ks, Ms, X, lam)
+                except IncompleteSpectrum as exc2:
+                    lam, X = arpack(k)
+                    lam, X = rayleigh_ritz(Ks, Ms, X[:, :k], lam[:k])
+                    cert = Completeness("none", float(lam.real[-1]), 0, k + n_zero, k + n_zero,
+                                        1, {"reason": f"{exc}; {exc2}",
+                                            "unknowns": int(dd.size)})
             else:
                 # loss factors too large for any gap of the spectrum (a core with eta = 0.5):
                 # the whole condensed pencil, densely, is complete by construction

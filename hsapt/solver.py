@@ -309,7 +309,8 @@ def solve(beam: Beam, edges: tuple[str, str] = ("free", "free"), n_modes: int = 
         warnings.append(
             "completeness not established: the loss factors are too large for the gaps of the "
             f"spectrum and the condensed pencil ({completeness.detail.get('unknowns')} unknowns) "
-            "too large to solve densely; a mode may be missing from the list ("
+            "too large to solve densely, and the argument-principle count did not close; a mode "
+            "may be missing from the list ("
             + completeness.detail.get("reason", "") + ")")
     return finish(sol, rigid_labels, completeness, warnings)
 

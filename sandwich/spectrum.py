@@ -102,6 +102,9 @@ METHODS = {
     "window": "Sturm counts of the elastic pencil at the edges of a window around the cut, the "
               "lossy stiffness projected on every elastic mode in the window, counted densely, "
               "with a bound on their coupling to the modes outside (sandwich.window)",
+    "argument": "the argument principle: the winding number of det(K - z M) on a rectangle "
+                "holding every eigenvalue below the cut, the computed ones divided out "
+                "(sandwich.contour; a numerical count, where no bound closes)",
     "none": "not established (a diagnostic model whose discrete spectrum has no gaps to cut in)",
 }
 

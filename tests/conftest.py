@@ -21,16 +21,26 @@ os.environ["PYTHONPATH"] = os.pathsep.join(
 
 import pytest  # noqa: E402
 from hypothesis import HealthCheck, settings  # noqa: E402
+from hypothesis.database import DirectoryBasedExampleDatabase  # noqa: E402
 
 from cases.malloc import tune  # noqa: E402
 
 tune()  # as the command line does: large arrays from the heap (this worker and its children)
 
-# default: a quick property test in every CI run; nightly: a thorough one
+# default: a quick property test in every CI run; nightly: a thorough one, a thousand
+# examples a property unless HYPOTHESIS_NIGHTLY_EXAMPLES says how many (a night's budget
+# for a property whose examples are slow)
 settings.register_profile("default", max_examples=80, deadline=30_000, derandomize=True,
                           suppress_health_check=[HealthCheck.too_slow,
                                                  HealthCheck.function_scoped_fixture])
-settings.register_profile("nightly", max_examples=1000, deadline=60_000,
+settings.register_profile("nightly",
+                          max_examples=int(os.environ.get("HYPOTHESIS_NIGHTLY_EXAMPLES", "1000")),
+                          # not inherited from the default: new examples each night, and a
+                          # failure kept in the example database (.hypothesis/, not committed)
+                          # and replayed first the next time
+                          deadline=60_000, derandomize=False,
+                          database=DirectoryBasedExampleDatabase(
+                              os.path.join(_ROOT, ".hypothesis", "examples")),
                           suppress_health_check=[HealthCheck.too_slow,
                                                  HealthCheck.function_scoped_fixture])
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "default"))

@@ -168,3 +168,26 @@ def chains(draw, beam_strategy=None, shapes=("beam", "beam-beam", "beam-ground")
     system = System("generated", tuple(stages), Excitation(forces), FrequencyGrid(1.0, 2000.0, 40),
                     n_modes=n)
     return system, shape
+
+
+# ------------------------------------------------------ synthetic pencils
+def hysteretic_pencil(seed, n, layers, eta_max, rank_deficient=False):
+    """``K_R = sum K_l``, ``K_I = sum eta_l K_l``, ``K_l = B_l B_l^T`` (PSD, of
+    random rank), M SPD; one layer carries ``eta_max`` exactly."""
+    import numpy as np
+
+    rng = np.random.default_rng(seed)
+    Ks, etas = [], []
+    for l in range(layers):
+        r = int(rng.integers(1, n + 1))
+        B = rng.normal(size=(n, r)) * rng.uniform(0.2, 3.0)
+        Ks.append(B @ B.T)
+        etas.append(eta_max if l == 0 else float(rng.uniform(0.0, eta_max)))
+    KR = sum(Ks)
+    if not rank_deficient:
+        C = rng.normal(size=(n, n))
+        KR = KR + 0.05 * C @ C.T  # an elastic (loss-free) layer of full rank
+    KI = sum(e * K for e, K in zip(etas, Ks))
+    A = rng.normal(size=(n, n))
+    M = A @ A.T / n + np.eye(n)
+    return 0.5 * (KR + KR.T), 0.5 * (KI + KI.T), M

@@ -92,8 +92,19 @@ def test_a_very_lossy_core_is_proven_complete_by_the_computed_coupling(eta, meth
         return
     monkeypatch.setattr(fem.eigen, "coupling_matrix", lambda *a, **k: None)
     monkeypatch.setattr(fem.eigen, "window_edges", refuse)
+    # ... and the argument principle counts what dense eig counts, at its own cut
+    arg = fem.solve(beam, ("free", "free"), 30, **mesh)
+    c = arg.completeness
+    assert c.method == "argument" and c.complete
+    assert not [w for w in arg.warnings if "completeness" in w]
+    assert c.count == np.count_nonzero(z.real < c.cut)
+    np.testing.assert_allclose(arg.eigenvalues[3:], z[3:33], rtol=1e-9, atol=1e-6 * abs(z[3]))
+    # where that does not close either: the modes found, completeness 'none', a warning
+    monkeypatch.setattr(fem.eigen, "argument_complete", refuse)
     worst = fem.solve(beam, ("free", "free"), 30, **mesh)
-    assert worst.completeness.method == "none" and any("completeness" in w for w in worst.warnings)
+    assert worst.completeness.method == "none" and any(
+        "completeness" in w and "argument-principle count did not close" in w
+        for w in worst.warnings)
 
 
 def test_the_tightened_coupling_closes_the_window_that_gamma_leaves_open(monkeypatch):

@@ -149,17 +149,21 @@ def test_the_sparse_window_and_projection_counts_list_the_dense_solves_modes(
     np.testing.assert_allclose(sparse.eigenvalues, dense.eigenvalues, rtol=1e-9, atol=1e-6)
 
 
-@pytest.mark.parametrize("limit, method", [(None, "dense-all"), (0, "none")])
+@pytest.mark.parametrize("limit, method", [(None, "dense-all"), (0, "argument"),
+                                           (0, "none")])
 def test_a_pencil_too_large_to_solve_densely_is_returned_unproven_with_a_warning(
         beam_b_lossy, limit, method, monkeypatch):
     """When no count closes on the sparse path (forced here), a condensed pencil of at
     most ``DENSE_FALLBACK`` unknowns is solved densely (every eigenvalue: complete); a
-    larger one (the limit lowered to 0 here) returns the modes ARPACK found, marked
-    completeness ``none`` with a warning that a mode may be missing, as the FE model
-    does: never an hour of dense QZ in silence. Its modes are those of the proven list."""
+    larger one (the limit lowered to 0 here) is counted by the argument principle
+    (complete, method ``argument``); where that does not close either (refused here),
+    the modes ARPACK found are returned, marked completeness ``none`` with a warning
+    that a mode may be missing, as the FE model does: never an hour of dense QZ in
+    silence. Its modes are those of the proven list."""
     import hsapt.eigen as eigen
 
     proven = solve(beam_b_lossy, ("free", "free"), 12, elements=4, degree=10)
+    proven_all = solve(beam_b_lossy, ("free", "free"), 30, elements=4, degree=10)
 
     def refuse(*a, **kw):
         raise IncompleteSpectrum("no count closed (forced for the test)")
@@ -168,6 +172,8 @@ def test_a_pencil_too_large_to_solve_densely_is_returned_unproven_with_a_warning
     monkeypatch.setattr(eigen, "lowest_complete", refuse)
     if limit is not None:
         monkeypatch.setattr(eigen, "DENSE_FALLBACK", limit)
+    if method == "none":
+        monkeypatch.setattr(eigen, "argument_complete", refuse)
     sol = solve(beam_b_lossy, ("free", "free"), 12, elements=4, degree=10)
     assert sol.completeness.method == method
     np.testing.assert_allclose(sol.eigenvalues, proven.eigenvalues, rtol=1e-9, atol=1e-6)
@@ -176,10 +182,14 @@ def test_a_pencil_too_large_to_solve_densely_is_returned_unproven_with_a_warning
         assert w.startswith("completeness not established: the loss factors are too large")
         assert sol.completeness.detail["unknowns"] > 0
         assert f"({sol.completeness.detail['unknowns']} unknowns) too large to solve" in w
+        assert "the argument-principle count did not close" in w
         assert "no count closed (forced for the test)" in w and "a mode may be missing" in w
         assert sol.to_dict()["completeness"]["method"] == "none"
     else:
-        assert list(sol.warnings) == []
+        assert list(sol.warnings) == [] and sol.completeness.complete
+        if method == "argument":  # the count at the cut: every eigenvalue of the proven list
+            c = sol.completeness
+            assert c.count == 3 + np.count_nonzero(proven_all.eigenvalues.real[3:] < c.cut)
 
 
 def test_the_dense_solve_by_value_counts_by_its_own_sturm_sequence():

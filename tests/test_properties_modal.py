@@ -101,6 +101,15 @@ def condensed_elastic_spectrum(sol):
                    Layer(Material("aluminium", 70e9, 0.33, 2700.0, G=26315789473.684208), 0.00390625)),
          edges=("free", "free"), n=12)  # nightly: modes at 870.241 and 870.242 Hz M-orthogonal
 # only to 2.2e-10 (fixed: the vectors orthonormalised to second order after Rayleigh-Ritz)
+@example(beam=Beam("generated", 2.0, 0.0625,
+                   Layer(Material("aluminium", 70e9, 0.33, 2700.0, G=26315789473.684208),
+                         0.0006499393659150504),
+                   Layer(Material("core", 491099185.0, 0.0, 30.0, G=122774796.25, eta=0.5),
+                         0.01171875),
+                   Layer(Material("aluminium", 70e9, 0.33, 2700.0, G=26315789473.684208), 0.0002)),
+         edges=("free", "free"), n=13)  # nightly: 3906 condensed unknowns, past the dense
+# fall-back, and the window bound 0.916 at the cut: returned unproven (fixed: the
+# argument-principle count, sandwich.contour, 32 sparse LUs)
 def test_every_modal_list_is_ordered_complete_and_orthonormal(beam, edges, n):
     """For any beam, edges and number of modes: the rigid modes the edges admit
     first, then n elastic ones in ascending frequency; the count at the cut

@@ -25,7 +25,7 @@ import hsapt
 import hsapt.eigen
 from cases.cli import main
 from cases.loader import CASES_DIR
-from strategies import budget
+from strategies import budget, hysteretic_pencil
 from sandwich.projection import frobenius_norms
 from sandwich.window import (below_weight, modal_coupling, tightened_couplings, window_count,
                              window_edges, window_modes, window_residual)
@@ -38,26 +38,6 @@ SS = ("simply-supported", "simply-supported")
 
 
 # ------------------------------------------------------------- pencils
-def hysteretic_pencil(seed, n, layers, eta_max, rank_deficient=False):
-    """``K_R = sum K_l``, ``K_I = sum eta_l K_l``, ``K_l = B_l B_l^T`` (PSD, of
-    random rank), M SPD; one layer carries ``eta_max`` exactly."""
-    rng = np.random.default_rng(seed)
-    Ks, etas = [], []
-    for l in range(layers):
-        r = int(rng.integers(1, n + 1))
-        B = rng.normal(size=(n, r)) * rng.uniform(0.2, 3.0)
-        Ks.append(B @ B.T)
-        etas.append(eta_max if l == 0 else float(rng.uniform(0.0, eta_max)))
-    KR = sum(Ks)
-    if not rank_deficient:
-        C = rng.normal(size=(n, n))
-        KR = KR + 0.05 * C @ C.T  # an elastic (loss-free) layer of full rank
-    KI = sum(e * K for e, K in zip(etas, Ks))
-    A = rng.normal(size=(n, n))
-    M = A @ A.T / n + np.eye(n)
-    return 0.5 * (KR + KR.T), 0.5 * (KI + KI.T), M
-
-
 def elastic_spectrum(KR, M):
     lam, Phi = sla.eigh(KR, M)
     return lam, Phi

@@ -1,0 +1,225 @@
+"""The argument-principle count: how many eigenvalues a lossy pencil has below a cut,
+where no bound closes.
+
+For a lossy pencil ``K - z M`` (``K = K_R + i K_I``, ``0 <= K_I <= eta_max K_R``,
+:mod:`sandwich.spectrum`) every eigenvalue lies in the sector
+``0 <= Im z <= eta_max Re z``. The continuation, window and projection counts bound
+how far the lossy eigenvalues can be from the elastic ones; with a very lossy layer
+(a core with ``eta = 0.5``) and closely spaced modes every such bound can fail, and
+what was left was a dense solve of the whole pencil, which past a few thousand
+unknowns takes minutes.
+
+The argument principle needs no bound. ``p(z) = det(K - z M)`` is, up to a constant
+factor, ``prod_j (lambda_j - z)`` over the pencil's finite eigenvalues (unknowns
+without mass, such as HSAPT's shear stresses, only multiply it by the constant
+determinant of their block: the Schur complement on them is the condensed pencil).
+Its winding number along a closed curve is the number of eigenvalues inside. The
+curve is the rectangle
+
+    -h <= Re z <= mu,   -h <= Im z <= eta_max mu + h,     h = mu / 4,
+
+which holds the whole sector below the cut and passes no eigenvalue closer than
+``h`` except along its right side, where ``mu`` sits in a gap of the computed
+eigenvalues' real parts. Each sample of ``log p`` is one sparse LU factorization
+(``log p = sum log U_ii`` and the signs of its row and column permutations; the unit
+diagonal of L adds nothing).
+
+So that few samples are needed, the computed eigenvalues are divided out first:
+``g(z) = p(z) / prod_known (lambda_j - z)`` winds ``count - known inside`` times,
+and near the computed eigenvalues, which are what made ``p`` vary quickly, it is as
+smooth as the far spectrum makes it. Each side is split into segments and a segment
+is refined until its phase change is below ``STEP`` over both halves and the halves
+add up to the whole within ``TOL``; a segment still unresolved after ``MAX_DEPTH``
+halvings, or a winding farther than 0.1 from an integer, leaves the count
+unestablished (``None``). This is a numerical count, not a bound: an eigenvalue it
+could miss would have to hide its turn of the phase within one of the accepted
+segments, at every one of their three samples. Its detail records the samples, the
+shortest segment and how far the winding was from its integer.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Callable
+
+import numpy as np
+import scipy.sparse as sp
+import scipy.sparse.csgraph as csgraph
+import scipy.sparse.linalg as spla
+
+__all__ = ["contour_count", "argument_complete", "sparse_log_det", "permutation_parity", "gap_cut", "STEP", "TOL",
+           "MAX_DEPTH"]
+
+#: Largest phase change of g over an accepted half segment [rad].
+STEP = math.pi / 4
+#: Largest disagreement between a segment's phase change and its two halves' [rad].
+TOL = 0.05
+#: Halvings of an initial segment before the count is given up.
+MAX_DEPTH = 24
+#: Initial segments on each side of the rectangle.
+SEGMENTS = 4
+
+
+def permutation_parity(p: np.ndarray) -> int:
+    """0 for an even permutation of ``0..n-1``, 1 for an odd one: ``(n - cycles) mod 2``,
+    the cycles counted as the connected components of ``i -> p[i]``.
+
+    >>> permutation_parity(np.array([1, 0, 2])), permutation_parity(np.array([1, 2, 0]))
+    (1, 0)
+    """
+    n = p.size
+    if n == 0:
+        return 0
+    g = sp.csr_matrix((np.ones(n), (np.arange(n), p)), shape=(n, n))
+    cycles, _ = csgraph.connected_components(g, directed=True, connection="weak")
+    return (n - cycles) % 2
+
+
+def sparse_log_det(A: sp.spmatrix) -> complex:
+    """``log det A`` of a sparse square matrix by SuperLU (``Pr A Pc = L U``, L with a unit
+    diagonal): ``sum log U_ii`` plus ``i pi`` for an odd pair of permutations. The
+    imaginary part is the argument, modulo ``2 pi``."""
+    lu = spla.splu(sp.csc_matrix(A), permc_spec="COLAMD")
+    u = lu.U.diagonal()
+    odd = permutation_parity(lu.perm_r) ^ permutation_parity(lu.perm_c)
+    return complex(np.sum(np.log(np.abs(u))), np.sum(np.angle(u)) + math.pi * odd)
+
+
+def _wrap(x: float) -> float:
+    """x in (-pi, pi]."""
+    return x - 2.0 * math.pi * math.ceil((x - math.pi) / (2.0 * math.pi))
+
+
+class _Unresolved(Exception):
+    pass
+
+
+def gap_cut(re: np.ndarray, k: int) -> tuple[float, float]:
+    """A cut in the widest relative gap of the sorted real parts ``re`` past the k-th
+    (the gaps ``re[j], re[j+1]`` for ``j >= k - 1``): ``(mu, relative gap)``, the cut
+    at the gap's geometric middle; ``(nan, 0)`` when ``re`` has no value past the k-th."""
+    if re.size <= k:
+        return float("nan"), 0.0
+    a, b = re[k - 1:-1], re[k:]
+    rel = (b - a) / b
+    j = int(np.argmax(rel))
+    lo = max(a[j], 0.0)
+    return float(math.sqrt(lo * b[j]) if lo > 0 else 0.5 * b[j]), float(rel[j])
+
+
+def contour_count(log_det: Callable[[complex], complex], mu: float, eta_max: float,
+                  known: np.ndarray) -> tuple[int, dict] | None:
+    """The number of eigenvalues with ``Re lambda < mu`` of a pencil whose eigenvalues lie
+    in the sector ``0 <= Im z <= eta_max Re z``, by the argument principle on the
+    rectangle of the module docstring.
+
+    Parameters
+    ----------
+    log_det : callable
+        ``log_det(z)``: ``log det(K - z M)`` up to an additive constant (its imaginary
+        part modulo ``2 pi``), e.g. :func:`sparse_log_det`.
+    mu : float
+        The cut, > 0, in a gap of ``known``'s real parts.
+    eta_max : float
+    known : ndarray
+        The computed eigenvalues (rigid ones as 0), divided out of the determinant.
+
+    Returns
+    -------
+    (count, detail), or None when the phase could not be resolved.
+    """
+    known = np.asarray(known, dtype=complex)
+    h = 0.25 * mu
+    x0, x1, y0, y1 = -h, mu, -h, eta_max * mu + h
+    corners = [complex(x0, y0), complex(x1, y0), complex(x1, y1), complex(x0, y1)]
+    samples = 0
+    shortest = math.inf
+
+    def g(z: complex) -> float:
+        nonlocal samples
+        samples += 1
+        return log_det(z).imag - float(np.sum(np.angle(known - z)))
+
+    def change(za, zb, ga, gb, depth) -> float:
+        nonlocal shortest
+        zm = 0.5 * (za + zb)
+        gm = g(zm)
+        d1, d2, d = _wrap(gm - ga), _wrap(gb - gm), _wrap(gb - ga)
+        if abs(d1) < STEP and abs(d2) < STEP and abs(_wrap(d1 + d2 - d)) < TOL:
+            shortest = min(shortest, abs(zb - za) / mu)
+            return d1 + d2
+        if depth == 0:
+            raise _Unresolved
+        return change(za, zm, ga, gm, depth - 1) + change(zm, zb, gm, gb, depth - 1)
+
+    total = 0.0
+    try:
+        z_prev = corners[0]
+        g_prev = g(z_prev)
+        g_first = g_prev
+        for side in range(4):
+            za, zb = corners[side], corners[(side + 1) % 4]
+            for s in range(1, SEGMENTS + 1):
+                z = za + (zb - za) * s / SEGMENTS
+                gz = g(z) if not (side == 3 and s == SEGMENTS) else g_first
+                total += change(z_prev, z, g_prev, gz, MAX_DEPTH)
+                z_prev, g_prev = z, gz
+    except _Unresolved:
+        return None
+    winding = total / (2.0 * math.pi)
+    off = abs(winding - round(winding))
+    if off > 0.1:
+        return None
+    inside = int(np.count_nonzero((known.real < mu) & (known.real > x0)
+                                  & (known.imag > y0) & (known.imag < y1)))
+    count = int(round(winding)) + inside
+    return count, {"count": "argument principle (winding of det(K - z M) on a rectangle "
+                            "holding the sector below the cut, sampled by sparse LU)",
+                   "samples": samples, "shortest_segment": shortest,
+                   "winding_off_integer": off, "known_inside": inside}
+
+
+def argument_complete(solve: Callable[[int], tuple[np.ndarray, np.ndarray]], k: int, *,
+                      log_det: Callable[[complex], complex], eta_max: float, n_rigid: int,
+                      available: int, first: int | None = None, tries: int = 3):
+    """The k lowest elastic eigenpairs of a lossy pencil, shown complete by
+    :func:`contour_count`: ``(lam, X, Completeness)`` with method ``argument``.
+
+    ``solve(m)`` gives m or more elastic eigenpairs (checked), ascending real part. The
+    cut goes in the widest relative gap past the k-th (:func:`gap_cut`); where the count
+    there exceeds the pairs found below it, more are asked for (1.6 times), up to
+    ``tries`` solves. Raises :class:`~sandwich.inertia.IncompleteSpectrum` when the
+    count cannot be resolved or does not close.
+    """
+    from .spectrum import Completeness, IncompleteSpectrum
+
+    m = min(available, first if first is not None else k + max(4, k // 5))
+    why = "no solve"
+    for solves in range(1, tries + 1):
+        lam, X = solve(m)
+        mu, gap = gap_cut(lam.real, k)
+        if not math.isfinite(mu) or mu <= 0.0:
+            why = f"no candidate past the {k}th"
+        else:
+            known = np.concatenate([np.zeros(n_rigid, dtype=complex), lam])
+            res = contour_count(log_det, mu, eta_max, known)
+            if res is None:
+                why = "the phase of det(K - z M) could not be resolved on the contour"
+            else:
+                count, detail = res
+                found = n_rigid + int(np.count_nonzero(lam.real < mu))
+                if count == found:
+                    return lam[:k], X[:, :k], Completeness(
+                        "argument", mu, count, found, k + n_rigid, solves,
+                        {**detail, "relative_gap_at_cut": gap})
+                if count < found:
+                    raise IncompleteSpectrum(
+                        f"the argument principle counts {count} eigenvalues below "
+                        f"{math.sqrt(mu) / (2 * math.pi):.6g} Hz, fewer than the {found} found")
+                why = (f"{count} eigenvalues below {math.sqrt(mu) / (2 * math.pi):.6g} Hz, "
+                       f"{found} found")
+        if m >= available:
+            break
+        m = min(available, max(m + 4, int(math.ceil(1.6 * m))))
+    raise IncompleteSpectrum(f"the argument-principle count did not close after {solves} "
+                             f"solves ({m} candidates): {why}")
