@@ -25,7 +25,9 @@ closing by the window count, the 30 around a dense cluster: 18 modes in the
 window), HSAPT 20 and 60 modes with the sparse path forced; fem q4 on the
 paper's mesh (150 x 12), 30 modes; fem q9 on its default mesh, 20 and 30 modes
 (the lossy 30-mode list closes by the window at the second-widest gap: the most
-expensive proof measured).
+expensive proof measured); and the nightly profile's 2 m free beam with a core of
+eta 0.5, 13 modes, past HSAPT's dense fall-back, where every bound fails and the
+argument-principle count closes the list (:mod:`sandwich.contour`).
 
 Run: ``python benchmarks/completeness_bench.py [--rounds N] [--quick]``
 (last line: JSON, seconds).
@@ -126,6 +128,18 @@ def _case(model, beam, n, mesh=None, sparse=False):
     return solve, unproved
 
 
+def _argument_beam():
+    from sandwich.model import Beam, Layer, Material
+
+    al = Material("aluminium", 70e9, 0.33, 2700.0, G=26315789473.684208)
+    core = Material("core", 491099185.0, 0.0, 30.0, G=122774796.25, eta=0.5)
+    return Beam("nightly", 2.0, 0.0625, Layer(al, 0.0006499393659150504),
+                Layer(core, 0.01171875), Layer(al, 0.0002))
+
+
+_ARGUMENT_BEAM = _argument_beam()
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--rounds", type=int, default=3)
@@ -145,6 +159,11 @@ def main(argv=None) -> int:
             for n in (20, 30):
                 cases.append((f"fem_q9_default_{kind}_{n}modes", "fem", beam, n,
                               dict(element="q9"), False))
+    if not args.quick:
+        # the nightly profile's beam past the dense fall-back whose bounds all fail: the
+        # argument-principle count (sandwich.contour)
+        cases.append(("hsapt_argument_2m_eta0.5_13modes", "hsapt", _ARGUMENT_BEAM, 13, None,
+                      False))
     out = {}
     print(f"{'case':40s} {'proved s':>9s} {'unproved s':>10s} {'fraction':>8s} "
           f"{'counts s':>8s} {'share':>6s}  method")

@@ -44,7 +44,6 @@ from typing import Callable
 
 import numpy as np
 import scipy.sparse as sp
-import scipy.sparse.csgraph as csgraph
 import scipy.sparse.linalg as spla
 
 __all__ = ["contour_count", "argument_complete", "sparse_log_det", "permutation_parity", "gap_cut", "STEP", "TOL",
@@ -67,6 +66,8 @@ def permutation_parity(p: np.ndarray) -> int:
     >>> permutation_parity(np.array([1, 0, 2])), permutation_parity(np.array([1, 2, 0]))
     (1, 0)
     """
+    import scipy.sparse.csgraph as csgraph  # (only where a count needs it: 8 ms of import)
+
     n = p.size
     if n == 0:
         return 0
