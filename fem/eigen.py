@@ -50,6 +50,10 @@ __all__ = ["lowest_modes", "factorize", "BandedCholesky", "BandedLU", "bandwidth
 #: completeness 'none' and a warning only where that does not close either.
 DENSE_FALLBACK = 1500
 
+#: Size past which the argument-principle count comes before that dense solve (dense QZ
+#: of 400 unknowns takes about 0.3 s here, and grows as the cube).
+ARGUMENT_FIRST = 400
+
 #: Largest ``n kd^2`` for a banded Cholesky (real) and a banded LU (complex, about
 #: eight times the work) before SuperLU is used instead.
 BANDED_LIMIT = (1e9, 1.25e8)
@@ -207,9 +211,9 @@ def lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int, *, sigma: float,
     modes left out computed from the kept ones,
     :func:`sandwich.spectrum.coupling_matrix`); if that fails too, a
     pencil of at most :data:`DENSE_FALLBACK` unknowns is solved densely (every
-    eigenvalue), and a larger one is counted by the argument principle
-    (:mod:`sandwich.contour`, a sparse LU a sample); where even that does not
-    close, the modes found are returned with completeness ``none`` (not
+    eigenvalue); past :data:`ARGUMENT_FIRST` unknowns the argument principle
+    (:mod:`sandwich.contour`, a sparse LU a sample) is tried first; where neither
+    can be had, the modes found are returned with completeness ``none`` (not
     established), which :func:`fem.solve` turns into a warning.
 
     Parameters
@@ -344,18 +348,21 @@ def lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int, *, sigma: float,
                                 available=n - n_rigid - 2, total=n - n_rigid, fallback=fallback,
                                 computed_coupling=True, window=window if is_complex else None)
     except IncompleteSpectrum as exc:
-        if n <= DENSE_FALLBACK:
-            found = _dense_all(K, M, k, n_rigid)
-        else:
-            # too large to solve densely in reasonable time: the argument principle
-            # (sandwich.contour); where that does not close either, the k lowest found,
-            # marked unproven (completeness 'none', which fem.solve turns into a warning)
+        # the argument principle (sandwich.contour) past ARGUMENT_FIRST unknowns, where a
+        # dense solve takes seconds; where that does not close, or below, every eigenvalue
+        # densely up to DENSE_FALLBACK; past it the k lowest found, marked unproven
+        # (completeness 'none', which fem.solve turns into a warning)
+        why, found = str(exc), None
+        if n > ARGUMENT_FIRST:
             try:
                 found = argument_complete(solve, k, log_det=lambda z: sparse_log_det(K - z * M),
                                           eta_max=eta_max if is_complex else 0.0,
                                           n_rigid=n_rigid, available=n - n_rigid - 2)
             except IncompleteSpectrum as exc2:
-                found = unproven({"reason": f"{exc}; {exc2}"})
+                why = f"{exc}; {exc2}"
+        if found is None:
+            found = (_dense_all(K, M, k, n_rigid) if n <= DENSE_FALLBACK
+                     else unproven({"reason": why}))
     return _refined(K, M, *found)
 
 

@@ -56,7 +56,7 @@ from sandwich.spectrum import (Completeness, IncompleteSpectrum, KeptModes, chec
 from sandwich.window import (tightened_couplings, window_count, window_coupling, window_edges,
                              window_modes, window_residual)
 
-__all__ = ["lowest_modes", "DENSE_LIMIT", "DENSE_FALLBACK"]
+__all__ = ["lowest_modes", "DENSE_LIMIT", "DENSE_FALLBACK", "ARGUMENT_FIRST"]
 
 #: Largest condensed size solved densely: (real K, complex K). Complex: the lossy
 #: Appendix B beam, 20 modes on its 6-element default mesh, took 0.22 s densely and
@@ -80,6 +80,13 @@ DENSE_LIMIT = (550, 300)
 #: :data:`fem.eigen.DENSE_FALLBACK` does for the FE model), only where that does not
 #: close either.
 DENSE_FALLBACK = 3000
+
+#: Condensed size past which the argument-principle count comes before that dense solve.
+#: A 1 m and a 1.4 m beam of the nightly profile's (0.65 / 0.2 mm aluminium skins, an
+#: 11.7 mm core of eta 0.5, 13 modes free-free), with two other jobs on the two cores:
+#: 47 s / 104 s densely, 4.4 s / 6.5 s with the argument count; a dense solve of 600
+#: unknowns takes about half a second.
+ARGUMENT_FIRST = 600
 
 
 def lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int, massless: np.ndarray, *,
@@ -263,26 +270,30 @@ def lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int, massless: np.ndarray, *
                                            first_extra=2 if is_complex else 0)
             lam, X = rayleigh_ritz(Ks, Ms, X, lam)
         except IncompleteSpectrum as exc:
-            if dd.size > DENSE_FALLBACK:
-                # too large to solve densely in reasonable time and memory: the argument
-                # principle on the mixed pencil (its massless block only scales the
-                # determinant); where that does not close either, the k lowest found,
-                # unproven (completeness 'none', which hsapt.solve makes a warning)
+            # loss factors too large for any gap of the spectrum (a core with eta = 0.5): the
+            # argument principle on the mixed pencil (its massless block only scales the
+            # determinant) past ARGUMENT_FIRST unknowns, where a dense solve takes seconds;
+            # where that does not close, or below, the whole condensed pencil densely
+            # (complete by construction) up to DENSE_FALLBACK; past it the k lowest found,
+            # unproven (completeness 'none', which hsapt.solve makes a warning)
+            why, found = str(exc), None
+            if dd.size > ARGUMENT_FIRST:
                 try:
-                    lam, X, cert = argument_complete(
+                    found = argument_complete(
                         solve, k, log_det=lambda z: sparse_log_det(Ks - z * Ms),
                         eta_max=eta_max, n_rigid=n_zero, available=available)
-                    lam, X = rayleigh_ritz(Ks, Ms, X, lam)
                 except IncompleteSpectrum as exc2:
-                    lam, X = arpack(k)
-                    lam, X = rayleigh_ritz(Ks, Ms, X[:, :k], lam[:k])
-                    cert = Completeness("none", float(lam.real[-1]), 0, k + n_zero, k + n_zero,
-                                        1, {"reason": f"{exc}; {exc2}",
-                                            "unknowns": int(dd.size)})
-            else:
-                # loss factors too large for any gap of the spectrum (a core with eta = 0.5):
-                # the whole condensed pencil, densely, is complete by construction
+                    why = f"{exc}; {exc2}"
+            if found is not None:
+                lam, X, cert = found
+                lam, X = rayleigh_ritz(Ks, Ms, X, lam)
+            elif dd.size <= DENSE_FALLBACK:
                 lam, X, cert = _dense_condensed(Ks, Ms, Ke, dd, t, k, n_zero, sigma, eta_max)
+            else:
+                lam, X = arpack(k)
+                lam, X = rayleigh_ritz(Ks, Ms, X[:, :k], lam[:k])
+                cert = Completeness("none", float(lam.real[-1]), 0, k + n_zero, k + n_zero, 1,
+                                    {"reason": why, "unknowns": int(dd.size)})
     return lam, X * d[:, None], cert
 
 

@@ -149,17 +149,19 @@ def test_the_sparse_window_and_projection_counts_list_the_dense_solves_modes(
     np.testing.assert_allclose(sparse.eigenvalues, dense.eigenvalues, rtol=1e-9, atol=1e-6)
 
 
-@pytest.mark.parametrize("limit, method", [(None, "dense-all"), (0, "argument"),
-                                           (0, "none")])
+@pytest.mark.parametrize("limit, first, refused, method", [
+    (None, None, False, "dense-all"), (None, 0, False, "argument"), (None, 0, True, "dense-all"),
+    (0, 0, True, "none")])
 def test_a_pencil_too_large_to_solve_densely_is_returned_unproven_with_a_warning(
-        beam_b_lossy, limit, method, monkeypatch):
-    """When no count closes on the sparse path (forced here), a condensed pencil of at
-    most ``DENSE_FALLBACK`` unknowns is solved densely (every eigenvalue: complete); a
-    larger one (the limit lowered to 0 here) is counted by the argument principle
-    (complete, method ``argument``); where that does not close either (refused here),
-    the modes ARPACK found are returned, marked completeness ``none`` with a warning
-    that a mode may be missing, as the FE model does: never an hour of dense QZ in
-    silence. Its modes are those of the proven list."""
+        beam_b_lossy, limit, first, refused, method, monkeypatch):
+    """When no count closes on the sparse path (forced here), a condensed pencil of more
+    than ``ARGUMENT_FIRST`` unknowns (the limit lowered to 0 here) is counted by the
+    argument principle (complete, method ``argument``); a smaller one, or where that
+    does not close (refused here), is solved densely up to ``DENSE_FALLBACK`` unknowns
+    (every eigenvalue: complete); past that (lowered to 0) the modes ARPACK found are
+    returned, marked completeness ``none`` with a warning that a mode may be missing, as
+    the FE model does: never an hour of dense QZ in silence. Its modes are those of the
+    proven list."""
     import hsapt.eigen as eigen
 
     proven = solve(beam_b_lossy, ("free", "free"), 12, elements=4, degree=10)
@@ -172,7 +174,9 @@ def test_a_pencil_too_large_to_solve_densely_is_returned_unproven_with_a_warning
     monkeypatch.setattr(eigen, "lowest_complete", refuse)
     if limit is not None:
         monkeypatch.setattr(eigen, "DENSE_FALLBACK", limit)
-    if method == "none":
+    if first is not None:
+        monkeypatch.setattr(eigen, "ARGUMENT_FIRST", first)
+    if refused:
         monkeypatch.setattr(eigen, "argument_complete", refuse)
     sol = solve(beam_b_lossy, ("free", "free"), 12, elements=4, degree=10)
     assert sol.completeness.method == method
