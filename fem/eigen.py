@@ -31,7 +31,7 @@ import scipy.linalg as sla
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-from sandwich.arpack import ShiftInvert
+from sandwich.arpack import ShiftInvert, complemented
 from sandwich.contour import argument_complete, sparse_log_det
 from sandwich.inertia import BandedPencil
 from sandwich.ritz import rayleigh_ritz
@@ -282,6 +282,12 @@ def lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int, *, sigma: float,
         return check_eigenpairs(K, M, lam, X, wanted=k,
                                 shift_invert=(sigma, F.solve))
 
+    def complement(lam, X, j):
+        """The list with j more pairs, the listed ones deflated (the other copies of a
+        multiple eigenvalue), merged by real part and checked."""
+        return complemented(arpack, K, M, lam, X, j, wanted=k, tol=tol, n_free=n - n_rigid,
+                            rayleigh=True)
+
     def unproven(detail=None):
         """The k lowest the eigensolver finds, with completeness 'none' (unchecked: the
         reason, with the warning fem.solve makes of it, says why)."""
@@ -346,7 +352,8 @@ def lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int, *, sigma: float,
         found = lowest_complete(solve, k, count_below=count_below,
                                 eta_max=eta_max if is_complex else 0.0, n_rigid=n_rigid,
                                 available=n - n_rigid - 2, total=n - n_rigid, fallback=fallback,
-                                computed_coupling=True, window=window if is_complex else None)
+                                computed_coupling=True, window=window if is_complex else None,
+                                complement=complement)
     except IncompleteSpectrum as exc:
         # the argument principle (sandwich.contour) past ARGUMENT_FIRST unknowns, where a
         # dense solve takes seconds; where that does not close, or below, every eigenvalue
@@ -357,7 +364,8 @@ def lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int, *, sigma: float,
             try:
                 found = argument_complete(solve, k, log_det=lambda z: sparse_log_det(K - z * M),
                                           eta_max=eta_max if is_complex else 0.0,
-                                          n_rigid=n_rigid, available=n - n_rigid - 2)
+                                          n_rigid=n_rigid, available=n - n_rigid - 2,
+                                          complement=complement)
             except IncompleteSpectrum as exc2:
                 why = f"{exc}; {exc2}"
         if found is None:

@@ -47,7 +47,7 @@ import scipy.linalg as sla
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-from sandwich.arpack import ShiftInvert, arpack_ncv
+from sandwich.arpack import ShiftInvert, arpack_ncv, complemented
 from sandwich.contour import argument_complete, sparse_log_det
 from sandwich.ritz import rayleigh_ritz
 from sandwich.spectrum import (Completeness, IncompleteSpectrum, KeptModes, check_eigenpairs,
@@ -180,6 +180,12 @@ def lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int, massless: np.ndarray, *
             return check_eigenpairs(Ks, Ms, lam, X, wanted=k,
                                     shift_invert=(sigma, arpack.factor.solve))
 
+        def complement(lam, X, j):
+            """The list with j more pairs, the listed ones deflated (the other copies of
+            a multiple eigenvalue), merged by real part and checked."""
+            return complemented(arpack, Ks, Ms, lam, X, j, wanted=k, tol=1e-13,
+                                n_free=available)
+
         @functools.cache
         def elastic_solver():
             return _Sparse(Ke, Ms, sigma, R)
@@ -267,7 +273,8 @@ def lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int, massless: np.ndarray, *
                                            n_rigid=n_zero, available=available, fallback=fallback,
                                            computed_coupling=True,
                                            window=window if is_complex else None,
-                                           first_extra=2 if is_complex else 0)
+                                           first_extra=2 if is_complex else 0,
+                                           complement=complement)
             lam, X = rayleigh_ritz(Ks, Ms, X, lam)
         except IncompleteSpectrum as exc:
             # loss factors too large for any gap of the spectrum (a core with eta = 0.5): the
@@ -281,7 +288,8 @@ def lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int, massless: np.ndarray, *
                 try:
                     found = argument_complete(
                         solve, k, log_det=lambda z: sparse_log_det(Ks - z * Ms),
-                        eta_max=eta_max, n_rigid=n_zero, available=available)
+                        eta_max=eta_max, n_rigid=n_zero, available=available,
+                        complement=complement)
                 except IncompleteSpectrum as exc2:
                     why = f"{exc}; {exc2}"
             if found is not None:

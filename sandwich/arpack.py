@@ -23,7 +23,7 @@ from __future__ import annotations
 import numpy as np
 import scipy.sparse.linalg as spla
 
-__all__ = ["ShiftInvert", "arpack_ncv"]
+__all__ = ["ShiftInvert", "arpack_ncv", "complemented"]
 
 
 def arpack_ncv(k: int) -> int:
@@ -60,6 +60,10 @@ class ShiftInvert:
         every call).
     deflate : ndarray (n, r), optional
         The rigid-body modes, M-orthonormal (none when ``None``).
+    orthonormal : bool
+        False: ``deflate`` is any basis (real, or complex with the unconjugated
+        transpose), and the projector is ``I - R (R^T M R)^-1 R^T M``
+        (:meth:`without`).
 
     Examples
     --------
@@ -72,20 +76,38 @@ class ShiftInvert:
     array([1., 4., 9.])
     """
 
-    def __init__(self, K, M, sigma: float, factor, deflate: np.ndarray | None = None):
+    def __init__(self, K, M, sigma: float, factor, deflate: np.ndarray | None = None,
+                 orthonormal: bool = True):
         self.K, self.M, self.sigma, self.factor = K, M, sigma, factor
         self.is_complex = np.iscomplexobj(K.data)
         self.R = deflate
         self.MR = None if deflate is None else M @ deflate
+        self.random_start = not orthonormal
+        if deflate is not None and not orthonormal:
+            # P y = y - R G^-1 R^T M y, G = R^T M R (complex symmetric: G^-T = G^-1)
+            self.MR = self.MR @ np.linalg.inv(deflate.T @ self.MR)
+
+    def without(self, X: np.ndarray) -> "ShiftInvert":
+        """The same operator (the same factorization) with the eigenvectors X deflated
+        too: its dominant eigenpairs are then the pencil's next ones, among them the
+        other copies of a multiple eigenvalue found once in X. For a complex symmetric
+        pencil the projector is oblique, with the unconjugated transpose (its left
+        eigenvectors are its right ones)."""
+        R = X if self.R is None else np.hstack([self.R.astype(np.result_type(self.R, X)), X])
+        return ShiftInvert(self.K, self.M, self.sigma, self.factor, R, orthonormal=False)
 
     def deflated(self, y: np.ndarray) -> np.ndarray:
         """``y - R R^T M y``: y without its rigid-body part."""
         return y if self.R is None else y - self.R @ (self.MR.T @ y)
 
     def start_vector(self) -> np.ndarray:
-        """A start vector free of rigid motion, smooth: one shift-invert step from ones."""
+        """A start vector free of rigid motion, smooth: one shift-invert step from ones
+        (for an operator made by :meth:`without`, from a seeded random vector instead: a
+        start with the symmetry of a pencil's copies, ones on both, grows a Krylov space
+        that never sees the other copies)."""
         n = self.K.shape[0]
-        return self.deflated(self.factor.solve((self.M @ np.ones(n)).astype(self.K.dtype)))
+        b = np.ones(n) if not self.random_start else np.random.default_rng(0).normal(size=n)
+        return self.deflated(self.factor.solve((self.M @ b).astype(self.K.dtype)))
 
     def __call__(self, k: int, *, ncv: int, tol: float, rayleigh: bool = False
                  ) -> tuple[np.ndarray, np.ndarray]:
@@ -134,3 +156,26 @@ class ShiftInvert:
         lam = lam.astype(complex)
         order = np.argsort(lam.real)
         return lam[order], X[:, order]
+
+
+def complemented(op: ShiftInvert, K, M, lam: np.ndarray, X: np.ndarray, j: int, *,
+                 wanted: int, tol: float, n_free: int, rayleigh: bool = False
+                 ) -> tuple[np.ndarray, np.ndarray]:
+    """The list ``(lam, X)`` of ``op``'s pencil with ``j`` more eigenpairs: those nearest
+    the shift with the listed ones deflated (:meth:`ShiftInvert.without`), merged in
+    ascending real part and checked as one list (:func:`sandwich.pairs.check_eigenpairs`:
+    every pair an eigenpair, the pairs independent). ``n_free`` is the number of
+    eigenpairs the deflated pencil has besides the rigid ones."""
+    from .pairs import check_eigenpairs
+
+    n = K.shape[0]
+    j = min(j, n_free - lam.size - 2)
+    if j < 1:
+        from .inertia import IncompleteSpectrum
+        raise IncompleteSpectrum("no eigenpair left to complement the list with")
+    lam2, X2 = op.without(X)(j, ncv=min(n - 1, arpack_ncv(j)), tol=tol, rayleigh=rayleigh)
+    lam = np.concatenate([lam, lam2])
+    X = np.hstack([X, X2.astype(np.result_type(X, X2))])
+    order = np.argsort(lam.real, kind="stable")
+    return check_eigenpairs(K, M, lam[order], X[:, order], wanted=wanted,
+                            shift_invert=(op.sigma, op.factor.solve))

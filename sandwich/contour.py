@@ -46,6 +46,9 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
+from .completeness import Completeness
+from .inertia import IncompleteSpectrum
+
 __all__ = ["contour_count", "argument_complete", "sparse_log_det", "permutation_parity", "gap_cut", "STEP", "TOL",
            "MAX_DEPTH"]
 
@@ -182,17 +185,19 @@ def contour_count(log_det: Callable[[complex], complex], mu: float, eta_max: flo
 
 def argument_complete(solve: Callable[[int], tuple[np.ndarray, np.ndarray]], k: int, *,
                       log_det: Callable[[complex], complex], eta_max: float, n_rigid: int,
-                      available: int, first: int | None = None, tries: int = 3):
+                      available: int, first: int | None = None, tries: int = 3,
+                      complement: Callable | None = None):
     """The k lowest elastic eigenpairs of a lossy pencil, shown complete by
     :func:`contour_count`: ``(lam, X, Completeness)`` with method ``argument``.
 
     ``solve(m)`` gives m or more elastic eigenpairs (checked), ascending real part. The
     cut goes in the widest relative gap past the k-th (:func:`gap_cut`); where the count
-    there exceeds the pairs found below it, more are asked for (1.6 times), up to
-    ``tries`` solves. Raises :class:`~sandwich.inertia.IncompleteSpectrum` when the
+    there exceeds the pairs found below it, the list is first complemented with the
+    pairs of the pencil with the found ones deflated (``complement(lam, X, j)``, as in
+    :func:`sandwich.spectrum.lowest_complete`: the other copies of a multiple
+    eigenvalue), then more are asked for (1.6 times), up to ``tries`` solves. Raises :class:`~sandwich.inertia.IncompleteSpectrum` when the
     count cannot be resolved or does not close.
     """
-    from .spectrum import Completeness, IncompleteSpectrum
 
     m = min(available, first if first is not None else k + max(4, k // 5))
     why = "no solve"
@@ -201,24 +206,33 @@ def argument_complete(solve: Callable[[int], tuple[np.ndarray, np.ndarray]], k: 
         mu, gap = gap_cut(lam.real, k)
         if not math.isfinite(mu) or mu <= 0.0:
             why = f"no candidate past the {k}th"
-        else:
+        for complemented in (False, True):
+            if not math.isfinite(mu) or mu <= 0.0:
+                break
             known = np.concatenate([np.zeros(n_rigid, dtype=complex), lam])
             res = contour_count(log_det, mu, eta_max, known)
             if res is None:
                 why = "the phase of det(K - z M) could not be resolved on the contour"
-            else:
-                count, detail = res
-                found = n_rigid + int(np.count_nonzero(lam.real < mu))
-                if count == found:
-                    return lam[:k], X[:, :k], Completeness(
-                        "argument", mu, count, found, k + n_rigid, solves,
-                        {**detail, "relative_gap_at_cut": gap})
-                if count < found:
-                    raise IncompleteSpectrum(
-                        f"the argument principle counts {count} eigenvalues below "
-                        f"{math.sqrt(mu) / (2 * math.pi):.6g} Hz, fewer than the {found} found")
-                why = (f"{count} eigenvalues below {math.sqrt(mu) / (2 * math.pi):.6g} Hz, "
-                       f"{found} found")
+                break
+            count, detail = res
+            found = n_rigid + int(np.count_nonzero(lam.real < mu))
+            if count == found:
+                return lam[:k], X[:, :k], Completeness(
+                    "argument", mu, count, found, k + n_rigid, solves,
+                    {**detail, "relative_gap_at_cut": gap,
+                     **({"complemented": True} if complemented else {})})
+            if count < found:
+                raise IncompleteSpectrum(
+                    f"the argument principle counts {count} eigenvalues below "
+                    f"{math.sqrt(mu) / (2 * math.pi):.6g} Hz, fewer than the {found} found")
+            why = (f"{count} eigenvalues below {math.sqrt(mu) / (2 * math.pi):.6g} Hz, "
+                   f"{found} found")
+            if complemented or complement is None:
+                break
+            try:  # the missing ones with the found ones deflated (a multiple eigenvalue)
+                lam, X = complement(lam, X, count - found + 2)
+            except IncompleteSpectrum:
+                break
         if m >= available:
             break
         m = min(available, max(m + 4, int(math.ceil(1.6 * m))))

@@ -41,6 +41,16 @@ class IncompleteSpectrum(RuntimeError):
     :mod:`sandwich.spectrum`."""
 
 
+class MissingModes(IncompleteSpectrum):
+    """A count shows more eigenvalues below ``cut`` (``count``) than the list holds there
+    (``found``): some are missing, e.g. the other copies of a multiple eigenvalue,
+    which a Krylov space grown from one vector sees once."""
+
+    def __init__(self, message: str, *, cut: float, count: int, found: int):
+        super().__init__(message)
+        self.cut, self.count, self.found = cut, count, found
+
+
 def band_blocks(A, order: np.ndarray | None = None):
     """The block-tridiagonal form of a sparse matrix permuted by ``order``.
 

@@ -76,37 +76,19 @@ Every solver records how its list was shown complete in a
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
 from typing import Callable
 
 import numpy as np
 
-from .inertia import IncompleteSpectrum, negative_count
+from .completeness import METHODS, Completeness
+from .inertia import IncompleteSpectrum, MissingModes, negative_count
 from .pairs import check_eigenpairs
 from .projection import (PROJECTION_LIMIT, KeptModes, coupling_matrix, projection_count,
                          projection_cuts)
 
 __all__ = ["Completeness", "negative_count", "crossing_bound", "certify", "projection_count",
-           "IncompleteSpectrum", "METHODS", "lowest_complete", "check_eigenpairs",
+           "IncompleteSpectrum", "MissingModes", "METHODS", "lowest_complete", "check_eigenpairs",
            "coupling_matrix", "projection_cuts", "PROJECTION_LIMIT", "KeptModes"]
-
-#: How a list of modes can be shown complete.
-METHODS = {
-    "sturm": "Sturm count of the elastic pencil (LDL^T inertia of K - mu M, or the Sturm "
-             "sequence of the dense solve's reduced tridiagonal, congruent to it) at the cut",
-    "continuation": "Sturm counts of the elastic pencil on an interval around the cut, "
-                    "carried to the lossy pencil by the crossing bound (sandwich.spectrum)",
-    "dense-all": "dense solve of the whole discrete pencil: every eigenvalue computed",
-    "projection": "the lossy stiffness projected on every elastic mode below a Sturm-counted "
-                  "cut, counted densely, with a bound on the coupling to the modes left out",
-    "window": "Sturm counts of the elastic pencil at the edges of a window around the cut, the "
-              "lossy stiffness projected on every elastic mode in the window, counted densely, "
-              "with a bound on their coupling to the modes outside (sandwich.window)",
-    "argument": "the argument principle: the winding number of det(K - z M) on a rectangle "
-                "holding every eigenvalue below the cut, the computed ones divided out "
-                "(sandwich.contour; a numerical count, where no bound closes)",
-    "none": "not established (a diagnostic model whose discrete spectrum has no gaps to cut in)",
-}
 
 #: The largest loss factor for which the window count is tried before the projection
 #: count (above it, after). Over 60 random FE lists with a core's eta of 0.3-0.5
@@ -127,66 +109,6 @@ WINDOW_TRIES = (2, 1)
 #: Two computed eigenvalues closer than this (relative) are taken as one
 #: cluster: a cut is never placed between them.
 CLUSTER_RTOL = 1e-7
-
-
-@dataclass(frozen=True)
-class Completeness:
-    """How a list of modes was shown to hold every eigenvalue below a cut.
-
-    Attributes
-    ----------
-    method : str
-        A key of :data:`METHODS`.
-    cut : float
-        ``mu`` [rad^2/s^2]: the pencil has exactly ``count`` eigenvalues with
-        ``Re lambda < mu``, and ``found`` of them were computed; with
-        ``dense-all``, the largest real part of all (every one computed).
-    count : int
-        Eigenvalues of the pencil below the cut (rigid-body modes included),
-        by the method.
-    found : int
-        Computed eigenpairs below the cut (rigid-body modes included).
-    returned : int
-        Modes returned (rigid-body modes included).
-    solves : int
-        Eigensolver runs needed (more than one when modes past the cut were
-        asked for until the count closed).
-    detail : dict
-        Method-specific numbers (the interval and bound of a continuation, the
-        modes and bound of a projection).
-    """
-
-    method: str
-    cut: float
-    count: int
-    found: int
-    returned: int
-    solves: int = 1
-    detail: dict = field(default_factory=dict)
-
-    @property
-    def complete(self) -> bool:
-        return self.method != "none" and self.count == self.found and self.returned <= self.found
-
-    @property
-    def cut_hz(self) -> float:
-        return math.sqrt(max(self.cut, 0.0)) / (2.0 * math.pi)
-
-    def to_dict(self) -> dict:
-        """Plain data for JSON (frequencies in Hz)."""
-        return {"method": self.method, "explanation": METHODS[self.method],
-                "complete": self.complete, "cut_hz": self.cut_hz, "count_below_cut": self.count,
-                "found_below_cut": self.found, "returned": self.returned, "solves": self.solves,
-                **{k: v for k, v in self.detail.items()}}
-
-    def sentence(self) -> str:
-        """One line for a report: what was shown, and how."""
-        if self.method == "dense-all":
-            return f"complete: {METHODS['dense-all']}"
-        if self.method == "none":
-            return f"completeness {METHODS['none']}"
-        return (f"complete: {self.count} eigenvalues below {self.cut_hz:.6g} Hz by "
-                f"{self.method}, {self.found} found, {self.returned} listed")
 
 
 # ----------------------------------------------------------- continuation
@@ -301,9 +223,9 @@ def certify(lam: np.ndarray, k: int, count_below: Callable[[float], int], *, eta
             break
     if missing:
         mu, c, found = missing
-        raise IncompleteSpectrum(
+        raise MissingModes(
             f"the Sturm count gives {c} eigenvalues below {math.sqrt(mu) / (2 * math.pi):.6g} Hz "
-            f"and the eigensolver found {found}")
+            f"and the eigensolver found {found}", cut=mu, count=c, found=found)
     return None
 
 
@@ -313,7 +235,9 @@ def lowest_complete(solve: Callable[[int], tuple[np.ndarray, np.ndarray]], k: in
                     available: int, total: int | None = None, first_extra: int | None = None,
                     fallback: Callable[[float], tuple[int, int]] | None = None, max_solves: int = 5,
                     computed_coupling: bool = False,
-                    window: Callable[[float], tuple[int, dict]] | None = None
+                    window: Callable[[float], tuple[int, dict]] | None = None,
+                    complement: Callable[[np.ndarray, np.ndarray, int],
+                                         tuple[np.ndarray, np.ndarray]] | None = None
                     ) -> tuple[np.ndarray, np.ndarray, Completeness]:
     """The k lowest elastic eigenpairs, with a proof that none is missing.
 
@@ -354,6 +278,13 @@ def lowest_complete(solve: Callable[[int], tuple[np.ndarray, np.ndarray]], k: in
         (:func:`sandwich.window.window_count`), tried at the :data:`WINDOW_TRIES`
         widest gaps, before the fallback up to a loss factor of
         :data:`WINDOW_FIRST_ETA` and after it above.
+    complement : callable, optional
+        ``complement(lam, X, j) -> (lam, X)``: the list with j more eigenpairs, those
+        of the pencil with the listed ones deflated, merged in ascending real part
+        (checked). Where a count shows modes missing below a cut
+        (:class:`~sandwich.inertia.MissingModes`), the list is complemented so before
+        more candidates are asked for: a Krylov space grown from one vector sees a
+        multiple eigenvalue once, however many candidates it is asked for.
 
     Returns
     -------
@@ -372,12 +303,19 @@ def lowest_complete(solve: Callable[[int], tuple[np.ndarray, np.ndarray]], k: in
 
     for solves in range(1, max_solves + 1):
         lam, X = solve(m)
-        missed, cert = None, None
-        if lam.size > k:
-            try:
-                cert = certify(lam, k, count_below, eta_max=eta_max, n_rigid=n_rigid)
-            except IncompleteSpectrum as exc:  # modes missing below a cut: ask for more
-                missed = exc
+        for complemented in (False, True):
+            missed, cert = None, None
+            if lam.size > k:
+                try:
+                    cert = certify(lam, k, count_below, eta_max=eta_max, n_rigid=n_rigid)
+                except IncompleteSpectrum as exc:  # modes missing below a cut: ask for more
+                    missed = exc
+            if complemented or complement is None or not isinstance(missed, MissingModes):
+                break
+            try:  # the missing ones with the found ones deflated (a multiple eigenvalue)
+                lam, X = complement(lam, X, missed.count - missed.found + 2)
+            except IncompleteSpectrum:
+                break
         if cert is not None:
             return lam[:k], X[:, :k], _with_solves(cert, solves)
         if m >= available:

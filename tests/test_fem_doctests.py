@@ -7,7 +7,7 @@ import pytest
 
 MODULES = ["fem", "fem.mesh", "fem.constitutive", "fem.eigen", "fem.exact", "fem.convergence",
            "fem.solver", "sandwich.inertia", "sandwich.spectrum", "sandwich.lazy",
-           "sandwich.projection", "sandwich.window", "sandwich.modal_tail"]
+           "sandwich.projection", "sandwich.window", "sandwich.modal_tail", "sandwich.contour"]
 
 
 @pytest.mark.parametrize("name", MODULES)

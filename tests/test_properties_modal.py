@@ -189,9 +189,10 @@ def test_the_sparse_lossy_list_is_the_dense_solves(beam, edges, n):
 @settings(deadline=None, max_examples=budget(3))
 @given(beam=beams(core_eta_max=0.5), edges=edge_pairs(), n=st.integers(5, 30))
 def test_the_fe_lossy_count_is_dense_eigs(beam, edges, n):
-    """The plane FE model's lossy lists on a coarse q4 mesh (30 x (1, 2, 1), about 500
+    """The plane FE model's lossy lists on a coarse q4 mesh (30 x (1, 2, 1), about 300
     unknowns), the dense fall-back off: the count at the cut, however it was closed
-    (the continuation, the window or the projection count), is what dense ``eig`` of
+    (the continuation, the window or the projection count, or where none closes the
+    argument-principle count, forced at any size), is what dense ``eig`` of
     the whole pencil counts below it, and the list is its lowest (to 1e-4: on a 1 m beam
     of 0.2 mm skins dense QZ's first eigenvalue is 1.0e-5 from the checked Krylov pair,
     both at the rounding floor of ``K x`` on such skins, :mod:`sandwich.pairs`; on a
@@ -199,12 +200,12 @@ def test_the_fe_lossy_count_is_dense_eigs(beam, edges, n):
     import fem.eigen
 
     assume(beam.is_lossy)
-    saved = fem.eigen.DENSE_FALLBACK
-    fem.eigen.DENSE_FALLBACK = 0
-    try:
+    saved = fem.eigen.DENSE_FALLBACK, fem.eigen.ARGUMENT_FIRST
+    fem.eigen.DENSE_FALLBACK = fem.eigen.ARGUMENT_FIRST = 0  # the argument count where no
+    try:  # bound closes, at any size
         sol = fem.solve(beam, edges, n, element="q4", nx=30, ny_skin=1, ny_core=2)
     finally:
-        fem.eigen.DENSE_FALLBACK = saved
+        fem.eigen.DENSE_FALLBACK, fem.eigen.ARGUMENT_FIRST = saved
     c = sol.completeness
     event(c.method + (", tightened" if "tightened" in str(c.detail.get("coupling")) else ""))
     assume(c.method != "none")  # (completeness not shown: a warning, tested elsewhere)
@@ -436,6 +437,15 @@ def navier_rounding(beam, lam: complex, m: int) -> float:
 
 @settings(deadline=None, max_examples=budget(3))
 @given(beam=beams(core_eta_max=0.3), edges=edge_pairs(), n=st.integers(1, 12))
+@example(beam=Beam("generated", 1.0, 0.0625,
+                   Layer(Material("aluminium", 70e9, 0.33, 2700.0, G=26315789473.684208), 0.0002),
+                   Layer(Material("core", 174280886.0, 0.0, 30.0, G=87140443.0), 0.015625),
+                   Layer(Material("aluminium", 70e9, 0.33, 2700.0, G=26315789473.684208), 0.0002)),
+         edges=("free", "clamped"), n=1)  # nightly: the second copy of the first eigenvalue
+# missing (a start vector of ones, equal on the two copies, grows a Krylov space that never
+# sees the other copy, however many candidates are asked for), the Sturm count then failing
+# every solve and the list returned unproven past the dense fall-back (fixed: the found
+# pairs deflated and the list complemented from a random start, sandwich.arpack.complemented)
 def test_double_eigenvalues_are_kept_twice(beam, edges, n):
     """Two copies of a beam's pencil side by side (``K + K``, ``M + M``): every
     eigenvalue double. ``hsapt.eigen.lowest_modes`` must list each twice and

@@ -727,3 +727,41 @@ def test_the_window_comes_first_up_to_its_loss_factor_and_each_count_stands_in_f
     with pytest.raises(IncompleteSpectrum, match="eigensolver found"):
         _projection(r, 2, 1, eta, lambda mu, lam_next: (0, {}), True,
                     window=lambda mu: (0, {}))
+
+
+@pytest.mark.parametrize("lossy", [False, True])
+def test_a_multiple_eigenvalue_found_once_is_complemented(lossy):
+    """Two copies of a pencil side by side (``diag(D, D)``, every eigenvalue double) and a
+    start vector of ones, equal on both copies: ARPACK's Krylov space holds only vectors
+    equal on both, so however many candidates are asked for, each eigenvalue comes once
+    and the Sturm count never closes. The list complemented with the found pairs deflated
+    (:func:`sandwich.arpack.complemented`, from a random start) holds both copies, and
+    ``lowest_complete`` closes with it."""
+    from sandwich.arpack import ShiftInvert, complemented
+
+    d = np.arange(1.0, 31.0) ** 2
+    Kd = d * (1 + 0.05j * (d > 3)) if lossy else d
+    K = sp.diags(np.concatenate([Kd, Kd])).tocsc()
+    M = sp.identity(60, format="csc")
+    op = ShiftInvert(K, M, -0.5, sp.linalg.splu((K + 0.5 * M).tocsc()))
+
+    def solve(m):  # a Krylov space of at most 28 vectors: within the 30 dimensions of the
+        m = min(m, 12)  # vectors equal on both copies (past them ARPACK restarts at random)
+        return op(m, ncv=min(2 * m + 4, 28), tol=1e-13)
+
+    lam, _ = solve(8)
+    np.testing.assert_allclose(lam.real, d[:8], rtol=1e-10)  # each once
+
+    def count_below(mu):
+        return 2 * int(np.count_nonzero(d < mu))
+
+    eta = 0.05 if lossy else 0.0
+    with pytest.raises(IncompleteSpectrum):
+        lowest_complete(solve, 6, count_below=count_below, eta_max=eta, n_rigid=0,
+                        available=58)
+    lam, X, c = lowest_complete(
+        solve, 6, count_below=count_below, eta_max=eta, n_rigid=0, available=58,
+        complement=lambda lam, X, j: complemented(op, K, M, lam, X, j, wanted=6, tol=1e-13,
+                                                  n_free=60))
+    np.testing.assert_allclose(lam.real, np.repeat(d[:3], 2), rtol=1e-10)
+    assert c.complete and c.count == c.found >= 6
