@@ -12,7 +12,7 @@ import doctest
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 
 import fem
@@ -55,7 +55,11 @@ def errors_against_exact(beam, n_modes, mesh=None, element="q9", n_grid=150):
     assert len(set(pair)) == n_modes
     f_ex = np.array([exact[i].frequency_hz for i in pair])
     eta_ex = np.array([exact[i].loss_factor for i in pair])
-    floor = max(0.01 * max(l.material.eta for l in beam.layers), 1e-300)
+    # 1e-14: below it no double-precision eigensolve resolves a loss factor (Im lambda /
+    # Re lambda, Im lambda carrying eps |lambda|); the exact solution's own floor is far
+    # below it (a core of eta 2e-313, the nightly profile's: 1.2e-31 for a loss factor
+    # that the FE model, whose K_I is exactly eta K_R, gives as 3e-313)
+    floor = max(0.01 * max(l.material.eta for l in beam.layers), 1e-14)
     return (s.frequency_hz[s.elastic] / f_ex - 1,
             (s.loss_factor[s.elastic] - eta_ex) / np.maximum(np.abs(eta_ex), floor))
 
@@ -89,6 +93,9 @@ def test_default_q9_mesh_meets_the_target_against_the_exact_solution(case):
        t_t=st.floats(2e-4, 5e-3), t_b=st.floats(2e-4, 5e-3), c=st.floats(3e-3, 0.06),
        E=st.floats(5e6, 500e6), g_ratio=st.floats(0.25, 0.45), rho=st.floats(30.0, 300.0),
        eta=st.floats(0.0, 0.5), n=st.integers(1, 4))
+@example(L=1.0, top="steel", bottom="steel", t_t=0.00390625, t_b=0.00390625, c=0.03125,
+         E=5e6, g_ratio=0.25, rho=30.0, eta=2.2250738585e-313, n=1)  # nightly: the loss
+# factor's error measured against the exact solution's round-off (fixed: the 1e-14 floor)
 def test_default_q9_mesh_meets_the_target_on_beams_across_the_documented_ranges(
         L, top, bottom, t_t, t_b, c, E, g_ratio, rho, eta, n):
     beam = sandwich(L, top, t_t, foam(E, g_ratio * E, rho, eta), c, bottom, t_b)
