@@ -34,7 +34,7 @@ halvings, or a winding farther than 0.1 from an integer, leaves the count
 unestablished (``None``). This is a numerical count, not a bound: an eigenvalue it
 could miss would have to hide its turn of the phase within one of the accepted
 segments, at every one of their three samples. Its detail records the samples, the
-shortest segment and how far the winding was from its integer.
+shortest segment (over the cut) and how far the winding was from its integer.
 """
 
 from __future__ import annotations
@@ -179,7 +179,7 @@ def contour_count(log_det: Callable[[complex], complex], mu: float, eta_max: flo
     count = int(round(winding)) + inside
     return count, {"count": "argument principle (winding of det(K - z M) on a rectangle "
                             "holding the sector below the cut, sampled by sparse LU)",
-                   "samples": samples, "shortest_segment": shortest,
+                   "samples": samples, "shortest_segment_over_cut": shortest,
                    "winding_off_integer": off, "known_inside": inside}
 
 
