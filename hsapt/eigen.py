@@ -73,7 +73,7 @@ DENSE_LIMIT = (550, 300)
 #: for the gaps of the spectrum even for the projection count with the computed coupling):
 #: dense complex QZ of every eigenvalue took 2.8 s at 1000 unknowns and 19 s at 2000 here
 #: (about a minute and 0.6 GB at this size). A larger one is counted by the argument
-#: principle (:mod:`sandwich.contour`: a sparse LU of the mixed pencil a sample, 32 of
+#: principle (:mod:`sandwich.contour`: a sparse LU of the mixed pencil a sample, 64 of
 #: 43 ms each for a 2 m beam of 3906 condensed unknowns with a core's eta of 0.5, where
 #: the window bound was 0.916), and returns the modes the eigensolver found with
 #: completeness 'none', which :func:`hsapt.solve` turns into a warning (as

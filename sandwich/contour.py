@@ -28,13 +28,19 @@ So that few samples are needed, the computed eigenvalues are divided out first:
 ``g(z) = p(z) / prod_known (lambda_j - z)`` winds ``count - known inside`` times,
 and near the computed eigenvalues, which are what made ``p`` vary quickly, it is as
 smooth as the far spectrum makes it. Each side is split into segments and a segment
-is refined until its phase change is below ``STEP`` over both halves and the halves
-add up to the whole within ``TOL``; a segment still unresolved after ``MAX_DEPTH``
-halvings, or a winding farther than 0.1 from an integer, leaves the count
-unestablished (``None``). This is a numerical count, not a bound: an eigenvalue it
-could miss would have to hide its turn of the phase within one of the accepted
-segments, at every one of their three samples. Its detail records the samples, the
-shortest segment (over the cut) and how far the winding was from its integer.
+is refined until its phase change is below ``STEP`` over both halves and agrees within
+``TOL`` with the change its rate predicts: the rate of the phase along the segment is,
+by the Cauchy-Riemann equations for ``log g``, minus the rate of ``log |g|`` across
+it, taken by a central difference at the midpoint (two more samples). The wrapped
+phase alone cannot tell a whole turn between two samples from none (35 unknown
+eigenvalues in the rectangle turn the phase smoothly by several turns between the
+first samples: a sampler without the rate check counted 31 of them); ``log |g|`` is not
+wrapped. A segment still unresolved after ``MAX_DEPTH`` halvings, or a winding farther
+than 0.1 from an integer, leaves the count unestablished (``None``). This is a
+numerical count, not a bound: an eigenvalue it could miss would have to hide its turn
+of the phase within one accepted segment from all five of its samples. Its detail
+records the samples, the shortest segment (over the cut) and how far the winding was
+from its integer.
 """
 
 from __future__ import annotations
@@ -139,35 +145,45 @@ def contour_count(log_det: Callable[[complex], complex], mu: float, eta_max: flo
     samples = 0
     shortest = math.inf
 
-    def g(z: complex) -> float:
+    def L(z: complex) -> complex:
+        """log g(z): its imaginary part the phase (mod 2 pi), its real part log |g|."""
         nonlocal samples
         samples += 1
-        return log_det(z).imag - float(np.sum(np.angle(known - z)))
+        return log_det(z) - complex(np.sum(np.log(known - z)))
 
-    def change(za, zb, ga, gb, depth) -> float:
+    def change(za, zb, La, Lb, depth) -> float:
         nonlocal shortest
         zm = 0.5 * (za + zb)
-        gm = g(zm)
-        d1, d2, d = _wrap(gm - ga), _wrap(gb - gm), _wrap(gb - ga)
-        if abs(d1) < STEP and abs(d2) < STEP and abs(_wrap(d1 + d2 - d)) < TOL:
+        Lm = L(zm)
+        d1, d2 = _wrap(Lm.imag - La.imag), _wrap(Lb.imag - Lm.imag)
+        ok = abs(d1) < STEP and abs(d2) < STEP
+        if ok:
+            # the phase's rate along the segment from log |g| across it (Cauchy-Riemann:
+            # d arg g / ds = -d log|g| / dn, n the normal to the left), a central
+            # difference at the midpoint: the unwrapped change, which the wrapped one
+            # must match (a whole turn between two samples does not)
+            t = (zb - za) / abs(zb - za)
+            delta = 0.125 * abs(zb - za)
+            rate = -(L(zm + 1j * t * delta).real - L(zm - 1j * t * delta).real) / (2 * delta)
+            ok = abs(d1 + d2 - rate * abs(zb - za)) < TOL
+        if ok:
             shortest = min(shortest, abs(zb - za) / mu)
             return d1 + d2
         if depth == 0:
             raise _Unresolved
-        return change(za, zm, ga, gm, depth - 1) + change(zm, zb, gm, gb, depth - 1)
+        return change(za, zm, La, Lm, depth - 1) + change(zm, zb, Lm, Lb, depth - 1)
 
     total = 0.0
     try:
         z_prev = corners[0]
-        g_prev = g(z_prev)
-        g_first = g_prev
+        L_prev = L_first = L(z_prev)
         for side in range(4):
             za, zb = corners[side], corners[(side + 1) % 4]
             for s in range(1, SEGMENTS + 1):
                 z = za + (zb - za) * s / SEGMENTS
-                gz = g(z) if not (side == 3 and s == SEGMENTS) else g_first
-                total += change(z_prev, z, g_prev, gz, MAX_DEPTH)
-                z_prev, g_prev = z, gz
+                Lz = L(z) if not (side == 3 and s == SEGMENTS) else L_first
+                total += change(z_prev, z, L_prev, Lz, MAX_DEPTH)
+                z_prev, L_prev = z, Lz
     except _Unresolved:
         return None
     winding = total / (2.0 * math.pi)

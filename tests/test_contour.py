@@ -64,12 +64,15 @@ def test_sparse_log_det_is_numpys(seed, n, density):
 
 @settings(deadline=None, max_examples=budget(25))
 @given(seed=SEEDS, n=st.integers(4, 36), layers=st.integers(1, 3), eta=st.floats(0.0, 0.6),
-       at=st.floats(0.0, 1.0), drop=st.lists(st.integers(0, 40), max_size=4))
+       at=st.floats(0.0, 1.0), drop=st.lists(st.integers(0, 40), max_size=40))
 def test_the_count_is_dense_eigs_whatever_is_known(seed, n, layers, eta, at, drop):
     """On a random hysteretic pencil, a cut in a gap of its spectrum (between two
     eigenvalues whose real parts differ by at least 1e-4 relative) and any subset of its
-    eigenvalues as the known ones: the argument-principle count, where it resolves the
-    phase, is the number of eigenvalues dense ``eig`` has below the cut."""
+    eigenvalues as the known ones, none of them included: the argument-principle count,
+    where it resolves the phase, is the number of eigenvalues dense ``eig`` has below the
+    cut. (With none known, 35 eigenvalues inside a rectangle turn the phase by several
+    turns between the first samples, smoothly: before the Cauchy-Riemann rate check a
+    sampler with only the halving checks counted 31 of 35 on such pencils.)"""
     K, M, z = lossy(seed, n, layers, eta)
     j = min(int(at * (n - 1)), n - 2)
     a, b = z.real[j], z.real[j + 1]
@@ -132,3 +135,15 @@ def test_gap_cut_takes_the_widest_relative_gap_past_the_kth():
     mu, gap = gap_cut(re, 3)
     assert mu == pytest.approx(math.sqrt(3.1 * 6.0)) and gap == pytest.approx(2.9 / 6.0)
     assert math.isnan(gap_cut(re, 6)[0])
+
+
+@pytest.mark.parametrize("seed", [56, 57, 58, 59])
+def test_the_phase_turning_smoothly_by_whole_turns_is_not_aliased(seed):
+    """Random pencils of 36 eigenvalues, the cut between the two highest, nothing known:
+    the phase of det turns 35 times around the rectangle, several turns between the
+    first samples of a side. The count is dense eig's (the sampler without the
+    Cauchy-Riemann rate check counted 31 here)."""
+    K, M, z = lossy(seed, 36, 1, 0.0)
+    mu = math.sqrt(z.real[34] * z.real[35])
+    count, _ = contour_count(lambda s: sparse_log_det(K - s * M), mu, 0.0, z[:0])
+    assert count == np.count_nonzero(z.real < mu) == 35

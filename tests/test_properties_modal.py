@@ -109,7 +109,7 @@ def condensed_elastic_spectrum(sol):
                    Layer(Material("aluminium", 70e9, 0.33, 2700.0, G=26315789473.684208), 0.0002)),
          edges=("free", "free"), n=13)  # nightly: 3906 condensed unknowns, past the dense
 # fall-back, and the window bound 0.916 at the cut: returned unproven (fixed: the
-# argument-principle count, sandwich.contour, 32 sparse LUs)
+# argument-principle count, sandwich.contour, 64 sparse LUs)
 def test_every_modal_list_is_ordered_complete_and_orthonormal(beam, edges, n):
     """For any beam, edges and number of modes: the rigid modes the edges admit
     first, then n elastic ones in ascending frequency; the count at the cut
