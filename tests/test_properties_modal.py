@@ -475,8 +475,9 @@ def test_double_eigenvalues_are_kept_twice(beam, edges, n):
 
 @pytest.mark.slow
 def test_double_eigenvalues_where_arpack_found_no_shift():
-    """The nightly profile's counterexample, in the slow tier (a minute and a half: the
-    doubled lossy pencil ends in a dense solve): ARPACK error 3 (no shift applicable
+    """The nightly profile's counterexample, in the slow tier (11 s: the doubled lossy
+    pencil of 2520 condensed unknowns is counted by the argument principle, 96 samples,
+    its list complemented; a minute and a half when it ended in a dense solve): ARPACK error 3 (no shift applicable
     in a cycle) in the projection's elastic solve escaped as a crash; it is an
     IncompleteSpectrum now, and the count closes otherwise. On the graded default
     mesh (21 elements) the dense solve then read the round-off of a theta near zero
@@ -489,6 +490,27 @@ def test_double_eigenvalues_where_arpack_found_no_shift():
                 Layer(gc, 0.003037410322371537))
     test_double_eigenvalues_are_kept_twice.hypothesis.inner_test(
         beam=beam, edges=("free", "clamped-skins"), n=8)
+
+
+@pytest.mark.slow
+def test_double_eigenvalues_of_a_lossy_pencil_no_bound_closes():
+    """The nightly profile's counterexample (a random run, before the list was
+    complemented), in the slow tier (25 s with another job on the other core): the
+    doubled pencil of a 1.33 m beam on a 3 mm core of eta 0.16, 11 modes, clamped-skins
+    and free, 4080 condensed unknowns. The second copies of its modes went missing and
+    no count closed; now the argument-principle count finds 44 eigenvalues below its
+    cut where 22 were found, the list is complemented with the found ones deflated,
+    and the count closes on 44 (every copy)."""
+    beam = Beam("generated", 1.3297933166027236, 0.010157142152285133,
+                Layer(Material("aluminium", 70e9, 0.33, 2700.0, G=26315789473.684208),
+                      0.0028036782909562144),
+                Layer(Material("core", 263373242.300633, 4.9084542436445684e-242,
+                               282.66303196305523, G=122666418.78803882,
+                               eta=0.16216640491823006), 0.0030000000000000005),
+                Layer(Material("glass_ceramic", 36e9, 0.3, 4400.0, G=13846153846.153845),
+                      0.00416880042569029))
+    test_double_eigenvalues_are_kept_twice.hypothesis.inner_test(
+        beam=beam, edges=("clamped-skins", "free"), n=11)
 
 
 def test_rigid_mode_count_of_every_edge_pair():
