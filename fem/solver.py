@@ -22,6 +22,7 @@ import numpy as np
 
 from sandwich.modal_tail import finish, no_spurious_zero, stack_modes
 from sandwich.model import EDGE_CONDITIONS, Beam
+from sandwich.threads import single_threaded
 
 from . import meshrule
 from .assembly import assemble
@@ -65,6 +66,7 @@ def default_mesh(element: str, n_modes: int, beam: Beam, edges: tuple[str, str] 
     return tuple(max(a, b) for a, b in zip(span_only, follows))
 
 
+@single_threaded
 def solve(beam: Beam, edges: tuple[str, str] = ("free", "free"), n_modes: int = 10, *,
           element: str = "q9", plane: str = "strain", nx: int | None = None,
           ny_skin: int | None = None, ny_core: int | None = None, core: str = "plane",

@@ -32,6 +32,7 @@ from sandwich.modal import ModalSolution, SkinShapes
 from sandwich.modal_tail import (RIGID_ORDER, admissible_rigid_modes, finish, no_spurious_zero,
                                  stack_modes)
 from sandwich.model import EDGE_CONDITIONS, Beam
+from sandwich.threads import single_threaded
 
 from .assembly import Mesh
 from .eigen import lowest_modes
@@ -222,6 +223,7 @@ def shear_lag_length(beam: Beam) -> float:
     return 1.0 / math.sqrt(k2)
 
 
+@single_threaded
 def solve(beam: Beam, edges: tuple[str, str] = ("free", "free"), n_modes: int = 10, *,
           elements: int | None = None, degree: int | None = None,
           nodes: np.ndarray | None = None) -> HsaptSolution:

@@ -21,6 +21,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from sandwich.systems import BeamStage, IsolatorSet, MachineSet, System
+from sandwich.threads import single_threaded
 
 from .beams import beam_mobility
 from .direct import direct
@@ -210,6 +211,7 @@ def chain_mobilities(system: System, omega: np.ndarray, n_modes: int | None = No
     return out
 
 
+@single_threaded
 def power_flow(system: System, frequencies_hz: np.ndarray | None = None,
                method: str = "progressive", n_modes: int | None = None, *,
                elements: int = DEFAULT_ELEMENTS, degree: int = DEFAULT_DEGREE) -> PowerResult:
