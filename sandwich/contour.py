@@ -96,7 +96,9 @@ def sparse_log_det(A: sp.spmatrix) -> complex:
 
 
 def _wrap(x: float) -> float:
-    """x in (-pi, pi]."""
+    """x in (-pi, pi] (nan stays nan)."""
+    if not math.isfinite(x):
+        return math.nan
     return x - 2.0 * math.pi * math.ceil((x - math.pi) / (2.0 * math.pi))
 
 
@@ -149,7 +151,12 @@ def contour_count(log_det: Callable[[complex], complex], mu: float, eta_max: flo
         """log g(z): its imaginary part the phase (mod 2 pi), its real part log |g|."""
         nonlocal samples
         samples += 1
-        return log_det(z) - complex(np.sum(np.log(known - z)))
+        try:
+            return log_det(z) - complex(np.sum(np.log(known - z)))
+        except (RuntimeError, ValueError, ZeroDivisionError, np.linalg.LinAlgError):
+            # a sample on an eigenvalue (an exactly singular factor): not a value; the
+            # segment is refined around it, or the count left unresolved
+            return complex(math.nan, math.nan)
 
     def change(za, zb, La, Lb, depth) -> float:
         nonlocal shortest

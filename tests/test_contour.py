@@ -147,3 +147,15 @@ def test_the_phase_turning_smoothly_by_whole_turns_is_not_aliased(seed):
     mu = math.sqrt(z.real[34] * z.real[35])
     count, _ = contour_count(lambda s: sparse_log_det(K - s * M), mu, 0.0, z[:0])
     assert count == np.count_nonzero(z.real < mu) == 35
+
+
+def test_a_sample_on_an_eigenvalue_is_not_a_crash():
+    """A cut exactly on an eigenvalue of a diagonal pencil: the right side's samples meet
+    it (SuperLU: exactly singular); the count is left unresolved (None), not raised, and
+    a cut beside it counts as dense does."""
+    lam = np.arange(1.0, 9.0) ** 2
+    K = sp.diags(lam).tocsr()
+    M = sp.identity(8, format="csr")
+    log_det = lambda s: sparse_log_det(K - s * M)  # noqa: E731
+    assert contour_count(log_det, 16.0, 0.0, lam[:0]) is None
+    assert contour_count(log_det, 20.0, 0.0, lam[:0])[0] == 4
