@@ -100,9 +100,12 @@ def lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int, massless: np.ndarray, *
     ``Re lambda``, whatever their loss factors. The list is shown complete by
     :mod:`sandwich.spectrum`: a Sturm count of the elastic pencil at a cut
     above the k-th mode (real K), the whole spectrum (dense complex K), or the
-    continuation from the elastic pencil or the projection count (sparse
-    complex K; where the loss factors are too large for the gaps of the
-    spectrum, the whole condensed pencil is solved densely after all).
+    continuation from the elastic pencil, the window or the projection count
+    (sparse complex K; where the loss factors are too large for the gaps of the
+    spectrum, the argument-principle count past :data:`ARGUMENT_FIRST` condensed
+    unknowns, and the whole condensed pencil densely up to :data:`DENSE_FALLBACK`).
+    Where a count shows modes missing (a multiple eigenvalue found once), the list is
+    complemented with the found ones deflated (:func:`sandwich.arpack.complemented`).
 
     Parameters
     ----------
