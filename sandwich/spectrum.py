@@ -67,7 +67,12 @@ Fallbacks
   out bounded; it enters at second order in the loss factor
   (:mod:`sandwich.projection`), computed from the modes rather than taken at
   its worst case. It costs an elastic solve of every mode below the cut, so it
-  comes last.
+  comes last among the bounds.
+* Where no bound closes, the solvers count by the argument principle on a large
+  pencil (:mod:`sandwich.contour`, a numerical count) and solve a small one densely.
+* A count that shows modes missing below a cut (:class:`MissingModes`: a multiple
+  eigenvalue that a Krylov space grown from one vector saw once) has the list
+  complemented with the found pairs deflated before more candidates are asked for.
 
 Every solver records how its list was shown complete in a
 :class:`Completeness`, which the command line and the reports print.
