@@ -167,6 +167,7 @@ def complemented(op: ShiftInvert, K, M, lam: np.ndarray, X: np.ndarray, j: int, 
     every pair an eigenpair, the pairs independent). ``n_free`` is the number of
     eigenpairs the deflated pencil has besides the rigid ones."""
     from .pairs import check_eigenpairs
+    from .ritz import rayleigh_ritz
 
     n = K.shape[0]
     j = min(j, n_free - lam.size - 2)
@@ -176,6 +177,12 @@ def complemented(op: ShiftInvert, K, M, lam: np.ndarray, X: np.ndarray, j: int, 
     lam2, X2 = op.without(X)(j, ncv=min(n - 1, arpack_ncv(j)), tol=tol, rayleigh=rayleigh)
     lam = np.concatenate([lam, lam2])
     X = np.hstack([X, X2.astype(np.result_type(X, X2))])
-    order = np.argsort(lam.real, kind="stable")
-    return check_eigenpairs(K, M, lam[order], X[:, order], wanted=wanted,
+    # one shift-invert step on the whole list and Rayleigh-Ritz in its span: the new
+    # pairs were found with the listed ones deflated by inexact vectors, which leaves
+    # them the listed ones' errors (an elastic beam of 3.9 mm skins on a 3 mm core of
+    # 5 MPa: the second copy 1.07e-8 off the first); the step damps every component
+    # of a higher mode by (lambda_i - sigma) / (lambda_j - sigma)
+    Y = op.deflated(op.factor.solve(np.asarray(M @ X, dtype=np.result_type(X, op.K.dtype))))
+    lam, X = rayleigh_ritz(K, M, Y, lam[np.argsort(lam.real, kind="stable")])
+    return check_eigenpairs(K, M, lam, X, wanted=wanted,
                             shift_invert=(op.sigma, op.factor.solve))

@@ -446,6 +446,14 @@ def navier_rounding(beam, lam: complex, m: int) -> float:
 # sees the other copy, however many candidates are asked for), the Sturm count then failing
 # every solve and the list returned unproven past the dense fall-back (fixed: the found
 # pairs deflated and the list complemented from a random start, sandwich.arpack.complemented)
+@example(beam=Beam("generated", 2.0, 0.0625,
+                   Layer(Material("aluminium", 70e9, 0.33, 2700.0, G=26315789473.684208),
+                         0.00390625),
+                   Layer(Material("core", 5e6, 0.0, 30.0, G=1250000.0), 0.003),
+                   Layer(Material("aluminium", 70e9, 0.33, 2700.0, G=26315789473.684208),
+                         0.00390625)),
+         edges=("free", "clamped"), n=3)  # nightly: the first copy 1.48e-8 off the single
+# (dense) solve on the doubled pencil's sparse path: the path's accuracy, see the tolerance
 def test_double_eigenvalues_are_kept_twice(beam, edges, n):
     """Two copies of a beam's pencil side by side (``K + K``, ``M + M``): every
     eigenvalue double. ``hsapt.eigen.lowest_modes`` must list each twice and
@@ -468,8 +476,14 @@ def test_double_eigenvalues_are_kept_twice(beam, edges, n):
         sigma=-0.01 * _first_bending_estimate(sol.section), n_zero=2 * r,
         deflate=sla.block_diag(R, R), K_elastic=Ke, eta_max=eta_max)
     single = sol.eigenvalues[r:]
-    np.testing.assert_allclose(lam[0::2], single, rtol=1e-8)
-    np.testing.assert_allclose(lam[1::2], single, rtol=1e-8)
+    # 1e-7, the HSAPT default mesh's own accuracy: the doubled pencil is twice the size
+    # and can take the sparse path where the single one is solved densely, and ARPACK's
+    # vectors through solves with K - sigma M of condition near 1e14 (a 2 m beam of
+    # 3.9 mm skins on a 3 mm core of 5 MPa) carry eigenvalues 1.5e-8 off the dense ones
+    # (one more shift-invert step and Rayleigh-Ritz: 5e-9 to 8e-9, the path's floor); a
+    # copy missing moves the list by a whole mode
+    np.testing.assert_allclose(lam[0::2], single, rtol=1e-7)
+    np.testing.assert_allclose(lam[1::2], single, rtol=1e-7)
     assert c.count == c.found >= 2 * (n + r)
 
 
