@@ -203,8 +203,8 @@ def lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int, massless: np.ndarray, *
             lam_e, Phi, _ = lowest_complete(
                 functools.partial(elastic_solve, wanted=wanted), wanted,
                 count_below=count_below, eta_max=0.0, n_rigid=n_zero, available=available,
-                first_extra=0, complement=lambda lam, X, j: complemented(
-                    elastic_solver(), Ke, Ms, lam, X, j, wanted=wanted, tol=1e-13,
+                first_extra=0, complement=functools.partial(
+                    complemented, elastic_solver(), Ke, Ms, wanted=wanted, tol=1e-13,
                     n_free=available))
             Phi = Phi.real
             return lam_e.real, Phi / np.sqrt(np.einsum("ij,ij->j", Phi, Ms @ Phi))

@@ -62,8 +62,8 @@ class ShiftInvert:
         The rigid-body modes, M-orthonormal (none when ``None``).
     orthonormal : bool
         False: ``deflate`` is any basis (real, or complex with the unconjugated
-        transpose), and the projector is ``I - R (R^T M R)^-1 R^T M``
-        (:meth:`without`).
+        transpose), the projector is ``I - R (R^T M R)^-1 R^T M``, and the start
+        vector random (:meth:`without`).
 
     Examples
     --------
@@ -97,7 +97,8 @@ class ShiftInvert:
         return ShiftInvert(self.K, self.M, self.sigma, self.factor, R, orthonormal=False)
 
     def deflated(self, y: np.ndarray) -> np.ndarray:
-        """``y - R R^T M y``: y without its rigid-body part."""
+        """``P y``: y without its part along the deflated vectors (the rigid-body modes,
+        and those :meth:`without` added)."""
         return y if self.R is None else y - self.R @ (self.MR.T @ y)
 
     def start_vector(self) -> np.ndarray:
@@ -177,12 +178,14 @@ def complemented(op: ShiftInvert, K, M, lam: np.ndarray, X: np.ndarray, j: int, 
     lam2, X2 = op.without(X)(j, ncv=min(n - 1, arpack_ncv(j)), tol=tol, rayleigh=rayleigh)
     lam = np.concatenate([lam, lam2])
     X = np.hstack([X, X2.astype(np.result_type(X, X2))])
+    order = np.argsort(lam.real, kind="stable")  # (Rayleigh-Ritz falls back on lam, by column)
+    lam, X = lam[order], X[:, order]
     # one shift-invert step on the whole list and Rayleigh-Ritz in its span: the new
     # pairs were found with the listed ones deflated by inexact vectors, which leaves
     # them the listed ones' errors (an elastic beam of 3.9 mm skins on a 3 mm core of
     # 5 MPa: the second copy 1.07e-8 off the first); the step damps every component
     # of a higher mode by (lambda_i - sigma) / (lambda_j - sigma)
     Y = op.deflated(op.factor.solve(np.asarray(M @ X, dtype=np.result_type(X, op.K.dtype))))
-    lam, X = rayleigh_ritz(K, M, Y, lam[np.argsort(lam.real, kind="stable")])
+    lam, X = rayleigh_ritz(K, M, Y, lam)
     return check_eigenpairs(K, M, lam, X, wanted=wanted,
                             shift_invert=(op.sigma, op.factor.solve))

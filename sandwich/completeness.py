@@ -28,6 +28,7 @@ METHODS = {
     "none": "not established (a diagnostic model whose discrete spectrum has no gaps to cut in)",
 }
 
+
 @dataclass(frozen=True)
 class Completeness:
     """How a list of modes was shown to hold every eigenvalue below a cut.

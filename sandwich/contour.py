@@ -55,12 +55,13 @@ import scipy.sparse.linalg as spla
 from .completeness import Completeness
 from .inertia import IncompleteSpectrum
 
-__all__ = ["contour_count", "argument_complete", "sparse_log_det", "permutation_parity", "gap_cut", "STEP", "TOL",
-           "MAX_DEPTH"]
+__all__ = ["contour_count", "argument_complete", "sparse_log_det", "permutation_parity",
+           "gap_cut", "STEP", "TOL", "MAX_DEPTH"]
 
 #: Largest phase change of g over an accepted half segment [rad].
 STEP = math.pi / 4
-#: Largest disagreement between a segment's phase change and its two halves' [rad].
+#: Largest disagreement between a segment's phase change (over its two halves) and the
+#: change its rate across it predicts (Cauchy-Riemann) [rad].
 TOL = 0.05
 #: Halvings of an initial segment before the count is given up.
 MAX_DEPTH = 24
@@ -208,8 +209,7 @@ def contour_count(log_det: Callable[[complex], complex], mu: float, eta_max: flo
 
 def argument_complete(solve: Callable[[int], tuple[np.ndarray, np.ndarray]], k: int, *,
                       log_det: Callable[[complex], complex], eta_max: float, n_rigid: int,
-                      available: int, first: int | None = None, tries: int = 3,
-                      complement: Callable | None = None):
+                      available: int, tries: int = 3, complement: Callable | None = None):
     """The k lowest elastic eigenpairs of a lossy pencil, shown complete by
     :func:`contour_count`: ``(lam, X, Completeness)`` with method ``argument``.
 
@@ -218,20 +218,18 @@ def argument_complete(solve: Callable[[int], tuple[np.ndarray, np.ndarray]], k: 
     there exceeds the pairs found below it, the list is first complemented with the
     pairs of the pencil with the found ones deflated (``complement(lam, X, j)``, as in
     :func:`sandwich.spectrum.lowest_complete`: the other copies of a multiple
-    eigenvalue), then more are asked for (1.6 times), up to ``tries`` solves. Raises :class:`~sandwich.inertia.IncompleteSpectrum` when the
-    count cannot be resolved or does not close.
+    eigenvalue), then more are asked for (1.6 times), up to ``tries`` solves. Raises
+    :class:`~sandwich.inertia.IncompleteSpectrum` when the count cannot be resolved or
+    does not close.
     """
-
-    m = min(available, first if first is not None else k + max(4, k // 5))
+    m = min(available, k + max(4, k // 5))
     why = "no solve"
     for solves in range(1, tries + 1):
         lam, X = solve(m)
         mu, gap = gap_cut(lam.real, k)
-        if not math.isfinite(mu) or mu <= 0.0:
+        if not mu > 0.0:  # (nan: no candidate past the k-th)
             why = f"no candidate past the {k}th"
-        for complemented in (False, True):
-            if not math.isfinite(mu) or mu <= 0.0:
-                break
+        for complemented in ((False, True) if mu > 0.0 else ()):
             known = np.concatenate([np.zeros(n_rigid, dtype=complex), lam])
             res = contour_count(log_det, mu, eta_max, known)
             if res is None:
