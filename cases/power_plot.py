@@ -39,6 +39,7 @@ def plot_power(results: dict, path: Path, keys=None, title: str = "") -> None:
 def _save(fig, path: Path, plt) -> None:
     try:
         fig.tight_layout()
+        fig.set_layout_engine(None)  # laid out: savefig draws once (reports.figures.save)
         fig.savefig(path, dpi=120)
     except OSError as exc:
         raise CaseError("command line", "--plot", f"cannot write {path}: {exc.strerror or exc}") from None
