@@ -40,6 +40,7 @@ import shutil
 import signal
 import sys
 import tempfile
+import threading
 import time
 import traceback
 from dataclasses import dataclass
@@ -254,6 +255,7 @@ def run(paths: list[str | Path] | None = None, out: str | Path = "report", *, qu
                 **(_timings.load(timings_path) if timings_path is not None else {})}
     staging = staging_dir(out)
     engine = None
+    closing = None
     CACHE.clear()
     try:
         fig_dir = staging / "figures"
@@ -267,7 +269,10 @@ def run(paths: list[str | Path] | None = None, out: str | Path = "report", *, qu
             engine.terminate()   # an interruption: the workers go now
             engine = None
             raise
-        engine.close()
+        # the workers shut down (half a second for a LocalCluster) while this process
+        # checks the results and writes the report; joined before returning
+        closing = threading.Thread(target=engine.close, name="sandwich-vv-close", daemon=True)
+        closing.start()
         engine = None
         CACHE.clear()
         if timings_path is not None:
@@ -306,6 +311,9 @@ def run(paths: list[str | Path] | None = None, out: str | Path = "report", *, qu
         CACHE.clear()
         shutil.rmtree(staging, ignore_errors=True)
         raise
+    finally:
+        if closing is not None:
+            closing.join()
     return outcome
 
 
@@ -337,7 +345,6 @@ def _run_all(work, quick: bool, engine, fig_dir: str, progress: bool,
     last study before the points start). Each point and study is a pure
     function of its inputs, so the results are those of ``jobs = 1``.
     """
-    import threading
 
     parallel = engine.kind == "LocalCluster" and len(work) > 1
     prog = _Progress(len(work), jobs=jobs if parallel else 1) if progress else None
@@ -358,20 +365,29 @@ def _run_all(work, quick: bool, engine, fig_dir: str, progress: bool,
     uq = [(c, n) for c, n in work if c.sections["studies"][n].type in ENGINE_STUDY_TYPES]
     plain = [(c, n) for c, n in work if (c, n) not in uq]
 
-    def run_one(c, name):
-        done((c.name, name), _run_study(str(c.path), name, quick, fig_dir, engine, samples,
+    def run_one(c, name, eng=engine):
+        done((c.name, name), _run_study(str(c.path), name, quick, fig_dir, eng, samples,
                                         progress))
 
     def run_uq():
-        calls = [functools.partial(run_one, c, name) for c, name in uq]
         if getattr(engine, "client", None) is None:
-            for call in calls:
-                call()
-        else:
-            # on a cluster, side by side: their points interleave on the workers, and one
-            # study's figures (drawn by the workers, cases.compute.uq) while another's
-            # points run; this process only submits and waits
-            side_by_side(calls, name="sandwich-vv-uq")
+            for c, name in uq:
+                run_one(c, name)
+            return
+        # on a cluster, side by side: their points interleave on the workers, and one
+        # study's figures (drawn by the workers, cases.compute.uq) while another's
+        # points run; this process only submits and waits. The points of the longest
+        # (by the measured times) go first, then the next one's (priorities 0, -1, ...,
+        # below the studies' 1): the longest study's figures are drawn while the other
+        # points run, rather than after the last of them (run --quick --jobs 2: the Monte
+        # Carlo study's three 18-panel figures had the workers to themselves for 2 s at
+        # the end)
+        from .timings import longest_first, study_seconds
+
+        ranked = longest_first(uq, lambda w: study_seconds(
+            w[0].name, w[0].sections["studies"][w[1]], quick, measured or {}))
+        side_by_side([functools.partial(run_one, c, name, engine.at_priority(-rank))
+                      for rank, (c, name) in enumerate(ranked)], name="sandwich-vv-uq")
 
     if engine.kind == "LocalCluster" and len(plain) > 1:
         groups = schedule(plain, quick, measured or {}, jobs)

@@ -38,6 +38,7 @@ installed, e.g. ``dask worker tcp://HOST:8786 --nworkers 2 --nthreads 1``
 
 from __future__ import annotations
 
+import copy
 import hashlib
 import logging
 import os
@@ -195,6 +196,21 @@ class Engine:
             self.client.wait_for_workers(n, timeout=60)
         self._pids = sorted(self.client.run(os.getpid).values())
 
+    #: dask's priority of the points (and their eigenproblems) this engine submits
+    #: (:meth:`at_priority`; the runner's studies have 1, the figures 2).
+    priority: int = 0
+
+    def at_priority(self, priority: int) -> "Engine":
+        """This engine, its points (:meth:`run_points`) submitted at ``priority``: a
+        view on the same client, which closes and terminates nothing (its owner does).
+        The runner ranks its sweeps and Monte Carlo studies so, longest first, so that
+        the longest one's points, and the figures drawn after them, do not wait for
+        the others' points (:func:`cases.runner._run_all`)."""
+        view = copy.copy(self)
+        view.priority = int(priority)
+        view._own_client, view._cluster, view._pids = False, None, []
+        return view
+
     # ------------------------------------------------------------- lifecycle
     def __enter__(self) -> "Engine":
         return self
@@ -332,7 +348,8 @@ class Engine:
             warned = {tk: ms.warnings for tk, ms in cache.items()}
         else:
             c = self.client
-            mode_futs = {tk: c.submit(_modes_task, *args, key=tk, pure=False, retries=self.retries)
+            mode_futs = {tk: c.submit(_modes_task, *args, key=tk, pure=False, retries=self.retries,
+                                      priority=self.priority)
                          for tk, args in tasks.items()}
             run = uuid.uuid4().hex[:12]
             modes = [{lk: mode_futs[tk] for lk, tk in keys.items()} for keys in point_keys]
@@ -340,12 +357,12 @@ class Engine:
             futs = c.map(_point_task, [j.model for j in jobs], [j.quantities for j in jobs],
                          modes, [j.quick for j in jobs],
                          key=[f"uq-point-{run}-{i}" for i in range(n)], pure=False,
-                         retries=self.retries)
+                         retries=self.retries, priority=self.priority)
             results = self._gather(futs, labels, progress)
             keys = list(mode_futs)
             warn_futs = c.map(_warnings_task, [mode_futs[tk] for tk in keys],
                               key=[f"uq-warnings-{run}-{i}" for i in range(len(keys))],
-                              pure=False, retries=self.retries)
+                              pure=False, retries=self.retries, priority=2)  # they end a study
             warned = dict(zip(keys, c.gather(warn_futs)))
             del mode_futs, warn_futs
         stats = {"points": n, "eigenproblems": len(tasks),
