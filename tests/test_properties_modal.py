@@ -364,15 +364,28 @@ def rounding_floor(sol) -> np.ndarray:
 
 @settings(deadline=None, max_examples=budget(2))
 @given(beam=beams(core_eta_max=0.0), edges=edge_pairs(), n=st.integers(1, 40))
+@example(beam=Beam("generated", 2.0, 0.03125,
+                   Layer(Material("aluminium", 70e9, 0.33, 2700.0, G=26315789473.684208), 0.00390625),
+                   Layer(Material("core", 5e6, 0.0, 30.0, G=1.25e6), 0.003),
+                   Layer(Material("aluminium", 70e9, 0.33, 2700.0, G=26315789473.684208), 0.0002)),
+         edges=("free", "clamped"), n=1)  # nightly: 1.19e-6 against the 1e-6 asked; the
+# refinement's first (cantilever) mode has a rounding floor of 3.2e-6 (the default mesh's 2.0e-7),
+# and meshes refined further scatter by 1e-5: no mesh resolves it better
 def test_the_default_mesh_is_within_1e_6_of_its_refinement(beam, edges, n):
     """The HSAPT default mesh (graded ends) against itself with every element
     halved and the degree raised to 18: every eigenvalue asked within 1e-6
     (over 100 random beams, ``benchmarks/hsapt_mesh_sweep.py``, the worst was
-    8.1e-8; the uniform rule before the grading reached 5.3e-5)."""
+    8.1e-8; the uniform rule before the grading reached 5.3e-5), plus the two
+    eigenvalues' rounding floors (:func:`rounding_floor`), below which no mesh can
+    resolve a difference: the refinement has more unknowns, of higher degree, and
+    on a slender cantilever of a thick and a thin skin its first mode's floor
+    exceeds 1e-6 (the ``@example``; the clamped-clamped beam of the same layers
+    converges to 1e-11)."""
     a = hsapt.solve(beam, edges, n)
     b = hsapt.solve(beam, edges, n, nodes=hsapt.solver.halved_nodes(a.mesh.nodes), degree=18)
     rel = np.abs(a.eigenvalues[a.elastic].real / b.eigenvalues[b.elastic].real - 1)
-    assert rel.max() < 1e-6, (describe(beam), edges, n, rel.max())
+    floor = rounding_floor(a) + rounding_floor(b)
+    assert np.all(rel < 1e-6 + floor), (describe(beam), edges, n, rel.max(), floor.max())
 
 
 @settings(deadline=None, max_examples=budget(4))
