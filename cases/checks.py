@@ -131,8 +131,17 @@ def evaluate(study: StudySpec, result: StudyResult, *, quick: bool, gold: GoldFi
     """Check rows of one study (gold values updated in place with ``regen_gold``)."""
     mode = "quick" if quick else "full"
     rows: list[CheckRow] = []
+    empty: dict[str, str] = {}  # check id -> why it gave no rows
     for check in study.checks:
-        rows.extend(_evaluate_one(study, check, result, quick, mode, gold, regen_gold))
+        mine = _evaluate_one(study, check, result, quick, mode, gold, regen_gold)
+        q = result.quantities.get(check.quantity)
+        if not mine and q is not None:
+            empty[check.id] = (q.reasons.get("") or f"the study gave no values of "
+                               f"{check.quantity!r} for this case")
+            note = f"Check `{check.id}` ({check.quantity}): nothing to check: {empty[check.id]}."
+            if note not in result.notes:  # said in the report, not silently left out
+                result.notes.append(note)
+        rows.extend(mine)
     # a declared disagreement is KNOWN only while its explanation passes, and it
     # must still be there: a check declared to disagree whose rows all agree fails
     by_check: dict[str, list[CheckRow]] = {}
@@ -151,11 +160,12 @@ def evaluate(study: StudySpec, result: StudyResult, *, quick: bool, gold: GoldFi
             continue
         expl = by_check.get(check.because, [])
         explained = bool(expl) and all(e.status in ("PASS", "SKIP") for e in expl)
+        why = (f"check {check.because!r} gave no values ({empty[check.because]})"
+               if check.because in empty else f"check {check.because!r} does not pass")
         for r in mine:
             if r.status == "KNOWN" and not explained:
                 r.status = "FAIL"
-                r.message = (f"declared disagreement no longer explained: check "
-                             f"{check.because!r} does not pass; " + r.message)
+                r.message = f"declared disagreement no longer explained: {why}; " + r.message
     return rows
 
 
@@ -192,6 +202,12 @@ def _evaluate_one(study, check, result, quick, mode, gold, regen_gold):
                                 status="FAIL", message=ref_msg or "no reference value", **base))
             continue
         err, within = _compare(c, r, check.tolerance)
+        if not math.isfinite(c):  # not computed: a failure, never a known disagreement
+            reason = q.reasons.get(label)
+            out.append(CheckRow(id=rid, label=label, reference=r, computed=c, error=err,
+                                status="FAIL", message=(f"not compared: {reason}" if reason else
+                                                        _offence(c, r, err, check)), **base))
+            continue
         if check.expect == "agree":
             status = "PASS" if within else "FAIL"
             message = "" if within else _offence(c, r, err, check)

@@ -335,12 +335,19 @@ def study_estimate(case, spec) -> Estimate:
 
     worst = Estimate(0.0, 0.0)
     params = spec.params
+    name = getattr(params, "beam", None)
+    beam = case.beams.get(name) if isinstance(name, str) else None
     if dataclasses.is_dataclass(params):
         for f in dataclasses.fields(params):
             m = getattr(params, f.name)
             if f.name.endswith("modes") and isinstance(m, int) and not isinstance(m, bool):
-                ne, p = default_mesh(m)
-                worst = max(worst, hsapt_estimate(ne, p, m, True), key=lambda x: x.bytes)
+                # the study's beam's default mesh (it follows the beam: thin or soft skins
+                # need thousands of elements), and a beam report's refinement check, every
+                # element halved and two degrees up
+                ne, p = default_mesh(m, beam)
+                meshes = [(ne, p)] + ([(2 * ne, p + 2)] if spec.type == "beam_report" else [])
+                for ne_, p_ in meshes:
+                    worst = max(worst, hsapt_estimate(ne_, p_, m, True), key=lambda x: x.bytes)
     for m in _objects(spec.params, FemMesh):
         e = fem_estimate("q9", m.nx, m.ny_skin, m.ny_core, 30, True)
         worst = max(worst, e, key=lambda x: x.bytes)

@@ -221,10 +221,22 @@ def _check_proportions(t: Table, tables: dict[str, Table], layers: dict[str, Lay
                                  f"softer than the {k_hi} layer's {m_hi} = {hi:g} Pa; the "
                                  f"solvers resolve at most {MAX_STIFFNESS_RATIO:g}")
     for k, l in layers.items():
-        if not l.thickness * MAX_ASPECT >= max(length, *(x.thickness for x in layers.values())):
+        if not l.thickness * MAX_ASPECT >= length:
+            # name the key that is most likely wrong: a span of hundreds of metres is a
+            # length in millimetres, not a thin layer
+            if length > 50.0:
+                raise t.error("length", f"{length:g} m is more than {MAX_ASPECT:g} times the {k} "
+                                        f"layer's thickness {l.thickness:g} m, which the solvers "
+                                        f"cannot resolve (a length in mm? lengths are in m)")
             raise tables[k].error("thickness", f"{l.thickness:g} m is thinner than a "
-                                  f"{MAX_ASPECT:g}th of the span or of another layer; the "
-                                  f"solvers cannot resolve it")
+                                  f"{MAX_ASPECT:g}th of the span ({length:g} m); the solvers "
+                                  f"cannot resolve it")
+        thick = max(layers, key=lambda j: layers[j].thickness)
+        if not l.thickness * MAX_ASPECT >= layers[thick].thickness:
+            raise tables[k].error("thickness", f"{l.thickness:g} m is thinner than a "
+                                  f"{MAX_ASPECT:g}th of the {thick} layer's "
+                                  f"{layers[thick].thickness:g} m (in m: a thickness in mm?); "
+                                  f"the solvers cannot resolve it")
         if l.thickness > MAX_ASPECT * length:
             raise t.error("length", f"{length:g} m is shorter than a {MAX_ASPECT:g}th of the "
                                     f"{k} layer's thickness")

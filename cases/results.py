@@ -24,6 +24,9 @@ class Quantity:
     values: np.ndarray
     labels: list[str]
     unit: str = ""
+    #: why a value is missing (NaN), by its label; under ``""``, why there are no
+    #: values at all: the checks say it instead of a bare "nan" or nothing
+    reasons: dict[str, str] = field(default_factory=dict)
 
     def __post_init__(self):
         self.values = np.asarray(self.values, dtype=float).reshape(-1)
@@ -66,8 +69,10 @@ class StudyResult:
     #: what the solvers warned about while the study ran (:func:`cases.cache.collected_warnings`)
     warnings: list[str] = field(default_factory=list)
 
-    def add(self, name: str, values, labels, unit: str = "") -> None:
-        self.quantities[name] = Quantity(np.asarray(values, dtype=float), list(labels), unit)
+    def add(self, name: str, values, labels, unit: str = "",
+            reasons: dict[str, str] | None = None) -> None:
+        self.quantities[name] = Quantity(np.asarray(values, dtype=float), list(labels), unit,
+                                         dict(reasons or {}))
 
 
 @dataclass(frozen=True)

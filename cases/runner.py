@@ -115,8 +115,11 @@ def _run_study(case_path: str, study_name: str, quick: bool, figure_dir: str, en
                 raise RuntimeError(f"the {spec.type} study produced undeclared quantities "
                                    f"{', '.join(sorted(extra))} (StudyType.quantities)")
         except Exception as exc:  # a failing study is a failed check, not a crash of the run
+            text = str(exc) or ("out of memory: an array or a sparse factorization did not fit "
+                                "(the estimates of --max-memory are good to a factor of a few)"
+                                if isinstance(exc, MemoryError) else "")
             res = StudyResult(spec.id, spec.title, spec.description,
-                              error=f"{type(exc).__name__}: {exc}")
+                              error=f"{type(exc).__name__}: {text}")
             res.notes.append("Traceback:\n\n```\n" + traceback.format_exc() + "```")
     res.warnings = list(warned)
     res.seconds = time.perf_counter() - t0

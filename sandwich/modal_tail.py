@@ -50,16 +50,17 @@ def admissible_rigid_modes(R: np.ndarray, held: np.ndarray, M) -> tuple[np.ndarr
     modes : ndarray (n, r)
         ``modes.T @ M @ modes = I``; their held components vanish to round-off.
     labels : list of str
-        ``rigid-axial``, ``rigid-translation`` or ``rigid-rotation``, the
-        motion each mode leads with.
+        ``rigid-axial``, ``rigid-translation`` or ``rigid-rotation``: the motion
+        each mode is (a mode with any rotation is a rotation, about the held point; else
+        a translation if its deflection moves; else axial).
 
     Examples
     --------
     >>> import scipy.sparse as sp
     >>> R = np.array([[1.0, 0.0, 0.0], [0.0, 1.0, -1.0], [0.0, 1.0, 1.0]])
     >>> modes, labels = admissible_rigid_modes(R, np.array([1]), sp.identity(3))
-    >>> labels, np.round(modes.T @ modes, 12).tolist()
-    (['rigid-axial', 'rigid-translation'], [[1.0, 0.0], [0.0, 1.0]])
+    >>> labels, np.round(modes.T @ modes, 12).tolist()  # the second: a rotation about dof 1
+    (['rigid-axial', 'rigid-rotation'], [[1.0, 0.0], [0.0, 1.0]])
     """
     C = R[held]
     scale = np.abs(R).max(axis=0)
@@ -72,7 +73,10 @@ def admissible_rigid_modes(R: np.ndarray, held: np.ndarray, M) -> tuple[np.ndarr
             v = v - (u @ (M @ v)) * u
         v = v / np.sqrt(v @ (M @ v))
         modes.append(v)
-        labels.append("rigid-" + RIGID_ORDER[int(np.flatnonzero(np.abs(coef) > PIVOT_TOL)[0])])
+        # the motion it is: with any rotation it is a rotation (about the held point: a
+        # pinned end's mode, whose echelon form leads with the translation of the reference
+        # point), else a translation if the deflection moves, else axial
+        labels.append("rigid-" + RIGID_ORDER[int(np.flatnonzero(np.abs(coef) > PIVOT_TOL)[-1])])
     if not modes:
         return np.zeros((R.shape[0], 0)), []
     return np.column_stack(modes), labels

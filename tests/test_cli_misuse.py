@@ -284,7 +284,10 @@ def test_run_refuses_a_study_too_big_for_memory(tmp_path, cli, monkeypatch):
      "outside the range"),
     ("E = 36e9", "E = 1e300", "materials.glass_ceramic.E", "beyond the magnitudes"),
     ("E = 36e9", "E = 1e14", "materials.glass_ceramic.E", "outside the range"),
-    ("length = 0.300", "length = 300.0", "beams.appendix_b.top.thickness", "thinner"),
+    # a span in mm names the length, not the layer it dwarfs (it named top.thickness)
+    ("length = 0.300", "length = 300.0", "beams.appendix_b.length", "a length in mm?"),
+    ("thickness = 0.0005 }", "thickness = 2e-5 }", "beams.appendix_b.top.thickness",
+     "thinner than a 10000th of the span (0.3 m)"),
     ("rho = 4400.0", "rho = 1e-5", "materials.glass_ceramic.rho", "outside the range"),
 ])
 def test_absurd_values_are_refused_when_the_file_is_read(tmp_path, cli, old, new, key, words):

@@ -52,9 +52,9 @@ def test_mass_and_rigid_motions(asymmetric_beam, element):
 @pytest.mark.parametrize("edges, labels", [
     (("free", "free"), ["rigid-axial", "rigid-translation", "rigid-rotation"]),
     (("simply-supported", "simply-supported"), ["rigid-axial"]),
-    # held vertically at one end only: axial and the rotation about that end,
-    # labelled by its leading motion in the canonical order, as hsapt does
-    (("simply-supported", "free"), ["rigid-axial", "rigid-translation"]),
+    # held vertically at one end only: axial and the rotation about that end, labelled
+    # as the motion it is (it was "rigid-translation", its echelon form's leading motion)
+    (("simply-supported", "free"), ["rigid-axial", "rigid-rotation"]),
     (("clamped", "free"), []),
     (("clamped-skins", "free"), []),
 ])

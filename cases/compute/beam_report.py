@@ -25,6 +25,30 @@ __all__ = ["BeamReport", "ReportParams", "ANTIPLANE_MIN_MAC"]
 #: The antiplane-core diagnostic compares only modes that pair at least this well.
 ANTIPLANE_MIN_MAC = 0.99
 
+#: Below this MAC (all four skin fields) the FE mode the assignment gives an HSAPT mode
+#: is not its partner (their shapes are more unlike than alike, cos^2 of 45 degrees): its
+#: frequency, loss factor and GCI are not compared, and the check rows say why. Its
+#: ``mac_w`` is still reported (the mode-shape check fails on it).
+PAIR_MIN_MAC = 0.5
+
+
+def _no_extrapolation(m, meshes) -> str | None:
+    """Why an FE mode has no Richardson-extrapolated frequency (None when it has one)."""
+    import math
+
+    if m is not None and math.isfinite(m.extrapolated_hz):
+        return None
+    if m is None:
+        return "the FE mode is not in the mesh sequence"
+    f = m.frequencies_hz
+    missing = [meshes[k].text() for k, v in enumerate(f) if not math.isfinite(v)]
+    if missing:
+        return (f"no Richardson extrapolation: no mode of the mesh {', '.join(missing)} pairs "
+                f"with the finest mesh's {f[-1]:.6g} Hz")
+    return (f"no Richardson extrapolation: on the meshes {', '.join(x.text() for x in meshes)} "
+            f"its frequencies {', '.join(f'{v:.6g}' for v in f)} Hz do not converge "
+            f"monotonically (observed order {m.order:.2g})")
+
 
 def _takes_antiplane(element: str) -> bool:
     """Whether the FE element can take the antiplane core (q4 and q9 can)."""
@@ -108,9 +132,13 @@ class BeamReport(StudyType):
         acc = {k: ([], []) for k in sorted(self.quantities(p))}
         antiplane = _takes_antiplane(p.element)
 
-        def put(key, value, label):
-            acc[key][0].append(value)
+        why: dict[str, dict[str, str]] = {k: {} for k in acc}
+
+        def put(key, value, label, reason=None):
+            acc[key][0].append(value if reason is None else np.nan)
             acc[key][1].append(label)
+            if reason is not None:
+                why[key][label] = reason
 
         shapes_done = False
         for edges in p.bcs:
@@ -155,11 +183,16 @@ class BeamReport(StudyType):
                 if r["kind"] == "flexural":
                     n_flex += 1
                     lab = f"{bc}/flexural{n_flex:02d}"
-                    put("f_rel", f_ext / r["f_hsapt"] - 1, lab)
+                    unpaired = (None if r["mac"] >= PAIR_MIN_MAC else
+                                f"no FE mode pairs with HSAPT's {r['f_hsapt']:.6g} Hz: the "
+                                f"assignment's best, {r['f_fem']:.6g} Hz, has MAC {r['mac']:.2g} "
+                                f"(all skin fields; at least {PAIR_MIN_MAC} pairs)")
+                    no_ext = unpaired or _no_extrapolation(m, meshes)
+                    put("f_rel", f_ext / r["f_hsapt"] - 1, lab, no_ext)
                     put("mac_w", r["mac_w"], lab)
-                    put("gci", m.gci if m is not None else np.nan, lab)
+                    put("gci", m.gci if m is not None else np.nan, lab, no_ext)
                     if beam.is_lossy and r["eta_hsapt"] > 0:
-                        put("eta_rel", r["eta_fem"] / r["eta_hsapt"] - 1, lab)
+                        put("eta_rel", r["eta_fem"] / r["eta_hsapt"] - 1, lab, unpaired)
                     if ra is not None:
                         put("f_rel_antiplane", ra["f_fem"] / r["f_hsapt"] - 1, lab)
                         if beam.is_lossy and r["eta_hsapt"] > 0:
@@ -194,6 +227,15 @@ class BeamReport(StudyType):
                      "series": {"HSAPT": [r["eta_hsapt"] for r in rows], "FE": [r["eta_fem"] for r in rows]},
                      "title": f"Modal loss factors, {bc}", "xlabel": "mode", "ylabel": "loss factor",
                      "xticklabels": [r["kind"] for r in rows]}))
+        elastic = "the beam has no lossy layer: no loss factors to compare"
+        for key in ("eta_rel", "eta_rel_antiplane"):
+            if key in why and not beam.is_lossy:
+                why[key][""] = elastic
+        for key in ("f_rel_antiplane", "eta_rel_antiplane"):
+            if key in why:  # (the elastic beam's reason first, for eta_rel_antiplane)
+                why[key].setdefault("", f"no FE antiplane-core mode pairs with an HSAPT flexural "
+                                        f"mode at MAC >= {ANTIPLANE_MIN_MAC}")
         for key, (vals, labels) in acc.items():
-            res.add(key, vals, labels)  # empty (no rows to check) e.g. eta_rel of an elastic beam
+            # empty (no rows to check) e.g. eta_rel of an elastic beam
+            res.add(key, vals, labels, reasons=why[key])
         return res, figures
