@@ -63,6 +63,9 @@ __all__ = ["Estimate", "parse_memory", "available_memory", "default_max_memory",
 #: A feasible request above either of these is announced on stderr.
 NOTE_BYTES = 1e9
 NOTE_SECONDS = 30.0
+#: A run says before it starts which of its studies will take longer than this for one
+#: of its solves (a lossy core whose count needs the argument principle, say).
+RUN_NOTE_SECONDS = 300.0
 #: Fraction of the available memory a request may take by default.
 DEFAULT_FRACTION = 0.8
 #: Seconds per multiply-add of dense or banded linear algebra on the reference machine.
@@ -147,9 +150,29 @@ def default_max_memory() -> int:
 
 
 # ------------------------------------------------------------------ estimates
+#: From this largest layer loss factor no bound closes a lossy list's count (the window
+#: count needs ``eta < 2 q = 1``, :func:`sandwich.window.window_edges`; the continuation
+#: relative gaps of ``eta / 2`` in the spectrum): the argument-principle count does, a
+#: sparse complex factorization a sample (:mod:`sandwich.contour`).
+ARGUMENT_ETA = 1.0
+
+#: Its samples, for the time estimate: 676 on a 0.6 m beam of 0.5 mm CFRP skins on a
+#: 20 mm foam core of loss factor 3 (FE q9 60 x (2+4+2), 10 modes; 54 s), 64 at 0.5 (a
+#: 2 m beam, HSAPT, 13 modes): the eigenvalues past the cut spread up the contour's side
+#: as the loss factor grows.
+ARGUMENT_SAMPLES = 700
+
+
+def _argument_flops(eta_max: float, n: int, kd: int) -> float:
+    """The argument count's factorizations (complex, banded-like), where it is certain."""
+    return ARGUMENT_SAMPLES * 4.0 * n * kd * kd if eta_max >= ARGUMENT_ETA else 0.0
+
+
 def fem_estimate(element: str, nx: int, ny_skin: int, ny_core: int, n_modes: int,
-                 lossy: bool) -> Estimate:
-    """Memory and time of a plane FE modal solve (formula in the module docstring)."""
+                 lossy: bool, eta_max: float = 0.0) -> Estimate:
+    """Memory and time of a plane FE modal solve (formula in the module docstring);
+    ``eta_max``, the largest layer loss factor, adds the argument count's factorizations
+    from :data:`ARGUMENT_ETA`."""
     ny = 2 * ny_skin + ny_core
     quadratic = element == "q9"
     s = 2 if quadratic else 1
@@ -165,7 +188,8 @@ def fem_estimate(element: str, nx: int, ny_skin: int, ny_core: int, n_modes: int
     memory = (48.0 * n_el * e * e + 4 * 12.0 * nnz
               + b * n * (3 * kd + 1) + 2.0 * b * n * ncv)
     flops = (n_el * e * e * 50.0 + n * kd * kd * (4 if lossy else 1)
-             + n * ncv * (12.0 * kd + 3.0 * ncv) * (4 if lossy else 1))
+             + n * ncv * (12.0 * kd + 3.0 * ncv) * (4 if lossy else 1)
+             + _argument_flops(eta_max, n, kd))
     return Estimate(memory, flops * _FLOP)
 
 
@@ -176,8 +200,10 @@ def _hsapt_sizes(elements: int, degree: int) -> tuple[int, int, int]:
     return n, n - n_tau, 5 * degree + 2
 
 
-def hsapt_estimate(elements: int, degree: int, n_modes: int, lossy: bool) -> Estimate:
-    """Memory and time of an HSAPT modal solve (formula in the module docstring)."""
+def hsapt_estimate(elements: int, degree: int, n_modes: int, lossy: bool,
+                   eta_max: float = 0.0) -> Estimate:
+    """Memory and time of an HSAPT modal solve (formula in the module docstring;
+    ``eta_max`` as :func:`fem_estimate`'s)."""
     from hsapt.eigen import DENSE_FALLBACK, DENSE_LIMIT
 
     n, nc, nl = _hsapt_sizes(elements, degree)
@@ -190,8 +216,9 @@ def hsapt_estimate(elements: int, degree: int, n_modes: int, lossy: bool) -> Est
     memory = assembly + 4.0 * b * n * nl + 2.0 * b * n * ncv
     if lossy and nc <= DENSE_FALLBACK:  # the dense solve where no count closes
         memory = max(memory, assembly + 6.0 * b * nc * nc)
-    flops = (elements * nl * nl * 20.0 + n * nl * nl
-             + n * ncv * (12.0 * nl + 3.0 * ncv)) * (4 if lossy else 1)
+    flops = ((elements * nl * nl * 20.0 + n * nl * nl
+              + n * ncv * (12.0 * nl + 3.0 * ncv)) * (4 if lossy else 1)
+             + _argument_flops(eta_max, n, nl))
     return Estimate(memory, flops * _FLOP)
 
 
@@ -337,6 +364,7 @@ def study_estimate(case, spec) -> Estimate:
     params = spec.params
     name = getattr(params, "beam", None)
     beam = case.beams.get(name) if isinstance(name, str) else None
+    eta = max(l.material.eta for l in beam.layers) if beam is not None else 0.0
     if dataclasses.is_dataclass(params):
         for f in dataclasses.fields(params):
             m = getattr(params, f.name)
@@ -347,16 +375,21 @@ def study_estimate(case, spec) -> Estimate:
                 ne, p = default_mesh(m, beam)
                 meshes = [(ne, p)] + ([(2 * ne, p + 2)] if spec.type == "beam_report" else [])
                 for ne_, p_ in meshes:
-                    worst = max(worst, hsapt_estimate(ne_, p_, m, True), key=lambda x: x.bytes)
+                    worst = max(worst, hsapt_estimate(ne_, p_, m, True, eta), key=_larger)
     for m in _objects(spec.params, FemMesh):
-        e = fem_estimate("q9", m.nx, m.ny_skin, m.ny_core, 30, True)
-        worst = max(worst, e, key=lambda x: x.bytes)
+        e = fem_estimate("q9", m.nx, m.ny_skin, m.ny_core, 30, True, eta)
+        worst = max(worst, e, key=_larger)
     points = max([g.points for g in _objects(spec.params, Grid)] or [0])
     for system in case.sections.get("systems", {}).values():
         if points or spec.type.startswith("power"):
             e = power_estimate(system, max(points, system.frequency.points), None, "direct")
-            worst = max(worst, e, key=lambda x: x.bytes)
+            worst = max(worst, e, key=_larger)
     return worst
+
+
+def _larger(e: Estimate) -> tuple[float, float]:
+    """The larger of two estimates: by memory, then by time."""
+    return (e.bytes, e.seconds)
 
 
 def admit_studies(cases: list, quick: bool, parallel: int, max_memory: int) -> None:
@@ -364,6 +397,16 @@ def admit_studies(cases: list, quick: bool, parallel: int, max_memory: int) -> N
     for c in cases:
         for name, spec in c.sections.get("studies", {}).items():
             e = study_estimate(c, spec)
-            admit(Estimate(e.bytes * parallel, e.seconds), max_memory,
-                  f"the study {name!r}" + (f" ({parallel} at once, --jobs)" if parallel > 1 else ""),
+            what = f"the study {name!r}" + (f" ({parallel} at once, --jobs)" if parallel > 1
+                                             else "")
+            admit(Estimate(e.bytes * parallel, e.seconds), max_memory, what,
                   key=spec.key_path, source=str(c.path), announce=False)
+            if e.seconds > RUN_NOTE_SECONDS:  # one solve of it: say so before the run
+                beam = c.beams.get(getattr(spec.params, "beam", None) or "")
+                eta = max(l.material.eta for l in beam.layers) if beam is not None else 0.0
+                why = (f": a loss factor of {eta:g} leaves the lossy modes' completeness to the "
+                       f"argument-principle count, hundreds of sparse factorizations a solve"
+                       if eta >= ARGUMENT_ETA else "")
+                print(f"sandwich-vv: note: {c.path.name}: one solve of the study {name!r} "
+                      f"will take {_format_seconds(e.seconds)} (estimated){why}",
+                      file=sys.stderr, flush=True)

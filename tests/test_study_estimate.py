@@ -29,3 +29,22 @@ def test_a_beam_reports_estimate_is_its_beams_mesh_and_refinement(tmp_path):
     assert study_estimate(c, spec).bytes >= want > 1e9
     normal = _case(tmp_path, "70e9")
     assert study_estimate(normal, normal.sections["studies"]["report"]).bytes < 1e9
+
+
+def test_a_loss_factor_past_the_bounds_costs_the_argument_count_and_the_run_says_so(
+        tmp_path, capsys):
+    from cases.limits import ARGUMENT_ETA, ARGUMENT_SAMPLES, admit_studies, fem_estimate
+
+    plain = fem_estimate("q9", 60, 2, 4, 10, True, 0.5)
+    past = fem_estimate("q9", 60, 2, 4, 10, True, ARGUMENT_ETA)
+    # 4114 unknowns, half band 102: ARGUMENT_SAMPLES complex factorizations more
+    assert past.bytes == plain.bytes and past.seconds - plain.seconds > ARGUMENT_SAMPLES * 0.05
+    text = TEMPLATE.read_text().replace("eta = 0.03", "eta = 3", 1)
+    p = tmp_path / "c.toml"
+    p.write_text(text)
+    admit_studies([load_case(p)], True, 1, int(1e12))
+    err = capsys.readouterr().err
+    assert "c.toml: one solve of the study 'report' will take" in err
+    assert "a loss factor of 3 leaves the lossy modes' completeness to the argument" in err
+    admit_studies([_case(tmp_path, "70e9")], True, 1, int(1e12))
+    assert capsys.readouterr().err == ""  # the template as shipped: no note
