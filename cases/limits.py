@@ -157,7 +157,8 @@ def default_max_memory() -> int:
 ARGUMENT_ETA = 1.0
 
 #: Its samples, for the time estimate: 676 on a 0.6 m beam of 0.5 mm CFRP skins on a
-#: 20 mm foam core of loss factor 3 (FE q9 60 x (2+4+2), 10 modes; 54 s), 64 at 0.5 (a
+#: 20 mm foam core of loss factor 3 (FE q9 60 x (2+4+2), 10 modes; 54 s with COLAMD's
+#: factorizations, 16 s of CPU with the symmetric mode's), 64 at 0.5 (a
 #: 2 m beam, HSAPT, 13 modes): the eigenvalues past the cut spread up the contour's side
 #: as the loss factor grows.
 ARGUMENT_SAMPLES = 700

@@ -89,8 +89,15 @@ def permutation_parity(p: np.ndarray) -> int:
 def sparse_log_det(A: sp.spmatrix) -> complex:
     """``log det A`` of a sparse square matrix by SuperLU (``Pr A Pc = L U``, L with a unit
     diagonal): ``sum log U_ii`` plus ``i pi`` for an odd pair of permutations. The
-    imaginary part is the argument, modulo ``2 pi``."""
-    lu = spla.splu(sp.csc_matrix(A), permc_spec="COLAMD")
+    imaginary part is the argument, modulo ``2 pi``.
+
+    SuperLU in its symmetric mode (minimum degree on ``A + A^T``, threshold pivoting at
+    0.1, as :class:`fem.eigen._SuperLU` for an indefinite matrix): the pencils here are
+    symmetric (complex symmetric when lossy), and it leaves a third of COLAMD's fill
+    (the FE q9 60 x (2+4+2) mesh of a core of loss factor 3, 4114 unknowns: 40 against
+    118 ms a sample; the phase the same to 3e-9 rad)."""
+    lu = spla.splu(sp.csc_matrix(A), permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.1,
+                   options={"SymmetricMode": True})
     u = lu.U.diagonal()
     odd = permutation_parity(lu.perm_r) ^ permutation_parity(lu.perm_c)
     return complex(np.sum(np.log(np.abs(u))), np.sum(np.angle(u)) + math.pi * odd)
