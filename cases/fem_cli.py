@@ -9,6 +9,7 @@ imports nothing heavy (scikit-fem loads on the first solve).
 from __future__ import annotations
 
 import argparse
+import sys
 
 from sandwich.errors import option_error
 
@@ -92,6 +93,12 @@ def solve_from_args(args, beam, edges):
     from fem.solver import default_mesh, solve
 
     _admit(args, beam, element, default_mesh(element, args.modes, beam, tuple(edges), plane))
+    if args.plane is None and any(l.material.nu != 0.0 for l in beam.layers):
+        # the default is the paper's model's (ABAQUS CPE4); against HSAPT it differs by
+        # the skins' E / (1 - nu^2), a few % (the runner's reports take plane stress)
+        print("sandwich-vv: note: plane strain, the default (the paper's CPE4 model); "
+              "HSAPT's skins are plane-stress beams, a few % softer: --plane stress compares "
+              "like with like", file=sys.stderr, flush=True)
     try:
         solution = solve(beam, edges, args.modes, element=element, plane=plane, nx=args.nx,
                          ny_skin=args.ny_skin, ny_core=args.ny_core, core=core)

@@ -32,6 +32,11 @@ def test_fem_json_has_the_hsapt_contract(cli):
             d["elements"], d["dofs"]) == ("q4", "strain", 150, 1, 10, 1963, 1800, 3926)
     assert "mid-line" in d["skin_lines"]
     assert abs(data["modes"][3]["frequency_hz"] - 689.4391) < 1e-3  # CalculiX CPE4: 689.4391
+    # the default plane strain is said (HSAPT is plane stress), an explicit one is not
+    assert "plane strain, the default" in err and "--plane stress compares" in err
+    code, out, err = cli(*args, "--model", "fem", "--element", "q4", "--nx", "20",
+                         "--ny-skin", "1", "--ny-core", "2", "--plane", "strain")
+    assert code == 0 and "plane strain, the default" not in err
 
 
 def test_fem_defaults_and_shapes(cli):
