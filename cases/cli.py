@@ -124,7 +124,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: list[str] | None = None) -> int:
     """Run one subcommand; returns the exit status (see the module docstring)."""
-    with signals_as_exceptions():
+    with signals_as_exceptions(), _case_warnings_printed():
         try:
             args = build_parser().parse_args(None if argv is None else [str(a) for a in argv])
             return args.func(args)
@@ -144,6 +144,34 @@ def main(argv: list[str] | None = None) -> int:
                 raise
             return _fail(f"error: the computation failed: {type(exc).__name__}: {exc} "
                          f"(SANDWICH_VV_TRACEBACK=1 shows where)", 1)
+
+
+class _case_warnings_printed:
+    """A case file's implausible values (:class:`cases.loader.CaseWarning`) as one line
+    each on stderr, ``sandwich-vv: warning: FILE: KEY: ...``, once; other warnings as
+    Python shows them."""
+
+    def __enter__(self):
+        import warnings
+
+        from .loader import CaseWarning
+
+        self._cm = warnings.catch_warnings()
+        self._cm.__enter__()
+        previous = warnings.showwarning
+
+        def show(message, category, filename, lineno, file=None, line=None):
+            if issubclass(category, CaseWarning):
+                _warn(str(message))
+            else:
+                previous(message, category, filename, lineno, file, line)
+
+        warnings.simplefilter("once", CaseWarning)
+        warnings.showwarning = show
+        return self
+
+    def __exit__(self, *exc):
+        self._cm.__exit__(*exc)
 
 
 def _fail(message: str, status: int) -> int:

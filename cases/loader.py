@@ -210,9 +210,31 @@ def _beam(name: str, t: Table, materials: dict[str, Material]) -> Beam:
     return Beam(name=name, length=length, width=width, **layers)
 
 
+class CaseWarning(UserWarning):
+    """A case file's value that is valid but implausible (the command line prints it as
+    ``sandwich-vv: warning: FILE: KEY: ...``; the computation goes on)."""
+
+
+def _skins_softer_than_the_core(tables: dict[str, Table], layers: dict[str, Layer]) -> None:
+    """Warn when a skin's modulus is below the core's: a sandwich beam's skins are the
+    stiff layers (HSAPT's model: beams bonded to a soft core), and a skin in kPa or MPa
+    typed for GPa needs a mesh of thousands of elements to come out at all."""
+    import warnings
+
+    core = layers["core"].material.E
+    for k in ("top", "bottom"):
+        E = layers[k].material.E
+        if E < core:
+            err = tables[k].error("material", f"the {k} skin's E = {E:g} Pa is below the core's "
+                                              f"{core:g} Pa: not a sandwich beam (stiff skins, "
+                                              f"a soft core), or a modulus not in Pa?")
+            warnings.warn(CaseWarning(str(err)), stacklevel=2)
+
+
 def _check_proportions(t: Table, tables: dict[str, Table], layers: dict[str, Layer],
                        length: float) -> None:
     """Refuse layers whose moduli or thicknesses double precision cannot resolve together."""
+    _skins_softer_than_the_core(tables, layers)
     moduli = {(k, m): getattr(l.material, m) for k, l in layers.items() for m in ("E", "G")}
     (k_hi, m_hi), hi = max(moduli.items(), key=lambda kv: kv[1])
     (k_lo, m_lo), lo = min(moduli.items(), key=lambda kv: kv[1])

@@ -431,9 +431,14 @@ def _run_all(work, quick: bool, engine, fig_dir: str, progress: bool,
 
 def _study_task(item: tuple) -> StudyResult:
     """A study as a task of the engine (module level: the workers import it by name)."""
+    import warnings
+
     from threadpoolctl import threadpool_limits
 
-    with threadpool_limits(limits=1):  # one thread per worker process, as the points
+    from .loader import CaseWarning
+
+    with threadpool_limits(limits=1), warnings.catch_warnings():  # one thread per worker
+        warnings.simplefilter("ignore", CaseWarning)  # said once, by the process that read it
         return _run_study(*item)
 
 

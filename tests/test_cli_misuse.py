@@ -399,3 +399,19 @@ def test_error_key_paths_are_exact(tmp_path, cli):
     code, _, err = cli("run", p, "--out", tmp_path / "rep")
     assert code == 2
     assert "studies.report.fem.meshes[1]: must be [nx, ny_skin, ny_core]" in err, err
+
+
+def test_skins_softer_than_the_core_are_warned_once_and_computed(tmp_path, cli):
+    """A valid but implausible beam (a skin modulus typed in MPa, say): a warning naming
+    the file and the key, once, and the computation goes on (exit 0)."""
+    template = CASES_DIR / "templates" / "sandwich_beam.toml"
+    text = template.read_text()
+    assert "E = 70e9" in text
+    p = tmp_path / "soft_skins.toml"
+    p.write_text(text.replace("E = 70e9", "E = 70e6", 1))
+    code, out, err = cli("modes", p, "--modes", "1", "--elements", "4", "--degree", "8")
+    assert code == 0 and out
+    lines = [ln for ln in err.splitlines() if "warning" in ln]
+    assert len(lines) == 2, err  # top and bottom, once each
+    assert f"sandwich-vv: warning: {p}: beams.my_beam.top.material: the top skin's E = " \
+           f"7e+07 Pa is below the core's 9e+07 Pa" in lines[0]
