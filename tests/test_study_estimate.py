@@ -2,11 +2,13 @@
 the beam's (thin or soft skins need thousands of elements), and a beam report also
 solves that mesh refined (every element halved, two degrees up)."""
 
-from cases.limits import hsapt_estimate, study_estimate
-from cases.loader import load_case
-from hsapt.solver import default_mesh
-
 from pathlib import Path
+
+import pytest
+
+from cases.limits import hsapt_estimate, study_estimate
+from cases.loader import CaseWarning, load_case
+from hsapt.solver import default_mesh
 
 TEMPLATE = Path(__file__).resolve().parents[1] / "cases" / "templates" / "sandwich_beam.toml"
 
@@ -20,7 +22,10 @@ def _case(tmp_path, skin_E):
 
 
 def test_a_beam_reports_estimate_is_its_beams_mesh_and_refinement(tmp_path):
-    c = _case(tmp_path, "60e3")  # kPa typed for GPa: skins softer than the core
+    with pytest.warns(CaseWarning) as warned:
+        c = _case(tmp_path, "60e3")  # kPa typed for GPa: skins softer than the core
+    assert [f"{k} skin's E = 60000 Pa is below the core's" in str(w.message)
+            for k, w in zip(("top", "bottom"), warned)] == [True, True]
     spec = c.sections["studies"]["report"]
     beam = c.beams[spec.params.beam]
     ne, p = default_mesh(spec.params.modes, beam)
