@@ -226,3 +226,20 @@ def test_a_check_that_computed_no_finite_value_says_so():
         text = _offence(math.nan, ref, err, SimpleNamespace(tolerance=tol))
         assert text.startswith("computed nan (no finite value: the quantity is undefined")
         assert text.endswith(want), text
+
+
+def test_an_empty_memory_error_says_what_it_is(tmp_path, monkeypatch):
+    """SuperLU's out-of-memory is a bare MemoryError(): the study's failure (every check
+    row's message) says what it was instead of "MemoryError: "."""
+    from cases.compute import STUDY_TYPES
+    from cases.runner import _run_study
+
+    case = one_study_case(tmp_path, STIFF)
+
+    def run(self, case, spec, ctx):
+        raise MemoryError()
+
+    monkeypatch.setattr(type(STUDY_TYPES["table2"]), "run", run)
+    res = _run_study(str(case), "table2_clamped", True, str(tmp_path))
+    assert res.error.startswith("MemoryError: out of memory: an array or a sparse "
+                                "factorization did not fit")
