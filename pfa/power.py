@@ -174,6 +174,8 @@ def held_port_warnings(system: System, result: PowerResult, rtol: float = 1e-9) 
                                   ("output", s.outputs, resp.v_out[i], resp.f_out[i])):
             if ports is None or not len(ports) or v.shape[1] != len(ports):
                 continue
+            if side == "output" and i == len(system.stages) - 1:
+                continue  # the last stage's outputs are grounded: held as the chain says
             loaded = np.abs(f) > 0.0
             held = np.all(~loaded | (np.abs(v) * omega * s.beam.mass <= rtol * np.abs(f)),
                           axis=0) & np.any(loaded, axis=0)
@@ -184,7 +186,7 @@ def held_port_warnings(system: System, result: PowerResult, rtol: float = 1e-9) 
                     ((0.0, s.edges[0], "left"), (s.beam.length, s.edges[1], "right"))
                     if end in still]
             at = (" and ".join(ends) + (" hold" if len(ends) > 1 else " holds") if ends
-                  else "its edges hold")
+                  else "its edges and ports hold")
             out.append(f"S{i + 1} ({s.name}): the {side} port(s) at x = "
                        f"{', '.join(f'{x:g}' for x in still)} m on the {ports.skin} skin do not "
                        f"move at any frequency ({at} them): no power passes through them")

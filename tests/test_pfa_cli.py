@@ -5,7 +5,7 @@ import json
 import numpy as np
 import pytest
 
-from cases.loader import load_case
+from cases.loader import CASES_DIR, load_case
 
 from _pfa_common import SECTION4, section4
 
@@ -114,6 +114,42 @@ def test_a_port_at_a_clamped_end_is_warned_about(tmp_path, cli):
             "passes through them"], method
         assert f"sandwich-vv: warning: {data['warnings'][0]}" in err
         assert np.all(np.array(data["power_w"]["P5"]) > 0)
+
+
+def test_grounded_outputs_of_the_last_beam_are_not_warned_about(tmp_path, cli):
+    """A chain ending on a beam with outputs grounds them (held, as the chain says): no
+    held-port warning, which named the beam's free edges as holding them."""
+    case = tmp_path / "grounded.toml"
+    text = (CASES_DIR / "templates" / "sandwich_beam.toml").read_text()
+    case.write_text(text.split("[studies.")[0].split("[systems.")[0] + """
+[systems.s]
+n_modes = 20
+frequency_hz = { min = 1.0, max = 1000.0, points = 20 }
+excitation = { forces = [1.0] }
+[[systems.s.stages]]
+kind = "machines"
+name = "m"
+masses = [10.0]
+inertias = [0.02]
+mount_offsets = [[-0.05, 0.05]]
+[[systems.s.stages]]
+kind = "isolators"
+name = "iso"
+count = 2
+stiffness = 20e3
+mass = 0.2
+loss_factor = 0.05
+[[systems.s.stages]]
+kind = "beam"
+name = "raft"
+beam = "my_beam"
+edges = "free"
+inputs = { skin = "top", x = [0.150, 0.250] }
+outputs = { skin = "bottom", x = [0.100, 0.300] }
+""")
+    code, out, err = cli("power", case, "--method", "progressive", "--json")
+    assert code == 0, err
+    assert json.loads(out)["warnings"] == [] and "warning" not in err
 
 
 def test_power_methods_agree_through_the_cli(cli):
