@@ -154,7 +154,8 @@ class Table:
         if not isinstance(value, list):
             raise self.error(key, f"must be a list of numbers, got {_describe(value)}")
         if length is not None and len(value) != length:
-            raise self.error(key, f"must have {length} entries, got {len(value)}")
+            raise self.error(key, f"must have {length} entr{'y' if length == 1 else 'ies'}, "
+                                  f"got {len(value)}")
         if len(value) < min_length:
             raise self.error(key, f"must have at least {min_length} entries, got {len(value)}")
         out = []
@@ -210,7 +211,9 @@ class Table:
             if key not in self._used:
                 absent = sorted(k for k in self._used | self._asked if k not in self.data)
                 near = difflib.get_close_matches(key, absent, n=1, cutoff=0.6)
-                hint = f" (did you mean {near[0]!r}?)" if near else ""
+                known = sorted(self._used | self._asked)
+                hint = (f" (did you mean {near[0]!r}?)" if near else
+                        f"; the keys here are {', '.join(known)}" if known else "")
                 raise self.error(key, f"unknown key{hint}")
 
     def check(self, key: str, ok: bool, problem: str) -> None:

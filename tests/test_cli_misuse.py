@@ -381,6 +381,16 @@ def test_unknown_key_hints_the_key_meant(tmp_path, cli):
     assert code == 2 and "case.titel: unknown key (did you mean 'title'?)" in err
 
 
+def test_an_unknown_key_with_no_near_one_lists_the_keys_there_are(tmp_path, cli):
+    text = (CASES_DIR / "section4_raft.toml").read_text()
+    assert "frequency_hz = { min = 1.0, max = 1000.0, points = 2000 }" in text
+    p = tmp_path / "c.toml"
+    p.write_text(text.replace("points = 2000 }", 'points = 2000, spacing = "linear" }', 1))
+    code, _, err = cli("power", p, "--json")
+    assert code == 2 and ("systems.section4.frequency_hz.spacing: unknown key; the keys here "
+                          "are max, min, points") in err, err
+
+
 def test_unknown_key_hints_an_optional_key_too(tmp_path, cli):
     text = (CASES_DIR / "appendix_b.toml").read_text()
     p = tmp_path / "c.toml"
