@@ -182,9 +182,10 @@ def cmd_power(args) -> int:
             result = power_flow(system, f, method=args.method, n_modes=args.modes, **options)
     except ValueError as exc:   # e.g. more modes than a beam's mesh has
         raise option_error("--modes" if args.modes else "--method", str(exc)) from None
-    from pfa.power import held_port_warnings
+    from pfa.power import held_port_warnings, lossless_warnings
 
-    warnings = held_port_warnings(system, result) + result.passivity_warnings()
+    warnings = (held_port_warnings(system, result) + lossless_warnings(system)
+                + result.passivity_warnings())
     for w in warnings:
         print(f"sandwich-vv: warning: {w}", file=sys.stderr)
     if args.csv:

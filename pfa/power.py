@@ -33,7 +33,7 @@ from .response import ChainResponse
 from .twoport import TwoPort
 
 __all__ = ["METHODS", "PASSIVITY_RTOL", "PowerResult", "power_flow", "chain_mobilities",
-           "stage_mobility", "held_port_warnings"]
+           "stage_mobility", "held_port_warnings", "lossless_warnings"]
 
 #: The solution methods of :func:`power_flow`.
 METHODS = ("progressive", "direct", "full")
@@ -150,6 +150,20 @@ class PowerResult:
             "n_modes": self.n_modes,
             "discretization": self.discretization,
         }
+
+
+def lossless_warnings(system: System) -> list[str]:
+    """A chain in which nothing dissipates, in words (none: ``[]``): every isolator's loss
+    factor and every beam layer's is 0. Its steady-state power is then zero away from
+    resonances (the forces and velocities are in quadrature), so the powers computed are
+    round-off, signs included."""
+    for s in system.stages:
+        if isinstance(s, IsolatorSet) and s.loss_factor != 0.0:
+            return []
+        if isinstance(s, BeamStage) and s.beam.is_lossy:
+            return []
+    return ["no stage dissipates (every isolator's and every beam layer's loss factor is 0): "
+            "the steady-state powers are zero and the values given are round-off"]
 
 
 def held_port_warnings(system: System, result: PowerResult, rtol: float = 1e-9) -> list[str]:

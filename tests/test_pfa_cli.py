@@ -150,6 +150,13 @@ outputs = { skin = "bottom", x = [0.100, 0.300] }
     code, out, err = cli("power", case, "--method", "progressive", "--json")
     assert code == 0, err
     assert json.loads(out)["warnings"] == [] and "warning" not in err
+    # nothing dissipating (isolators and core of loss factor 0): the powers are round-off
+    case.write_text(case.read_text().replace("loss_factor = 0.05", "loss_factor = 0.0")
+                    .replace("eta = 0.03", "eta = 0.0"))
+    code, out, err = cli("power", case, "--method", "progressive", "--json")
+    assert code == 0 and json.loads(out)["warnings"] == [
+        "no stage dissipates (every isolator's and every beam layer's loss factor is 0): the "
+        "steady-state powers are zero and the values given are round-off"]
 
 
 def test_power_methods_agree_through_the_cli(cli):

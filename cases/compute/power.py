@@ -56,7 +56,7 @@ def _note_power_warnings(system, result, label: str) -> None:
     """What ``sandwich-vv power`` warns about for ``result`` (ports that do not move, a beam
     that gives out power), and its beams' modal solutions' own warnings, into the running
     study's (:func:`cases.cache.note_warnings`; the modes come from the solve's cache)."""
-    from pfa.power import held_port_warnings
+    from pfa.power import held_port_warnings, lossless_warnings
 
     from ..cache import beam_modes, note_warnings
 
@@ -64,7 +64,8 @@ def _note_power_warnings(system, result, label: str) -> None:
         n = (result.n_modes or {}).get(s.name)
         if s.kind == "beam" and n:
             beam_modes(s.beam, s.edges, n)  # (notes the solution's warnings)
-    note_warnings(label, held_port_warnings(system, result) + result.passivity_warnings())
+    note_warnings(label, held_port_warnings(system, result) + lossless_warnings(system)
+                  + result.passivity_warnings())
 
 
 # ====================================================================== Fig 5
