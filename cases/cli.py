@@ -337,8 +337,7 @@ def _admit_hsapt(args, beam) -> None:
     ne, p = default_mesh(args.modes, beam)
     ne, p = args.elements or ne, args.degree or p
     key = "--elements" if args.elements else "--degree" if args.degree else "--modes"
-    admit(hsapt_estimate(ne, p, args.modes, beam.is_lossy,
-                         max(l.material.eta for l in beam.layers)), max_memory(args),
+    admit(hsapt_estimate(ne, p, args.modes, beam.is_lossy, beam.eta_max), max_memory(args),
           f"an HSAPT mesh of {ne} elements of degree {p} for {args.modes} modes", key=key)
 
 

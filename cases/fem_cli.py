@@ -122,7 +122,7 @@ def _admit(args, beam, element: str, defaults: tuple[int, int, int]) -> None:
     nx, ns, nc = (d if g is None else g for g, d in zip(given, defaults))
     key = next((opt for g, opt in zip(given, ("--nx", "--ny-skin", "--ny-core")) if g is not None),
                "--modes")
-    admit(fem_estimate(element, nx, ns, nc, args.modes, beam.is_lossy,
-                       max(l.material.eta for l in beam.layers)), max_memory(args),
+    admit(fem_estimate(element, nx, ns, nc, args.modes, beam.is_lossy, beam.eta_max),
+          max_memory(args),
           f"a {element} mesh of {nx} x ({ns}+{nc}+{ns}) elements for {args.modes} modes",
           key=key)

@@ -363,9 +363,8 @@ def study_estimate(case, spec) -> Estimate:
 
     worst = Estimate(0.0, 0.0)
     params = spec.params
-    name = getattr(params, "beam", None)
-    beam = case.beams.get(name) if isinstance(name, str) else None
-    eta = max(l.material.eta for l in beam.layers) if beam is not None else 0.0
+    beam = _study_beam(case, spec)
+    eta = beam.eta_max if beam is not None else 0.0
     if dataclasses.is_dataclass(params):
         for f in dataclasses.fields(params):
             m = getattr(params, f.name)
@@ -388,6 +387,12 @@ def study_estimate(case, spec) -> Estimate:
     return worst
 
 
+def _study_beam(case, spec):
+    """The beam a study names (its ``beam`` parameter), or None."""
+    name = getattr(spec.params, "beam", None)
+    return case.beams.get(name) if isinstance(name, str) else None
+
+
 def _larger(e: Estimate) -> tuple[float, float]:
     """The larger of two estimates: by memory, then by time."""
     return (e.bytes, e.seconds)
@@ -403,8 +408,8 @@ def admit_studies(cases: list, quick: bool, parallel: int, max_memory: int) -> N
             admit(Estimate(e.bytes * parallel, e.seconds), max_memory, what,
                   key=spec.key_path, source=str(c.path), announce=False)
             if e.seconds > RUN_NOTE_SECONDS:  # one solve of it: say so before the run
-                beam = c.beams.get(getattr(spec.params, "beam", None) or "")
-                eta = max(l.material.eta for l in beam.layers) if beam is not None else 0.0
+                beam = _study_beam(c, spec)
+                eta = beam.eta_max if beam is not None else 0.0
                 why = (f": a loss factor of {eta:g} leaves the lossy modes' completeness to the "
                        f"argument-principle count, hundreds of sparse factorizations a solve"
                        if eta >= ARGUMENT_ETA else "")

@@ -242,6 +242,7 @@ def _check_proportions(t: Table, tables: dict[str, Table], layers: dict[str, Lay
         raise tables[k_lo].error("material", f"its {m_lo} = {lo:g} Pa is {hi / lo:.2g} times "
                                  f"softer than the {k_hi} layer's {m_hi} = {hi:g} Pa; the "
                                  f"solvers resolve at most {MAX_STIFFNESS_RATIO:g}")
+    thick = max(layers, key=lambda j: layers[j].thickness)
     for k, l in layers.items():
         if not l.thickness * MAX_ASPECT >= length:
             # name the key that is most likely wrong: a span of hundreds of metres is a
@@ -253,7 +254,6 @@ def _check_proportions(t: Table, tables: dict[str, Table], layers: dict[str, Lay
             raise tables[k].error("thickness", f"{l.thickness:g} m is thinner than a "
                                   f"{MAX_ASPECT:g}th of the span ({length:g} m); the solvers "
                                   f"cannot resolve it")
-        thick = max(layers, key=lambda j: layers[j].thickness)
         if not l.thickness * MAX_ASPECT >= layers[thick].thickness:
             raise tables[k].error("thickness", f"{l.thickness:g} m is thinner than a "
                                   f"{MAX_ASPECT:g}th of the {thick} layer's "

@@ -348,7 +348,6 @@ def _run_all(work, quick: bool, engine, fig_dir: str, progress: bool,
     last study before the points start). Each point and study is a pure
     function of its inputs, so the results are those of ``jobs = 1``.
     """
-
     parallel = engine.kind == "LocalCluster" and len(work) > 1
     prog = _Progress(len(work), jobs=jobs if parallel else 1) if progress else None
     if prog:

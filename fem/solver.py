@@ -139,7 +139,7 @@ def solve(beam: Beam, edges: tuple[str, str] = ("free", "free"), n_modes: int = 
     loc = lm.basis.doflocs[:, free]
     band_order = np.lexsort((loc[1], loc[0]))  # along the span: a narrow band
     sigma = -0.01 * _first_bending_estimate(beam)
-    eta_max = max(l.material.eta for l in beam.layers)
+    eta_max = beam.eta_max
     lam, vec, completeness = lowest_modes(K[free][:, free], M[free][:, free], n_modes, sigma=sigma,
                                           deflate=rigid[free], order=band_order, tol=tol,
                                           eta_max=eta_max, prove=core != "antiplane")

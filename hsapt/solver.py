@@ -282,7 +282,7 @@ def solve(beam: Beam, edges: tuple[str, str] = ("free", "free"), n_modes: int = 
 
     Kf = K[free][:, free].tocsc()
     Mf = M[free][:, free].tocsc()
-    eta_max = max(l.material.eta for l in beam.layers)
+    eta_max = beam.eta_max
     Kf_elastic = None
     if beam.is_lossy:
         K_el, _ = mesh.assemble(Section.of(_elastic_twin(beam)))

@@ -149,6 +149,11 @@ class Beam:
         """True when any layer has a non-zero loss factor."""
         return any(l.material.eta != 0.0 for l in self.layers)
 
+    @property
+    def eta_max(self) -> float:
+        """The largest layer loss factor (0 for an elastic beam)."""
+        return max(l.material.eta for l in self.layers)
+
     def with_layer(self, which: str, *, material: Material | None = None,
                    thickness: float | None = None) -> "Beam":
         """A copy with one layer ('top', 'core' or 'bottom') changed."""
