@@ -148,3 +148,23 @@ def test_bad_input_in_a_real_process_is_one_line_and_exit_2(tmp_path, argv):
     assert code == 2 and "Traceback" not in err
     assert err.count("\n") == 1 and err.startswith("sandwich-vv: error: ")
     assert list(tmp_path.iterdir()) == []
+
+
+def test_sigint_inside_exec_of_a_string_still_exits_130(tmp_path):
+    """CPython 3.11 under ``python -m`` exits by SIGINT (-2) after any KeyboardInterrupt
+    that ended an ``exec`` of a string, even one caught (a dataclass made at import when
+    Ctrl-C fell: 9 of 60 interrupted ``power`` runs on a loaded machine). The handler's
+    :class:`cases.interrupt.Interrupted` is caught the same and leaves the status 130."""
+    (tmp_path / "probe.py").write_text(
+        "import os, signal, sys\n"
+        "from cases.interrupt import signals_as_exceptions\n"
+        "with signals_as_exceptions():\n"
+        "    try:\n"
+        "        exec('os.kill(os.getpid(), signal.SIGINT)\\nfor _ in range(10**7): pass')\n"
+        "    except KeyboardInterrupt as exc:\n"
+        "        print(type(exc).__name__, file=sys.stderr)\n"
+        "raise SystemExit(130)\n")
+    env = dict(os.environ, PYTHONPATH=str(Path(__file__).parents[1]))
+    proc = subprocess.run([sys.executable, "-m", "probe"], cwd=tmp_path, env=env,
+                          capture_output=True, text=True, timeout=TIMEOUT)
+    assert (proc.returncode, proc.stderr) == (130, "Interrupted\n")
