@@ -7,8 +7,16 @@ power flow's options live with the power flow.
 ...}, "dissipated_w": {"S1": [...], ...}, "stages": [...], "warnings": [...], ...}``,
 P<i> the time-averaged power into substructure i [W], frequencies log-spaced [Hz];
 ``warnings`` (also on stderr) names a beam port that does not move
-(:func:`pfa.power.held_port_warnings`) and a beam that gives out more power than it
-takes in (:meth:`pfa.power.PowerResult.passivity_warnings`).
+(:func:`pfa.power.held_port_warnings`), a beam that gives out more power than it
+takes in (:meth:`pfa.power.PowerResult.passivity_warnings`) and, for the modal
+methods, powers more than 10 % off the same beams without modal truncation.
+``truncation`` (the modal methods; null for the full ones) is that estimate
+(:func:`pfa.truncation.truncation_estimate`): ``power_error`` and ``at_hz`` per
+``P<i>`` (the largest relative error over the frequencies, and where),
+``receptance_error`` per beam, ``n_modes``, ``frequencies`` (how many were
+compared) and ``basis`` (``"interpolated"``: every frequency; ``"checked"``: a
+sample, a lower bound); null too for a chain in which nothing dissipates (its
+powers are round-off) and with ``--no-truncation-check``.
 With ``--method full-fem`` (every beam a plane FE model, :mod:`pfa.full_fem`)
 the object also has ``"mesh"``: each beam's FE discretization.
 """
@@ -72,6 +80,9 @@ def add_power_parser(sub) -> argparse.ArgumentParser:
     p.add_argument("--jobs", type=int, metavar="N",
                    help="solve the beams' modes (modal methods) in up to N processes side by "
                         "side (default: one per beam, at most the machine's cores; 1: none)")
+    p.add_argument("--no-truncation-check", action="store_true",
+                   help="modal methods: skip the estimate of the modal truncation's error "
+                        "(the same beams solved without it, pfa.truncation; 0.1-0.5 s)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.add_argument("--csv", type=Path, metavar="FILE", help="write the spectra as CSV")
     p.add_argument("--plot", type=Path, metavar="FILE.png",
@@ -184,8 +195,15 @@ def cmd_power(args) -> int:
         raise option_error("--modes" if args.modes else "--method", str(exc)) from None
     from pfa.power import held_port_warnings, lossless_warnings
 
-    warnings = (held_port_warnings(system, result) + lossless_warnings(system)
-                + result.passivity_warnings())
+    lossless = lossless_warnings(system)
+    truncation = None   # (a lossless chain's powers are round-off: nothing to compare)
+    if args.method in ("progressive", "direct") and not (args.no_truncation_check or lossless):
+        from pfa.truncation import truncation_estimate
+
+        truncation = truncation_estimate(system, f, list(result.power_w.values()),
+                                         n_modes=args.modes)
+    warnings = (held_port_warnings(system, result) + lossless + result.passivity_warnings()
+                + (truncation.warnings() if truncation else []))
     for w in warnings:
         print(f"sandwich-vv: warning: {w}", file=sys.stderr)
     if args.csv:
@@ -197,14 +215,15 @@ def cmd_power(args) -> int:
             plot_power({args.method: result}, tmp,
                        title=f"{system.title or system.name} ({args.method})")
     if args.json:
-        out = {"case": str(args.case), **result.to_dict(), "warnings": warnings}
+        out = {"case": str(args.case), **result.to_dict(), "warnings": warnings,
+               "truncation": truncation.to_dict() if truncation else None}
         if fem is not None:
             out["mesh"] = result.discretization["beams"]
         # json.dumps, not json.dump: only the one-shot call uses the C encoder
         # (22 000 floats: 0.01 s against 0.17 s)
         sys.stdout.write(json.dumps(out) + "\n")
     else:
-        print(format_power_table(result, case_name=str(args.case)))
+        print(format_power_table(result, case_name=str(args.case), truncation=truncation))
     return 0
 
 
@@ -263,8 +282,9 @@ def write_csv(result, path: Path) -> None:
         raise option_error("--csv", f"cannot write {path}: {exc.strerror or exc}") from None
 
 
-def format_power_table(result, case_name: str = "") -> str:
-    """A readable summary: per stage, the peak and the band-integrated power."""
+def format_power_table(result, case_name: str = "", truncation=None) -> str:
+    """A readable summary: per stage, the peak and the band-integrated power (and the
+    modal truncation's estimated error, :class:`pfa.truncation.TruncationEstimate`)."""
     import numpy as np
 
     f = result.frequency_hz
@@ -293,4 +313,11 @@ def format_power_table(result, case_name: str = "") -> str:
         lines.append(f"  P{i + 1:<3} {name:<18} {kind:<10} {P[k]:>11.4e} {f[k]:>9.2f} "
                      f"{np.trapezoid(P, f):>16.6e} {100 * d:>10.2f}%")
     lines.append("  (dissipated: share of the band-integrated input power P1)")
+    if truncation is not None and truncation.worst is not None:
+        e, k = truncation.power_error, truncation.worst
+        where = ("at every frequency" if truncation.basis == "interpolated" else
+                 f"at {truncation.frequency_hz.size} frequencies checked (a lower bound)")
+        lines.append(f"  modal truncation, against the same beams without it, {where}: "
+                     f"pointwise up to {100 * e[k]:.2g} % ({k} at {truncation.at_hz[k]:.4g} Hz); "
+                     + ", ".join(f"{p} {100 * v:.2g} %" for p, v in e.items()))
     return "\n".join(lines)

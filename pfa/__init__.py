@@ -5,8 +5,10 @@ Substructures as two-port mobilities over frequency (:mod:`pfa.machines`,
 equivalent-mobility method of Eq. (2) (:mod:`pfa.progressive`), checked by a
 direct coupled solve of the same mobilities (:mod:`pfa.direct`), by a full
 model without modal truncation (:mod:`pfa.full`), and by the full system with
-the raft and base as plane FE models on contact patches (:mod:`pfa.full_fem`). The derivation, with the
-sign convention, is in ``DERIVATION.md`` beside this file.
+the raft and base as plane FE models on contact patches (:mod:`pfa.full_fem`);
+the modal methods' truncation error is estimated for any chain by
+:mod:`pfa.truncation`. The derivation, with the sign convention, is in
+``DERIVATION.md`` beside this file.
 
 Examples
 --------
@@ -53,6 +55,7 @@ _LAZY = {
                      "stage_mobility"), "power"),
     **dict.fromkeys(("STUDIES", "Studies", "Study", "study"), "studies"),
     **dict.fromkeys(("CLAIMS", "ClaimMetric", "evaluate_claims"), "claims"),
+    **dict.fromkeys(("TruncationEstimate", "truncation_estimate"), "truncation"),
 }
 
 __getattr__, __dir__ = lazy_exports(__name__, _LAZY)
@@ -64,4 +67,5 @@ __all__ = [
     "beam_mobility", "beam_modes", "modal_mobility", "port_modes",
     "build_full_model", "full_response",
     "Study", "Studies", "STUDIES", "study", "ClaimMetric", "CLAIMS", "evaluate_claims",
+    "TruncationEstimate", "truncation_estimate",
 ]

@@ -52,7 +52,7 @@ from .machines import machine_matrices
 from .response import ChainResponse
 
 __all__ = ["FullModel", "Block", "build_full_model", "assemble_blocks", "lumped_block",
-           "full_response", "beam_mesh",
+           "full_response", "beam_mesh", "port_receptance", "receptances",
            "DEFAULT_ELEMENTS", "DEFAULT_DEGREE"]
 
 #: Default discretization of each beam: at least this many elements over the
@@ -133,7 +133,11 @@ def beam_mesh(stage: BeamStage, elements: int = DEFAULT_ELEMENTS,
 
 
 def _beam_block(stage: BeamStage, elements: int, degree: int) -> tuple[Block, dict]:
-    mesh = beam_mesh(stage, elements, degree)
+    return mesh_block(stage, beam_mesh(stage, elements, degree))
+
+
+def mesh_block(stage: BeamStage, mesh: Mesh) -> tuple[Block, dict]:
+    """A beam stage's free-dof matrices and port rows on a given HSAPT mesh."""
     K, M = mesh.assemble(Section.of(stage.beam))
     fixed = mesh.fixed_dofs(*stage.edges)
     free = np.setdiff1d(np.arange(mesh.n_dofs), fixed)
@@ -144,9 +148,37 @@ def _beam_block(stage: BeamStage, elements: int, degree: int) -> tuple[Block, di
         rows_out = sp.csr_matrix((0, free.size))
     else:
         rows_out = mesh.interpolation(stage.outputs.field, np.asarray(stage.outputs.x))[:, free]
-    info = {"elements": mesh.n_elements, "degree_w": degree, "degree_u_tau": degree - 1,
+    info = {"elements": mesh.n_elements, "degree_w": mesh.p, "degree_u_tau": mesh.q,
             "dofs": int(free.size)}
     return Block(K.tocsr(), M.tocsr(), rows_in.tocsr(), rows_out.tocsr()), info
+
+
+def receptances(K: sp.spmatrix, M: sp.spmatrix, R: sp.spmatrix, frequency_hz) -> np.ndarray:
+    """``R (K - omega^2 M)^-1 R^T`` at each frequency, (F, P, P): the receptance between
+    the P port rows of ``R`` (deflections) of a structure with free dofs K, M.
+
+    Each frequency is one sparse solve of the equilibrated matrix
+    (:class:`sandwich.linsolve.DynamicStiffness`): unscaled, HSAPT's condition number
+    is about 1e22 (Pa of core shear stress against m of deflection).
+    """
+    R = sp.csr_matrix(R)
+    B = R.T.toarray().astype(complex)
+    f = np.atleast_1d(np.asarray(frequency_hz, float))
+    out = np.empty((f.size, R.shape[0], R.shape[0]), complex)
+    Z = DynamicStiffness(K, M)
+    for k, w in enumerate(2 * np.pi * f):
+        As, d = Z.equilibrated(w)
+        out[k] = R @ (d[:, None] * symmetric_solve(As, d[:, None] * B))
+    return out
+
+
+def port_receptance(stage: BeamStage, frequency_hz, mesh: Mesh | None = None) -> np.ndarray:
+    """The receptance between a beam stage's ports (inputs, then outputs) by its HSAPT
+    model without modal truncation, (F, P, P) [m/N], on ``mesh`` (default: the full
+    model's, :func:`beam_mesh`)."""
+    block, _ = mesh_block(stage, mesh if mesh is not None else beam_mesh(stage))
+    R = sp.vstack([block.rows_in, block.rows_out]).tocsr()
+    return receptances(block.K, block.M, R, frequency_hz)
 
 
 def build_full_model(system: System, *, elements: int = DEFAULT_ELEMENTS,

@@ -72,7 +72,9 @@ def test_hsapt_port_receptance_against_a_dense_solve(monkeypatch):
     base = [s for s in system.stages if hasattr(s, "beam")][-1]
     f = np.array([7.0, 212.0, 640.0])
     H = {patch: hp.hsapt_port_receptance(base, f, patch=patch) for patch in (None, 0.010)}
-    monkeypatch.setattr(hp, "symmetric_solve", lambda A, B: np.linalg.solve(A.toarray(), B))
+    import pfa.full   # (the solves of pfa.full.receptances)
+
+    monkeypatch.setattr(pfa.full, "symmetric_solve", lambda A, B: np.linalg.solve(A.toarray(), B))
     for patch, h in H.items():
         ref = hp.hsapt_port_receptance(base, f, patch=patch)
         assert np.abs(h - ref).max() < 1e-10 * np.abs(ref).max(), patch

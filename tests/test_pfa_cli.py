@@ -17,7 +17,7 @@ GOOD = SECTION4.read_text()
 def test_power_json_contract(cli):
     code, out, err = cli("power", SECTION4, "--system", "section4", "--method",
                          "progressive", "--fmin", "2", "--fmax", "500", "--points", "40",
-                         "--modes", "20", "--json")
+                         "--modes", "60", "--json")
     assert code == 0, err
     data = json.loads(out)
     f = np.array(data["frequency_hz"])
@@ -26,7 +26,7 @@ def test_power_json_contract(cli):
     assert set(data["power_w"]) == {"P1", "P2", "P3", "P4", "P5"}
     assert all(len(v) == 40 for v in data["power_w"].values())
     assert [s["label"] for s in data["stages"]] == ["S1", "S2", "S3", "S4", "S5"]
-    assert data["n_modes"] == {"raft": 20, "base": 20}
+    assert data["n_modes"] == {"raft": 60, "base": 60}
     P1, P5 = np.array(data["power_w"]["P1"]), np.array(data["power_w"]["P5"])
     assert np.all(P5 < P1) and np.all(P5 > 0)
     assert data["warnings"] == [] and "warning" not in err
@@ -85,14 +85,16 @@ inputs = { skin = "top", x = [0.0] }
 def test_a_beam_that_gives_out_power_is_warned_about(tmp_path, cli):
     """A raft whose 6-mode modal mobility is not passive (complex modes: a lossy skin on
     an elastic core; tests/test_properties_power.py): a warning on stderr and in the
-    JSON, exit 0; with 60 modes, and by the full model, none."""
+    JSON, exit 0, and the modal truncation's (its cause); with 60 modes, and by the
+    full model, none."""
     case = tmp_path / "raft.toml"
     case.write_text(COMPLEX_MODE_RAFT)
     code, out, err = cli("power", case, "--json")
     assert code == 0, err
     warnings = json.loads(out)["warnings"]
-    assert len(warnings) == 1 and warnings[0].startswith("S3 (raft) gives out more power")
-    assert f"sandwich-vv: warning: {warnings[0]}" in err
+    assert len(warnings) == 2 and warnings[0].startswith("S3 (raft) gives out more power")
+    assert warnings[1].startswith("modal truncation: ")
+    assert all(f"sandwich-vv: warning: {w}" in err for w in warnings)
     for argv in (("--modes", "60"), ("--method", "full")):
         code, out, err = cli("power", case, "--json", *argv)
         assert code == 0 and json.loads(out)["warnings"] == [] and "warning" not in err, argv
@@ -149,12 +151,17 @@ outputs = { skin = "bottom", x = [0.100, 0.300] }
 """)
     code, out, err = cli("power", case, "--method", "progressive", "--json")
     assert code == 0, err
-    assert json.loads(out)["warnings"] == [] and "warning" not in err
+    # no held-port warning; the one there is, is the template's 20 modes (on 200
+    # frequencies P3 is 543 % off at 683 Hz; the full model says so too: 1.1e-13
+    # against 4.0e-14 W at 707 Hz)
+    (w,) = json.loads(out)["warnings"]
+    assert w.startswith("modal truncation: P3 at ") and err.count("warning") == 1
     # nothing dissipating (isolators and core of loss factor 0): the powers are round-off
     case.write_text(case.read_text().replace("loss_factor = 0.05", "loss_factor = 0.0")
                     .replace("eta = 0.03", "eta = 0.0"))
     code, out, err = cli("power", case, "--method", "progressive", "--json")
-    assert code == 0 and json.loads(out)["warnings"] == [
+    assert code == 0 and json.loads(out)["truncation"] is None
+    assert json.loads(out)["warnings"] == [
         "no stage dissipates (every isolator's and every beam layer's loss factor is 0): the "
         "steady-state powers are zero and the values given are round-off"]
 

@@ -54,7 +54,7 @@ def _bands(first_elastic_hz: float, f: np.ndarray) -> dict:
 
 def _note_power_warnings(system, result, label: str) -> None:
     """What ``sandwich-vv power`` warns about for ``result`` (ports that do not move, a beam
-    that gives out power), and its beams' modal solutions' own warnings, into the running
+    that gives out power, a modal truncation more than 10 % off), and its beams' modal solutions' own warnings, into the running
     study's (:func:`cases.cache.note_warnings`; the modes come from the solve's cache)."""
     from pfa.power import held_port_warnings, lossless_warnings
 
@@ -64,8 +64,15 @@ def _note_power_warnings(system, result, label: str) -> None:
         n = (result.n_modes or {}).get(s.name)
         if s.kind == "beam" and n:
             beam_modes(s.beam, s.edges, n)  # (notes the solution's warnings)
-    note_warnings(label, held_port_warnings(system, result) + lossless_warnings(system)
+    lossless = lossless_warnings(system)
+    note_warnings(label, held_port_warnings(system, result) + lossless
                   + result.passivity_warnings())
+    if result.method in ("progressive", "direct") and not lossless:
+        from pfa.truncation import truncation_estimate
+
+        note_warnings(label, truncation_estimate(system, result.frequency_hz,
+                                                 list(result.power_w.values()),
+                                                 n_modes=result.n_modes).warnings())
 
 
 # ====================================================================== Fig 5

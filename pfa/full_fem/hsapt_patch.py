@@ -11,9 +11,9 @@ import math
 import numpy as np
 import scipy.sparse as sp
 
-from sandwich.linsolve import DynamicStiffness, symmetric_solve
 from sandwich.systems import BeamStage, System
 
+from ..full import receptances
 from ..power import PowerResult
 from .system import stage_patch
 
@@ -72,14 +72,7 @@ def hsapt_port_receptance(stage: BeamStage, frequency_hz, *, patch: float | None
     R = sp.vstack(rows).tocsr()[:, free]
     K = K.tocsr()[free][:, free].astype(complex)
     M = M.tocsr()[free][:, free]
-    B = R.T.toarray().astype(complex)
-    f = np.atleast_1d(np.asarray(frequency_hz, float))
-    out = np.empty((f.size, R.shape[0], R.shape[0]), complex)
-    Z = DynamicStiffness(K, M)
-    for k, w in enumerate(2 * np.pi * f):
-        As, d = Z.equilibrated(w)  # unscaled, the condition number is about 1e22 (Pa against m)
-        out[k] = R @ (d[:, None] * symmetric_solve(As, d[:, None] * B))
-    return out
+    return receptances(K, M, R, frequency_hz)
 
 
 
