@@ -12,11 +12,13 @@ takes in (:meth:`pfa.power.PowerResult.passivity_warnings`) and, for the modal
 methods, powers more than 10 % off the same beams without modal truncation.
 ``truncation`` (the modal methods; null for the full ones) is that estimate
 (:func:`pfa.truncation.truncation_estimate`): ``power_error`` and ``at_hz`` per
-``P<i>`` (the largest relative error over the frequencies, and where),
-``receptance_error`` per beam, ``n_modes``, ``frequencies`` (how many were
-compared) and ``basis`` (``"interpolated"``: every frequency; ``"checked"``: a
-sample, a lower bound); null too for a chain in which nothing dissipates (its
-powers are round-off) and with ``--no-truncation-check``.
+``P<i>`` not zero by physics (the largest relative error over the frequencies, and
+where), ``receptance_error`` per beam (null: none of its ports moves),
+``n_modes``, ``frequencies`` (how many were compared), ``every_frequency`` (false:
+a sample above ``interpolated_to_hz``, the errors lower bounds) and
+``interpolated_to_hz``; null too where nothing is to compare (no beam, or no power
+that is not zero by physics: a chain in which nothing dissipates) and with
+``--no-truncation-check``.
 With ``--method full-fem`` (every beam a plane FE model, :mod:`pfa.full_fem`)
 the object also has ``"mesh"``: each beam's FE discretization.
 """
@@ -82,7 +84,8 @@ def add_power_parser(sub) -> argparse.ArgumentParser:
                         "side (default: one per beam, at most the machine's cores; 1: none)")
     p.add_argument("--no-truncation-check", action="store_true",
                    help="modal methods: skip the estimate of the modal truncation's error "
-                        "(the same beams solved without it, pfa.truncation; 0.1-0.5 s)")
+                        "(the same beams solved without it, pfa.truncation; 0.1-0.3 s, "
+                        "seconds for a band past the modes)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.add_argument("--csv", type=Path, metavar="FILE", help="write the spectra as CSV")
     p.add_argument("--plot", type=Path, metavar="FILE.png",
@@ -195,15 +198,13 @@ def cmd_power(args) -> int:
         raise option_error("--modes" if args.modes else "--method", str(exc)) from None
     from pfa.power import held_port_warnings, lossless_warnings
 
-    lossless = lossless_warnings(system)
-    truncation = None   # (a lossless chain's powers are round-off: nothing to compare)
-    if args.method in ("progressive", "direct") and not (args.no_truncation_check or lossless):
+    truncation = None   # (None too where nothing is to compare: a lossless chain, say)
+    if args.method in ("progressive", "direct") and not args.no_truncation_check:
         from pfa.truncation import truncation_estimate
 
-        truncation = truncation_estimate(system, f, list(result.power_w.values()),
-                                         n_modes=args.modes)
-    warnings = (held_port_warnings(system, result) + lossless + result.passivity_warnings()
-                + (truncation.warnings() if truncation else []))
+        truncation = truncation_estimate(system, result)
+    warnings = (held_port_warnings(system, result) + lossless_warnings(system)
+                + result.passivity_warnings() + (truncation.warnings() if truncation else []))
     for w in warnings:
         print(f"sandwich-vv: warning: {w}", file=sys.stderr)
     if args.csv:
@@ -313,11 +314,11 @@ def format_power_table(result, case_name: str = "", truncation=None) -> str:
         lines.append(f"  P{i + 1:<3} {name:<18} {kind:<10} {P[k]:>11.4e} {f[k]:>9.2f} "
                      f"{np.trapezoid(P, f):>16.6e} {100 * d:>10.2f}%")
     lines.append("  (dissipated: share of the band-integrated input power P1)")
-    if truncation is not None and truncation.worst is not None:
-        e, k = truncation.power_error, truncation.worst
-        where = ("at every frequency" if truncation.basis == "interpolated" else
-                 f"at {truncation.frequency_hz.size} frequencies checked (a lower bound)")
-        lines.append(f"  modal truncation, against the same beams without it, {where}: "
-                     f"pointwise up to {100 * e[k]:.2g} % ({k} at {truncation.at_hz[k]:.4g} Hz); "
-                     + ", ".join(f"{p} {100 * v:.2g} %" for p, v in e.items()))
+    if truncation is not None:
+        from pfa.truncation import _pct
+
+        where = ("every frequency" if truncation.every_frequency else
+                 f"{truncation.frequency_hz.size} of the frequencies, a lower bound")
+        lines.append(f"  modal truncation ({where}): {truncation.summary()}; "
+                     + ", ".join(f"{p} {_pct(v)}" for p, v in truncation.power_error.items()))
     return "\n".join(lines)

@@ -46,13 +46,13 @@ Examples
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
+from sandwich.nodes import divided
 from sandwich.systems import BeamStage
 
 from .assembly import FeMatrices, assemble
@@ -96,13 +96,7 @@ def port_x_nodes(length: float, centres, patch: float, hmax: float) -> np.ndarra
     for x in centres:
         cuts.extend(patch_extent(float(x), patch, length))
     cuts = np.unique(np.round(np.asarray(cuts) / length, 12)) * length
-    nodes = [0.0]
-    for a, b in zip(cuts[:-1], cuts[1:]):
-        n = max(1, math.ceil((b - a) / hmax - 1e-9))
-        nodes.extend(np.linspace(a, b, n + 1)[1:])
-    out = np.asarray(nodes)
-    out[-1] = length
-    return out
+    return divided(cuts, hmax)
 
 
 def patch_rows(lm: FeMatrices, skin: str, centres, patch: float) -> sp.csr_matrix:

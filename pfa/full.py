@@ -37,13 +37,13 @@ power balance is a check.
 from __future__ import annotations
 
 import functools
-import math
 from dataclasses import dataclass
 
 import numpy as np
 import scipy.sparse as sp
 
 from sandwich.linsolve import DynamicStiffness, symmetric_solve
+from sandwich.nodes import divided
 from sandwich.systems import BeamStage, IsolatorSet, MachineSet, System
 from hsapt import Mesh, Section
 
@@ -122,23 +122,17 @@ def beam_mesh(stage: BeamStage, elements: int = DEFAULT_ELEMENTS,
     L = stage.beam.length
     pts = [0.0, L, *stage.inputs.x, *(stage.outputs.x if stage.outputs else ())]
     cuts = np.unique(np.round(np.asarray(pts) / L, 12)) * L
-    nodes = [0.0]
-    hmax = L / elements
-    for a, b in zip(cuts[:-1], cuts[1:]):
-        n = max(1, math.ceil((b - a) / hmax - 1e-9))
-        nodes.extend(np.linspace(a, b, n + 1)[1:])
-    nodes = np.asarray(nodes)
-    nodes[-1] = L
-    return Mesh(nodes, degree, degree - 1)
+    return Mesh(divided(cuts, L / elements), degree, degree - 1)
 
 
 def _beam_block(stage: BeamStage, elements: int, degree: int) -> tuple[Block, dict]:
     return mesh_block(stage, beam_mesh(stage, elements, degree))
 
 
-def mesh_block(stage: BeamStage, mesh: Mesh) -> tuple[Block, dict]:
-    """A beam stage's free-dof matrices and port rows on a given HSAPT mesh."""
-    K, M = mesh.assemble(Section.of(stage.beam))
+def mesh_block(stage: BeamStage, mesh: Mesh, matrices=None) -> tuple[Block, dict]:
+    """A beam stage's free-dof matrices and port rows on a given HSAPT mesh (``matrices``:
+    its ``(K, M)`` on every dof, when assembled already)."""
+    K, M = matrices if matrices is not None else mesh.assemble(Section.of(stage.beam))
     fixed = mesh.fixed_dofs(*stage.edges)
     free = np.setdiff1d(np.arange(mesh.n_dofs), fixed)
     K = K.tocsr()[free][:, free].astype(complex)

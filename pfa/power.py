@@ -33,7 +33,7 @@ from .response import ChainResponse
 from .twoport import TwoPort
 
 __all__ = ["METHODS", "PASSIVITY_RTOL", "PowerResult", "power_flow", "chain_mobilities",
-           "stage_mobility", "held_port_warnings", "lossless_warnings"]
+           "stage_mobility", "held_ports", "held_port_warnings", "lossless_warnings"]
 
 #: The solution methods of :func:`power_flow`.
 METHODS = ("progressive", "direct", "full")
@@ -166,20 +166,20 @@ def lossless_warnings(system: System) -> list[str]:
             "the steady-state powers are zero and the values given are round-off"]
 
 
-def held_port_warnings(system: System, result: PowerResult, rtol: float = 1e-9) -> list[str]:
-    """Beam ports that do not move at any frequency of ``result``, in words (none: ``[]``).
+def held_ports(system: System, result: PowerResult, rtol: float = 1e-9) -> dict:
+    """``(stage index, "input" | "output") -> bool mask``: the beam ports of ``result``
+    that do not move at any frequency.
 
-    A port where the beam's edge holds the skin's deflection (at a clamped end, say)
-    passes no power: the isolators there carry their force straight into the support.
-    That is a valid chain, but rarely the one meant. A port counts as held where, at
-    every frequency, its velocity is below ``rtol`` times that of the beam's whole mass
-    under the port's force, ``|v| omega m <= rtol |f|`` (the mode shapes of a clamped
-    end are not exactly 0 there: 6e-38 m/s under 1 N on the Section 4 base).
+    A port counts as held where, at every frequency, its velocity is below ``rtol``
+    times that of the beam's whole mass under the port's force, ``|v| omega m <= rtol
+    |f|`` (the mode shapes of a clamped end are not exactly 0 there: 6e-38 m/s under
+    1 N on the Section 4 base), and some frequency loads it. The last stage's outputs
+    (grounded, held as the chain says) are not listed.
     """
     resp = result.response
     if resp is None:
-        return []
-    out = []
+        return {}
+    out = {}
     omega = 2.0 * np.pi * np.asarray(result.frequency_hz, float)[:, None]
     for i, s in enumerate(system.stages):
         if not isinstance(s, BeamStage):
@@ -189,21 +189,37 @@ def held_port_warnings(system: System, result: PowerResult, rtol: float = 1e-9) 
             if ports is None or not len(ports) or v.shape[1] != len(ports):
                 continue
             if side == "output" and i == len(system.stages) - 1:
-                continue  # the last stage's outputs are grounded: held as the chain says
-            loaded = np.abs(f) > 0.0
-            held = np.all(~loaded | (np.abs(v) * omega * s.beam.mass <= rtol * np.abs(f)),
-                          axis=0) & np.any(loaded, axis=0)
-            still = [x for j, x in enumerate(ports.x) if held[j]]
-            if not still:
                 continue
-            ends = [f"its {edge} {side_name} end" for end, edge, side_name in
-                    ((0.0, s.edges[0], "left"), (s.beam.length, s.edges[1], "right"))
-                    if end in still]
-            at = (" and ".join(ends) + (" hold" if len(ends) > 1 else " holds") if ends
-                  else "its edges and ports hold")
-            out.append(f"S{i + 1} ({s.name}): the {side} port(s) at x = "
-                       f"{', '.join(f'{x:g}' for x in still)} m on the {ports.skin} skin do not "
-                       f"move at any frequency ({at} them): no power passes through them")
+            loaded = np.abs(f) > 0.0
+            out[(i, side)] = np.all(~loaded | (np.abs(v) * omega * s.beam.mass
+                                               <= rtol * np.abs(f)), axis=0) & np.any(loaded,
+                                                                                       axis=0)
+    return out
+
+
+def held_port_warnings(system: System, result: PowerResult, rtol: float = 1e-9) -> list[str]:
+    """Beam ports that do not move at any frequency of ``result`` (:func:`held_ports`), in
+    words (none: ``[]``).
+
+    A port where the beam's edge holds the skin's deflection (at a clamped end, say)
+    passes no power: the isolators there carry their force straight into the support.
+    That is a valid chain, but rarely the one meant.
+    """
+    out = []
+    for (i, side), held in held_ports(system, result, rtol).items():
+        s = system.stages[i]
+        ports = s.inputs if side == "input" else s.outputs
+        still = [x for j, x in enumerate(ports.x) if held[j]]
+        if not still:
+            continue
+        ends = [f"its {edge} {side_name} end" for end, edge, side_name in
+                ((0.0, s.edges[0], "left"), (s.beam.length, s.edges[1], "right"))
+                if end in still]
+        at = (" and ".join(ends) + (" hold" if len(ends) > 1 else " holds") if ends
+              else "its edges and ports hold")
+        out.append(f"S{i + 1} ({s.name}): the {side} port(s) at x = "
+                   f"{', '.join(f'{x:g}' for x in still)} m on the {ports.skin} skin do not "
+                   f"move at any frequency ({at} them): no power passes through them")
     return out
 
 

@@ -6,7 +6,7 @@ import importlib
 import pytest
 
 MODULES = ["pfa", "pfa.twoport", "pfa.machines", "pfa.isolators", "pfa.progressive",
-           "pfa.metrics", "pfa.studies", "sandwich.systems"]
+           "pfa.metrics", "pfa.studies", "sandwich.systems", "sandwich.nodes"]
 
 
 @pytest.mark.parametrize("name", MODULES)

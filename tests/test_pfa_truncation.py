@@ -2,13 +2,17 @@
 model (no modes, its own mesh and coupling), falling with the modes, exact where it
 is solved, its fallback, and the ``power`` command's report of it."""
 
+import dataclasses
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
 from hypothesis import example, given, settings
 
+from cases.loader import load_case
 from pfa import power_flow
+from pfa.beams import beam_modes
 from pfa.truncation import CHECK_POINTS, TRUNCATION_WARN, truncation_estimate
 from sandwich.model import Beam, Layer, Material
 from sandwich.systems import (BeamStage, Excitation, FrequencyGrid, IsolatorSet, MachineSet, Ports,
@@ -20,7 +24,7 @@ from strategies import budget, chains, describe
 
 def estimate(system, f, n_modes=None):
     r = power_flow(system, f, n_modes=n_modes)
-    return r, truncation_estimate(system, f, list(r.power_w.values()), n_modes=n_modes)
+    return r, truncation_estimate(system, r)
 
 
 def test_the_estimate_is_the_full_models_pointwise_difference(section4_full):
@@ -30,7 +34,8 @@ def test_the_estimate_is_the_full_models_pointwise_difference(section4_full):
     substructures on their own converged mesh), for every P_i, and where. Observed:
     the same four digits (the modes' mesh and the full one differ by far less)."""
     r, est = estimate(section4(), F400)
-    assert est.basis == "interpolated" and est.frequency_hz.size == F400.size
+    assert est.every_frequency and est.interpolated_to_hz == F400[-1]
+    assert est.frequency_hz.size == F400.size
     for k, p in section4_full.power_w.items():
         e = np.abs(r.power_w[k] - p) / p
         assert est.power_error[k] == pytest.approx(e.max(), rel=1e-3), k
@@ -44,7 +49,7 @@ def test_the_estimate_falls_with_the_modes_kept():
     worst, rec = [], []
     for n in (10, 30, 60):
         _, est = estimate(section4(), f, n)
-        assert est.basis == "interpolated" and est.n_modes == {"raft": n, "base": n}
+        assert est.interpolated_to_hz == f[-1] and est.n_modes == {"raft": n, "base": n}
         worst.append(est.power_error[est.worst])
         rec.append(max(est.receptance_error.values()))
     assert all(a > 2 * b for a, b in zip(worst, worst[1:])), worst
@@ -52,16 +57,35 @@ def test_the_estimate_falls_with_the_modes_kept():
     assert worst[0] > 0.3 and worst[-1] < 0.06
 
 
-def test_modes_left_out_inside_the_band_fall_back_to_solved_checks():
-    """Two elastic modes a beam and a band to 5 kHz: the modes left out lie inside it,
-    their receptance cannot be interpolated, and the estimate is solved at the check
-    frequencies (a lower bound on the pointwise maximum, said so)."""
+def test_modes_left_out_inside_the_band_are_solved_at_check_frequencies():
+    """Two elastic modes a beam and a band to 5 kHz: the modes left out lie inside it;
+    below half the highest kept mode's frequency their receptance is interpolated,
+    above it solved at the check frequencies (a lower bound, said so)."""
     f = np.geomspace(1.0, 5000.0, 300)
     _, est = estimate(section4(), f, 2)
-    assert est.basis == "checked" and est.frequency_hz.size <= CHECK_POINTS
+    top = min(np.sqrt(beam_modes(s.beam, s.edges, 2).eigenvalues.real.max()) / (2 * np.pi)
+              for s in section4().stages if isinstance(s, BeamStage))
+    assert est.interpolated_to_hz == f[f <= top / 2][-1]
+    assert not est.every_frequency
+    assert np.sum(f <= top / 2) < est.frequency_hz.size <= np.sum(f <= top / 2) + CHECK_POINTS
     assert set(est.frequency_hz) <= set(f)
     (w,) = est.warnings()
-    assert "at least" in w and f"{est.frequency_hz.size} frequencies checked" in w
+    assert f"at least (the largest of the {est.frequency_hz.size} frequencies compared)" in w
+
+
+def test_a_band_past_half_the_modes_is_interpolated_below_and_solved_above():
+    """The reviewer's find: 40 modes, a band to 4763 Hz; the worst error (13 %, at 339
+    Hz) lies in the part below half the highest kept mode, where the estimate is
+    interpolated, and the few frequencies above are all solved."""
+    s = section4()
+    f = np.geomspace(1.0, 4763.0, 600)
+    r, est = estimate(s, f, 40)
+    assert est.every_frequency and est.interpolated_to_hz < f[-1]
+    full = power_flow(s, f[(f > 300) & (f < 400)], method="full")
+    sub = np.isin(f, full.frequency_hz)
+    e = np.abs(r.power_w["P5"][sub] / full.power_w["P5"] - 1)
+    assert est.power_error["P5"] == pytest.approx(e.max(), rel=1e-3)
+    assert est.warnings()
 
 
 def test_where_it_is_solved_the_estimate_is_exact():
@@ -71,7 +95,7 @@ def test_where_it_is_solved_the_estimate_is_exact():
     _, est = estimate(section4(), f, 30)
     k = est.worst
     _, one = estimate(section4(), np.array([est.at_hz[k]]), 30)
-    assert one.basis == "checked"
+    assert one.interpolated_to_hz is None and one.every_frequency
     assert one.power_error[k] == pytest.approx(est.power_error[k], rel=1e-6)
 
 
@@ -94,16 +118,28 @@ def test_a_lossless_tail_is_not_compared_and_modes_near_the_band_are_solved():
     system = _elastic_tail_chain()
     f = np.geomspace(1.0, 2000.0, 40)
     _, est = estimate(system, f)
-    assert set(est.power_error) == {"P1", "P2"} and est.basis == "checked"
+    assert set(est.power_error) == {"P1", "P2"} and est.every_frequency
     full = power_flow(system, f, method="full")
     r = power_flow(system, f)
     e = np.abs(r.power_w["P1"] / full.power_w["P1"] - 1)
     assert est.power_error["P1"] == pytest.approx(e.max(), rel=1e-3)
 
 
+def _denormal_port_chain():
+    """Found by the property: a port at x = 2.2e-309 m made the reference mesh an
+    element of that length (NaN matrices, an exactly singular factor)."""
+    system = _elastic_tail_chain()
+    st = system.stage("raft")
+    core = dataclasses.replace(st.beam.core.material, eta=0.1)
+    raft = dataclasses.replace(st, beam=st.beam.with_layer("core", material=core),
+                               inputs=Ports("top", (2.225073858507203e-309,)))
+    return system.replace_stage("raft", raft)
+
+
 @settings(deadline=None, max_examples=budget(4))
 @given(chain=chains(isolator_eta_min=0.01))
 @example(chain=(_elastic_tail_chain(), "beam"))
+@example(chain=(_denormal_port_chain(), "beam"))
 def test_generated_chains_interpolated_estimate_equals_the_solved_one(chain):
     """For any chain whose left-out modes could be interpolated: at the frequency of
     its worst power, the estimate equals the untruncated beams solved there (to 1e-3
@@ -114,11 +150,14 @@ def test_generated_chains_interpolated_estimate_equals_the_solved_one(chain):
     f = np.geomspace(1.0, 2000.0, 40)
     _, est = estimate(system, f)
     assert all(v >= 0 for v in est.power_error.values()), why
-    if est.basis != "interpolated":
-        return
     for k in est.power_error:
+        if est.interpolated_to_hz is None or est.at_hz[k] > est.interpolated_to_hz:
+            continue   # (solved there already)
         _, one = estimate(system, np.array([est.at_hz[k]]))
-        assert abs(one.power_error[k] - est.power_error[k]) <= 1e-3 * one.power_error[k] + 1e-9, \
+        if one is None or k not in one.power_error:
+            continue   # (zero by physics at that frequency alone: -120 dB below P1)
+        # e = |p - q| / |q| moves by (1 + e) |dq / q| with the exact power q
+        assert abs(one.power_error[k] - est.power_error[k]) <= 1e-3 * (1 + one.power_error[k]), \
             (why, k, one.power_error[k], est.power_error[k])
 
 
@@ -128,7 +167,8 @@ def test_power_reports_the_truncation(cli):
     assert code == 0, err
     data = json.loads(out)
     t = data["truncation"]
-    assert t["basis"] == "interpolated" and t["frequencies"] == 40
+    assert t["every_frequency"] and t["interpolated_to_hz"] == pytest.approx(500.0)
+    assert t["frequencies"] == 40
     assert t["n_modes"] == {"raft": 20, "base": 20}
     assert set(t["power_error"]) == set(t["at_hz"]) == {"P1", "P2", "P3", "P4", "P5"}
     assert set(t["receptance_error"]) == {"raft", "base"}
@@ -136,10 +176,11 @@ def test_power_reports_the_truncation(cli):
     assert t["power_error"][worst] > TRUNCATION_WARN
     (w,) = data["warnings"]
     assert w.startswith(f"modal truncation: {worst} at ") and "--modes" in w
+    assert "(20 modes)" in w
     assert err.strip() == f"sandwich-vv: warning: {w}"
     # the text table says it in one line
     code, out, err = cli("power", SECTION4, "--points", "40", "--modes", "20")
-    assert code == 0 and "modal truncation, against the same beams without it" in out
+    assert code == 0 and "modal truncation (every frequency): P" in out
 
 
 @pytest.mark.parametrize("argv", [("--no-truncation-check",), ("--method", "full")])
@@ -148,3 +189,39 @@ def test_power_without_a_truncation_estimate(cli, argv):
     assert code == 0, err
     data = json.loads(out)
     assert data["truncation"] is None and data["warnings"] == [] and err == ""
+
+
+DATA = Path(__file__).parent / "data"
+
+
+def _system(name):
+    return next(iter(load_case(DATA / name).sections["systems"].values()))
+
+
+def test_ports_between_the_modes_mesh_nodes_and_thin_skins():
+    """A reviewer's chain: 0.2 mm bottom skins under the ports, the ports between the
+    nodes of the modes' mesh. The reference solves on a mesh with a node at every
+    port (a point force kinks the skin there): against the full model (its own mesh,
+    its own coupling) to 1 % of the error, at the same frequency (observed 0.2 %;
+    on the modes' mesh itself it was 9 % low, 71 % against 78 %)."""
+    system = _system("truncation_offgrid_thin_skin.toml")
+    f = np.geomspace(1.0, 1000.0, 150)
+    r, est = estimate(system, f)
+    full = power_flow(system, f, method="full")
+    for k in ("P3", "P5"):
+        e = np.abs(r.power_w[k] / full.power_w[k] - 1)
+        assert est.power_error[k] == pytest.approx(e.max(), rel=1e-2), k
+        assert est.at_hz[k] == f[np.argmax(e)], k
+    assert est.power_error["P5"] > 0.5 and est.warnings()
+
+
+def test_powers_through_held_ports_are_not_compared():
+    """A reviewer's chain: the raft's outputs and the base's inputs at clamped ends. P4
+    (7e-38 W) and P5 are round-off: not compared, and the base, whose every port is
+    held, has no receptance error; P1-P3 are, within 1.2 %: no warning (it warned
+    "P5 21 % off")."""
+    system = _system("truncation_clamped_ports.toml")
+    r, est = estimate(system, np.geomspace(1.0, 1000.0, 100))
+    assert set(est.power_error) == {"P1", "P2", "P3"}
+    assert est.receptance_error["base"] is None and est.receptance_error["raft"] > 0
+    assert est.power_error[est.worst] < 0.02 and est.warnings() == []

@@ -64,15 +64,12 @@ def _note_power_warnings(system, result, label: str) -> None:
         n = (result.n_modes or {}).get(s.name)
         if s.kind == "beam" and n:
             beam_modes(s.beam, s.edges, n)  # (notes the solution's warnings)
-    lossless = lossless_warnings(system)
-    note_warnings(label, held_port_warnings(system, result) + lossless
+    note_warnings(label, held_port_warnings(system, result) + lossless_warnings(system)
                   + result.passivity_warnings())
-    if result.method in ("progressive", "direct") and not lossless:
-        from pfa.truncation import truncation_estimate
+    from pfa.truncation import truncation_estimate
 
-        note_warnings(label, truncation_estimate(system, result.frequency_hz,
-                                                 list(result.power_w.values()),
-                                                 n_modes=result.n_modes).warnings())
+    estimate = truncation_estimate(system, result)
+    note_warnings(label, estimate.warnings() if estimate is not None else [])
 
 
 # ====================================================================== Fig 5

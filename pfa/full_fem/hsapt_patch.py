@@ -6,11 +6,10 @@ other differences (:func:`hsapt_port_receptance`, :func:`hsapt_patch_system`).
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 import scipy.sparse as sp
 
+from sandwich.nodes import divided
 from sandwich.systems import BeamStage, System
 
 from ..full import receptances
@@ -45,12 +44,7 @@ def hsapt_port_receptance(stage: BeamStage, frequency_hz, *, patch: float | None
         for x in xs:
             cuts += [x] if patch is None else list(patch_extent(x, patch, L))
     cuts = np.unique(np.round(np.asarray(cuts) / L, 12)) * L
-    nodes, hmax = [0.0], L / elements
-    for a, b in zip(cuts[:-1], cuts[1:]):
-        n = max(1, math.ceil((b - a) / hmax - 1e-9))
-        nodes.extend(np.linspace(a, b, n + 1)[1:])
-    nodes = np.asarray(nodes)
-    nodes[-1] = L
+    nodes = divided(cuts, L / elements)
     mesh = Mesh(nodes, degree, degree - 1)
     K, M = mesh.assemble(Section.of(stage.beam))
     fixed = mesh.fixed_dofs(*stage.edges)
