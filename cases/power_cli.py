@@ -9,7 +9,9 @@ P<i> the time-averaged power into substructure i [W], frequencies log-spaced [Hz
 ``warnings`` (also on stderr) names a beam port that does not move
 (:func:`pfa.power.held_port_warnings`), a beam that gives out more power than it
 takes in (:meth:`pfa.power.PowerResult.passivity_warnings`) and, for the modal
-methods, powers more than 10 % off the same beams without modal truncation.
+methods, powers more than 10 % off the same beams without modal truncation; for
+``--method full``, powers that move by more than 1 % on a mesh of twice the
+elements (:func:`pfa.resolution.full_resolution_warnings`).
 ``truncation`` (the modal methods; null for the full ones) is that estimate
 (:func:`pfa.truncation.truncation_estimate`): ``power_error`` and ``at_hz`` per
 ``P<i>`` not zero by physics (the largest relative error over the frequencies, and
@@ -205,6 +207,12 @@ def cmd_power(args) -> int:
         truncation = truncation_estimate(system, result)
     warnings = (held_port_warnings(system, result) + lossless_warnings(system)
                 + result.passivity_warnings() + (truncation.warnings() if truncation else []))
+    if args.method == "full":
+        from pfa.full import DEFAULT_DEGREE, DEFAULT_ELEMENTS
+        from pfa.resolution import full_resolution_warnings
+
+        warnings += full_resolution_warnings(system, result, args.elements or DEFAULT_ELEMENTS,
+                                             args.degree or DEFAULT_DEGREE)
     for w in warnings:
         print(f"sandwich-vv: warning: {w}", file=sys.stderr)
     if args.csv:

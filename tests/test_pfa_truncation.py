@@ -229,3 +229,20 @@ def test_powers_through_held_ports_are_not_compared():
     assert set(est.power_error) == {"P1", "P2", "P3"}
     assert est.receptance_error["base"] is None and est.receptance_error["raft"] > 0
     assert est.power_error[est.worst] < 0.02 and est.warnings() == []
+
+
+def test_full_method_says_when_its_mesh_does_not_resolve_the_band(cli):
+    """The full model's fixed mesh (12 elements of degree 10) is converged on Section 4
+    to 1 kHz, not at 40 kHz (a reviewer: P5 off by a factor of 395 against 60 elements
+    of degree 16): the same chain on twice the elements and two degrees more at a few
+    frequencies says so; on the case's own band nothing moves by 1 %."""
+    code, out, err = cli("power", SECTION4, "--method", "full", "--fmin", "1000", "--fmax",
+                         "40000", "--points", "30", "--json")
+    assert code == 0, err
+    (w,) = json.loads(out)["warnings"]
+    assert w.startswith("the full model's mesh (12 elements of degree 10 a beam) does not "
+                        "resolve the band: P") and "on 24 elements of degree 12" in w
+    code, out, err = cli("power", SECTION4, "--method", "full", "--fmin", "1000", "--fmax",
+                         "40000", "--points", "30", "--elements", "60", "--degree", "16",
+                         "--json")
+    assert code == 0 and json.loads(out)["warnings"] == [], err
