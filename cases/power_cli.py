@@ -323,10 +323,10 @@ def format_power_table(result, case_name: str = "", truncation=None) -> str:
                      f"{np.trapezoid(P, f):>16.6e} {100 * d:>10.2f}%")
     lines.append("  (dissipated: share of the band-integrated input power P1)")
     if truncation is not None:
-        from pfa.truncation import _pct
+        from pfa.truncation import percent
 
         where = ("every frequency" if truncation.every_frequency else
                  f"{truncation.frequency_hz.size} of the frequencies, a lower bound")
         lines.append(f"  modal truncation ({where}): {truncation.summary()}; "
-                     + ", ".join(f"{p} {_pct(v)}" for p, v in truncation.power_error.items()))
+                     + ", ".join(f"{p} {percent(v)}" for p, v in truncation.power_error.items()))
     return "\n".join(lines)

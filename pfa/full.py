@@ -52,7 +52,7 @@ from .machines import machine_matrices
 from .response import ChainResponse
 
 __all__ = ["FullModel", "Block", "build_full_model", "assemble_blocks", "lumped_block",
-           "full_response", "beam_mesh", "port_receptance", "receptances",
+           "full_response", "beam_mesh", "mesh_block", "receptances",
            "DEFAULT_ELEMENTS", "DEFAULT_DEGREE"]
 
 #: Default discretization of each beam: at least this many elements over the
@@ -147,32 +147,35 @@ def mesh_block(stage: BeamStage, mesh: Mesh, matrices=None) -> tuple[Block, dict
     return Block(K.tocsr(), M.tocsr(), rows_in.tocsr(), rows_out.tocsr()), info
 
 
-def receptances(K: sp.spmatrix, M: sp.spmatrix, R: sp.spmatrix, frequency_hz) -> np.ndarray:
+def receptances(K: sp.spmatrix, M: sp.spmatrix, R: sp.spmatrix, frequency_hz,
+                deflate: np.ndarray | None = None) -> np.ndarray:
     """``R (K - omega^2 M)^-1 R^T`` at each frequency, (F, P, P): the receptance between
     the P port rows of ``R`` (deflections) of a structure with free dofs K, M.
 
     Each frequency is one sparse solve of the equilibrated matrix
     (:class:`sandwich.linsolve.DynamicStiffness`): unscaled, HSAPT's condition number
-    is about 1e22 (Pa of core shear stress against m of deflection).
+    is about 1e22 (Pa of core shear stress against m of deflection). ``deflate``: the
+    structure's rigid-body modes (M-orthonormal), taken out of the load and of the
+    solution: the receptance of its elastic motion alone, whose solve near
+    ``omega = 0`` would otherwise carry round-off amplified by ``1 / omega^2`` in their
+    directions.
     """
     R = sp.csr_matrix(R)
     B = R.T.toarray().astype(complex)
+    if deflate is not None and deflate.shape[1]:
+        B -= M @ (deflate @ (deflate.T @ B))
+    else:
+        deflate = None
     f = np.atleast_1d(np.asarray(frequency_hz, float))
     out = np.empty((f.size, R.shape[0], R.shape[0]), complex)
     Z = DynamicStiffness(K, M)
     for k, w in enumerate(2 * np.pi * f):
         As, d = Z.equilibrated(w)
-        out[k] = R @ (d[:, None] * symmetric_solve(As, d[:, None] * B))
+        X = d[:, None] * symmetric_solve(As, d[:, None] * B)
+        if deflate is not None:
+            X -= deflate @ (deflate.T @ (M @ X))
+        out[k] = R @ X
     return out
-
-
-def port_receptance(stage: BeamStage, frequency_hz, mesh: Mesh | None = None) -> np.ndarray:
-    """The receptance between a beam stage's ports (inputs, then outputs) by its HSAPT
-    model without modal truncation, (F, P, P) [m/N], on ``mesh`` (default: the full
-    model's, :func:`beam_mesh`)."""
-    block, _ = mesh_block(stage, mesh if mesh is not None else beam_mesh(stage))
-    R = sp.vstack([block.rows_in, block.rows_out]).tocsr()
-    return receptances(block.K, block.M, R, frequency_hz)
 
 
 def build_full_model(system: System, *, elements: int = DEFAULT_ELEMENTS,

@@ -36,7 +36,7 @@ def full_resolution_warnings(system: System, result, elements: int, degree: int)
     if result.method != "full":
         return []
     from .power import power_flow
-    from .truncation import _pct, check_frequencies, zero_powers
+    from .truncation import check_frequencies, percent, zero_powers
 
     f_all = np.asarray(result.frequency_hz, float)
     upper = f_all >= np.sqrt(f_all[0] * f_all[-1])
@@ -60,6 +60,6 @@ def full_resolution_warnings(system: System, result, elements: int, degree: int)
         return []
     e, k, fk = worst
     return [f"the full model's mesh ({elements} elements of degree {degree} a beam) does not "
-            f"resolve the band: {k} at {fk:.4g} Hz moves by {_pct(e)} on {2 * elements} "
+            f"resolve the band: {k} at {fk:.4g} Hz moves by {percent(e)} on {2 * elements} "
             f"elements of degree {degree + 2} (the largest of {f.size} frequencies checked); "
             f"--elements and --degree"]

@@ -50,20 +50,19 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse as sp
 
-from sandwich.linsolve import DynamicStiffness, symmetric_solve
 from sandwich.nodes import divided
 from sandwich.systems import BeamStage, IsolatorSet, System
 from hsapt import Mesh, Section
 
 from .beams import beam_modes, modal_mobility, port_modes
-from .full import DEFAULT_DEGREE, DEFAULT_ELEMENTS, mesh_block
+from .full import DEFAULT_DEGREE, DEFAULT_ELEMENTS, mesh_block, receptances
 from .metrics import peak_indices
 from .progressive import progressive
 from .twoport import TwoPort
 
 __all__ = ["TruncationEstimate", "truncation_estimate", "check_frequencies", "zero_powers",
            "reference_mesh", "NEGLIGIBLE_POWER", "CHECK_POINTS", "NODES", "POLE_MARGIN",
-           "INTERPOLATION_RTOL", "TRUNCATION_WARN"]
+           "INTERPOLATION_RTOL", "TRUNCATION_WARN", "percent"]
 
 #: Chebyshev nodes in omega^2 of the left-out modes' receptance (doubled once if needed).
 NODES = 3
@@ -86,7 +85,7 @@ CHECK_POINTS = 48
 TRUNCATION_WARN = 0.10
 
 
-def _pct(x: float) -> str:
+def percent(x: float) -> str:
     """A fraction as a percentage, ``9.04 %``, ``30.4 %``, ``543 %``, ``6e+44 %``."""
     v = 100.0 * x
     return f"{v:.3g} %" if v < 1000.0 else (f"{v:.0f} %" if v < 1e6 else f"{v:.1e} %")
@@ -138,9 +137,9 @@ class TruncationEstimate:
                  f"compared)")
         beams = ", ".join(f"{name} ({self.n_modes[name]} mode"
                           f"{'' if self.n_modes[name] == 1 else 's'}) "
-                          + ("-" if e is None else _pct(e))
+                          + ("-" if e is None else percent(e))
                           for name, e in self.receptance_error.items())
-        return (f"{k} at {self.at_hz[k]:.4g} Hz is {_pct(self.power_error[k])} off the same "
+        return (f"{k} at {self.at_hz[k]:.4g} Hz is {percent(self.power_error[k])} off the same "
                 f"beams without modal truncation{where}; the beams' port receptances are up "
                 f"to {beams} off")
 
@@ -248,8 +247,7 @@ class _Beam:
         K_full, M_full = mesh.assemble(Section.of(stage.beam))
         block, _ = mesh_block(stage, mesh, (K_full, M_full))
         self.C = sp.vstack([block.rows_in, block.rows_out]).tocsr()
-        self.M = block.M
-        self.Z = DynamicStiffness(block.K, block.M)
+        self.K, self.M = block.K, block.M
         fixed = mesh.fixed_dofs(*stage.edges)
         free = np.setdiff1d(np.arange(mesh.n_dofs), fixed)
         R, _ = _rigid_modes(mesh, Section.of(stage.beam), M_full, fixed)
@@ -264,18 +262,9 @@ class _Beam:
         """``Delta`` at ``f``, solved: the reference's elastic receptance (rigid-body modes
         deflated from the load and the solution) minus the kept elastic modes' sum."""
         w = 2.0 * np.pi * np.asarray(f, float)
-        B = self.C.T.toarray().astype(complex)
-        if self.R.shape[1]:
-            B -= self.M @ (self.R @ (self.R.T @ B))
-        out = np.empty((w.size, B.shape[1], B.shape[1]), complex)
-        for k, wk in enumerate(w):
-            As, d = self.Z.equilibrated(wk)
-            X = d[:, None] * symmetric_solve(As, d[:, None] * B)
-            if self.R.shape[1]:
-                X -= self.R @ (self.R.T @ (self.M @ X))
-            out[k] = self.C @ X
+        H = receptances(self.K, self.M, self.C, f, deflate=self.R)
         el = self.elastic
-        return out - modal_mobility(self.lam[el], self.phi[el], w) / (1j * w)[:, None, None]
+        return H - modal_mobility(self.lam[el], self.phi[el], w) / (1j * w)[:, None, None]
 
     def interpolated(self, f: np.ndarray):
         """``Delta`` at every ``f`` (one part of the band, below :attr:`f_cut`),
