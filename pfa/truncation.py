@@ -57,6 +57,7 @@ from hsapt import Mesh, Section
 from .beams import beam_modes, modal_mobility, port_modes
 from .full import DEFAULT_DEGREE, DEFAULT_ELEMENTS, mesh_block, receptances
 from .metrics import peak_indices
+from .power import held_ports, stage_mobility
 from .progressive import progressive
 from .twoport import TwoPort
 
@@ -186,16 +187,14 @@ def check_frequencies(f: np.ndarray, spectra, n: int = CHECK_POINTS) -> np.ndarr
 NEGLIGIBLE_POWER = 1e-12
 
 
-def zero_powers(system: System, result) -> set[int]:
+def zero_powers(system: System, result, held: dict | None = None) -> set[int]:
     """The stages ``i`` (from 0) whose input power ``P_(i+1)`` is zero by physics: no
     stage from ``i`` on dissipates (an isolator's or a beam layer's loss factor above
     0), or a beam at or before ``i`` has every input port held, or one before ``i``
-    every output port (:func:`pfa.power.held_ports`: they pass no power), or the
-    power is nowhere above :data:`NEGLIGIBLE_POWER` of P1's largest (isolators
+    every output port (:func:`pfa.power.held_ports`, or ``held`` if given: they pass no
+    power), or the power is nowhere above :data:`NEGLIGIBLE_POWER` of P1's largest (isolators
     between two held ports carry no force, and their power is round-off: 7e-38 W
     against 0.03 W into a chain clamped at every port)."""
-    from .power import held_ports
-
     zero, lossy = set(), False
     for i in reversed(range(system.n_stages)):
         s = system.stages[i]
@@ -203,7 +202,7 @@ def zero_powers(system: System, result) -> set[int]:
             isinstance(s, BeamStage) and s.beam.is_lossy)
         if not lossy:
             zero.add(i)
-    held = held_ports(system, result)
+    held = held_ports(system, result) if held is None else held
     for (i, side), mask in held.items():
         if mask.size and mask.all():
             zero.update(range(i if side == "input" else i + 1, system.n_stages))
@@ -236,7 +235,6 @@ class _Beam:
     def __init__(self, stage: BeamStage, n_modes: int, fmax: float):
         from hsapt.solver import _rigid_modes
 
-        self.stage, self.n = stage, n_modes
         sol = beam_modes(stage.beam, tuple(stage.edges), n_modes)
         pm = port_modes(stage, n_modes)
         self.phi = np.concatenate([pm.inputs, pm.outputs], axis=1)
@@ -296,7 +294,8 @@ def truncation_estimate(system: System, result) -> TruncationEstimate | None:
         return None
     f_all = np.asarray(result.frequency_hz, float)
     beams = [s for s in system.stages if isinstance(s, BeamStage)]
-    zero = zero_powers(system, result)
+    held = held_ports(system, result)
+    zero = zero_powers(system, result, held)
     compared = [i for i in range(system.n_stages) if i not in zero]
     if not beams or not compared:
         return None
@@ -319,13 +318,10 @@ def truncation_estimate(system: System, result) -> TruncationEstimate | None:
                 else b.left_out(checks) for name, b in terms.items()}
     every = checks.size == high.size
     interpolated_to = float(low.max()) if low.size >= 3 else None
-    return _compare(system, result, f, terms, left_out, kept, compared, every, interpolated_to)
+    return _compare(system, held, f, terms, left_out, kept, compared, every, interpolated_to)
 
 
-def _compare(system, result, f, terms, left_out, kept, compared, every, interpolated_to):
-    from .power import held_ports, stage_mobility   # (pfa.power imports this module)
-
-    held = held_ports(system, result)
+def _compare(system, held, f, terms, left_out, kept, compared, every, interpolated_to):
     omega = 2.0 * np.pi * f
     iw = 1j * omega[:, None, None]
     modal, exact, rec_err = [], [], {}
